@@ -1,0 +1,92 @@
+//! `λ · Π(n, m)`: a complete elliptic integral of the third kind times the
+//! coefficient that multiplies it in the precession angle, eq. (dphi).
+//!
+//! Two representations of the same quantity, for the *circular case*
+//! `m < n < 1` (the only one the swinging spring meets):
+//!
+//! * [`lambda_pi_carlson`]: `Π(n, m) = K + (n/3) R_J(0, mc, 1, 1 − n)`
+//!   (DLMF 19.25.2), the form `ellip::ellippi` uses, but fed with accurate
+//!   complements `mc = 1 − m` and `nc = 1 − n`.
+//! * [`lambda_pi_heuman`]: Heuman's form (A&S 17.7.14, Byrd & Friedman 410)
+//!   `Π(n, m) = K + (π/2) δ (1 − Λ0(ε, m))`, with
+//!   `δ = √(n / ((1 − n)(n − m)))`, `sin²ε = (1 − n)/mc`. In the swinging spring
+//!   `λ δ = 1` *exactly* (because `Φ(N±) = −H²`), so
+//!   `λ Π = λ K + π/2 − E F(ε | mc) + K (mc/3) sin³ε R_D(cos²ε, n, 1)`.
+//!   This form has no singularity as `n → 1` (`h → 0`), where `λ → 0` and
+//!   `Π → ∞`: it is used there and gives the limit `π/2` without a special case.
+
+use super::EllipticError;
+use ellip::{elliprd, elliprf, elliprj};
+use std::f64::consts::FRAC_PI_2;
+
+/// `λ · Π(n, m)` by Carlson's `R_J`.
+///
+/// # Parameters
+/// - `lambda`: the coefficient λ± of eq. (dphi).
+/// - `n`, `nc`: characteristic `n = γ²` and its complement `nc = 1 − n`.
+/// - `mc`: complementary parameter `1 − m`.
+/// - `k`: `K(m)`, already computed by the caller (it is shared by both terms).
+///
+/// # Domain
+/// `0 ≤ n < 1`, `nc > 0`, `0 < mc ≤ 1`.
+///
+/// # Examples
+/// ```
+/// use swinging_spring::elliptic::{complete_k, lambda_pi_carlson};
+/// // Π(n, 0) = π / (2 √(1 − n))
+/// let k = complete_k(1.0).unwrap();
+/// let v = lambda_pi_carlson(1.0, 0.75, 0.25, 1.0, k).unwrap();
+/// assert!((v - std::f64::consts::PI).abs() < 1e-14);
+/// ```
+pub fn lambda_pi_carlson(
+    lambda: f64,
+    n: f64,
+    nc: f64,
+    mc: f64,
+    k: f64,
+) -> Result<f64, EllipticError> {
+    if !(nc > 0.0 && mc > 0.0) {
+        return Err(EllipticError("lambda_pi_carlson: nc and mc must be positive"));
+    }
+    Ok(lambda * (k + n / 3.0 * elliprj(0.0, mc, 1.0, nc)?))
+}
+
+/// `λ · Π(n, m)` by Heuman's Lambda function, using `λ δ = 1`.
+///
+/// # Parameters
+/// - `lambda`: the coefficient λ±; the caller guarantees `λ δ = 1`.
+/// - `n`: characteristic `γ²`, with `m ≤ n ≤ 1`.
+/// - `sin_eps`: `sin ε = √((1 − n)/mc)` in `[0, 1]`, computed by the caller
+///   without squaring small numbers.
+/// - `cos2_eps`: `cos²ε = (n − m)/mc` in `[0, 1]`.
+/// - `mc`: `1 − m`; `k`, `e`: `K(m)` and `E(m)`.
+///
+/// # Special cases
+/// `sin ε = 0` (`h = 0`): the value is exactly `π/2`, the limit of eq. (dphi).
+///
+/// # Formula
+/// `λ Π = λ K + π/2 − E F(ε | mc) + K (mc/3) sin³ε R_D(cos²ε, n, 1)` with
+/// `F(ε | mc) = sin ε R_F(cos²ε, n, 1)` (DLMF 19.25.5, `1 − mc sin²ε = n`).
+///
+/// # Examples
+/// ```
+/// use swinging_spring::elliptic::{complete_e, complete_k, lambda_pi_heuman};
+/// let (mc, k, e) = (0.5, complete_k(0.5).unwrap(), complete_e(0.5).unwrap());
+/// // sin ε = 0: the h → 0 limit.
+/// let v = lambda_pi_heuman(0.0, 1.0, 0.0, 1.0, mc, k, e).unwrap();
+/// assert_eq!(v, std::f64::consts::FRAC_PI_2);
+/// ```
+pub fn lambda_pi_heuman(
+    lambda: f64,
+    n: f64,
+    sin_eps: f64,
+    cos2_eps: f64,
+    mc: f64,
+    k: f64,
+    e: f64,
+) -> Result<f64, EllipticError> {
+    let rf = elliprf(cos2_eps, n, 1.0)?;
+    let rd = elliprd(cos2_eps, n, 1.0)?;
+    let f_inc = sin_eps * rf;
+    Ok(lambda * k + FRAC_PI_2 - e * f_inc + k * (mc / 3.0) * sin_eps.powi(3) * rd)
+}

@@ -1,0 +1,210 @@
+//! The roots `C1² ≥ C2² ≥ C3²` of `Φ(Z) = Z(Z−N+)(Z−N−) − H²` (defPhi0, dcsqdt)
+//! and the small differences between them, each computed without subtracting
+//! nearly equal numbers.
+//!
+//! Everything here works on a *reduced* state: `J ≥ 0`, `H ≥ 0` (the roots
+//! depend on `J²` and `H²` only) and `N ∈ [1, 4)` after an exact power-of-4
+//! rescaling (see [`Reduced`]).
+//!
+//! # Method
+//! 1. `C1²` by Newton's method on `G(Z) = (Z − N/2) − √(J²/4 + H²/Z)`, a form of
+//!    `Φ(Z) = 0` that is well conditioned everywhere (`G′ ∈ [1, 1.25]`), also at
+//!    the homoclinic corner where `C1²` and `C2²` nearly coincide.
+//! 2. The cubic is re-expanded about its maximum `Z̃ ≈ Z_max`:
+//!    `Φ(Z̃ + w) = w³ + φ2 w² + φ1 w + φ0`, with `φ0 = Φ(Z̃)` and `φ1 = Φ′(Z̃)`
+//!    evaluated in double-double arithmetic (`φ0 → 0` at the edge `h → h_max`,
+//!    where the plain evaluation would lose all digits).
+//! 3. Deflation by `w1 = C1² − Z̃` gives `w2 + w3 = (φ1 w1 + φ0)/w1²` and
+//!    `w2 w3 = −φ0/w1`, a quadratic solved in its stable form: `C2² = Z̃ + w2`,
+//!    `C2² − C3² = w2 − w3`, both sums of positive numbers.
+//! 4. `C3² = H²/(C1² C2²)` (Vieta), and the distances to `N±` from
+//!    `(Z − N/2)² = J²/4 + H²/Z`, which holds at every root.
+
+use twofloat::TwoFloat;
+
+/// A state reduced to `J ≥ 0`, `H ≥ 0`, `N ∈ [1, 4)`.
+///
+/// `N = 4^q N′`, `J = ±4^q J′`, `H = ±8^q H′` is an exact rescaling (powers of
+/// two), so nothing is lost; lengths of time scale by `2^{−q}`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Reduced {
+    pub n: f64,
+    pub j: f64,
+    pub h: f64,
+    /// The exponent `q` of the rescaling.
+    pub q: i32,
+}
+
+/// `2^k` for `|k| ≤ 1000` (exact).
+pub(crate) fn pow2(k: i32) -> f64 {
+    2f64.powi(k)
+}
+
+impl Reduced {
+    /// Reduce `(n, j, h)` (validated: `n` in `[N_MIN, N_MAX]`).
+    pub fn new(n: f64, j: f64, h: f64) -> Reduced {
+        // n = m · 2^e with m in [1, 2): e from the exponent bits (n is normal).
+        let e = ((n.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+        let q = e.div_euclid(2);
+        let sn = pow2(-2 * q);
+        let sh = pow2(-3 * q);
+        Reduced {
+            n: n * sn,
+            j: j.abs() * sn,
+            h: h.abs() * sh,
+            q,
+        }
+    }
+}
+
+/// Roots of `Φ` and their differences, for a [`Reduced`] state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Roots {
+    pub c1_sq: f64,
+    pub c2_sq: f64,
+    pub c3_sq: f64,
+    /// `C2² − C3²`.
+    pub d21: f64,
+    /// `C1² − C3²`.
+    pub d13: f64,
+    /// `C1² − C2²`.
+    pub d12: f64,
+    /// `N/2 − C2² = √(J²/4 + H²/C2²)` (≥ J/2).
+    pub y2: f64,
+    /// `C1² − N/2 = √(J²/4 + H²/C1²)` (≥ J/2).
+    pub y1: f64,
+}
+
+/// `Z_max = (2N − √(N²+3J²))/6 = 2N+N−/(2N+s)`, the maximum of `Φ0` on `[0, N−]`.
+pub(crate) fn z_max(n: f64, j: f64) -> f64 {
+    let s = (n * n + 3.0 * j * j).sqrt();
+    0.5 * (n - j) * (n + j) / (2.0 * n + s)
+}
+
+/// `Φ(Z̃)` and `Φ′(Z̃)` in double-double arithmetic, rounded to `f64`.
+fn shifted_coefficients(n: f64, j: f64, h: f64, z: f64) -> (f64, f64) {
+    let half = TwoFloat::from(0.5);
+    let n_plus = TwoFloat::new_add(n, j) * half;
+    let n_minus = TwoFloat::new_sub(n, j) * half;
+    let zz = TwoFloat::from(z);
+    let phi0 = zz * (zz - n_plus) * (zz - n_minus) - TwoFloat::new_mul(h, h);
+    let phi1 = TwoFloat::from(3.0) * zz * zz - TwoFloat::from(2.0) * TwoFloat::from(n) * zz
+        + n_plus * n_minus;
+    (f64::from(phi0), f64::from(phi1))
+}
+
+/// `C1²`: Newton's method on `G(Z) = (Z − N/2) − √(J²/4 + H²/Z)`.
+fn largest_root(n: f64, j: f64, h: f64) -> f64 {
+    let half_n = 0.5 * n;
+    let half_j = 0.5 * j;
+    // C1² ≥ N+; start there.
+    let mut z = half_n + half_j;
+    for _ in 0..super::tol::ROOT_MAX_ITER {
+        let y = distance_to_half_n(half_j, h, z);
+        let g = (z - half_n) - y;
+        if y == 0.0 {
+            return half_n; // J = H = 0: the double root N/2.
+        }
+        let slope = 1.0 + (h / z) * (h / z) / (2.0 * y);
+        let step = g / slope;
+        let next = z - step;
+        if !(next > half_n) {
+            z = half_n + 0.5 * (z - half_n);
+            continue;
+        }
+        if step.abs() <= 2.0 * f64::EPSILON * z {
+            return next;
+        }
+        z = next;
+    }
+    z
+}
+
+/// `|Z − N/2| = √(J²/4 + H²/Z)` at a root `Z` of `Φ` (no `H²` formed, so no underflow).
+fn distance_to_half_n(half_j: f64, h: f64, z: f64) -> f64 {
+    if h == 0.0 {
+        half_j
+    } else {
+        half_j.hypot(h / z.sqrt())
+    }
+}
+
+/// Solve for the roots of `Φ` of a reduced state.
+pub(crate) fn roots(state: &Reduced) -> Roots {
+    let (n, j, h) = (state.n, state.j, state.h);
+    let half_j = 0.5 * j;
+    let c1_sq = largest_root(n, j, h);
+    let z = z_max(n, j);
+    let (phi0_raw, phi1) = shifted_coefficients(n, j, h, z);
+    // φ0 < 0 only for a state accepted within rounding of h_max: on the edge.
+    let phi0 = phi0_raw.max(0.0);
+    let w1 = c1_sq - z;
+    let sum = (phi1 * w1 + phi0) / (w1 * w1); // w2 + w3
+    let prod = phi0 / w1; // −w2 w3 ≥ 0
+    let r = (sum * sum + 4.0 * prod).sqrt();
+    let (w2, w3) = if sum >= 0.0 {
+        let w2 = 0.5 * (sum + r);
+        (w2, if w2 > 0.0 { -prod / w2 } else { 0.0 })
+    } else {
+        let w3 = 0.5 * (sum - r);
+        (-prod / w3, w3)
+    };
+    let c2_sq = z + w2;
+    let c3_sq = if h == 0.0 {
+        0.0
+    } else {
+        (h / c1_sq) * (h / c2_sq)
+    };
+    let y1 = distance_to_half_n(half_j, h, c1_sq);
+    let y2 = distance_to_half_n(half_j, h, c2_sq);
+    Roots {
+        c1_sq,
+        c2_sq,
+        c3_sq,
+        d21: w2 - w3,
+        d13: w1 - w3,
+        d12: y1 + y2,
+        y1,
+        y2,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn phi(n: f64, j: f64, h: f64, z: f64) -> f64 {
+        z * (z - 0.5 * (n + j)) * (z - 0.5 * (n - j)) - h * h
+    }
+
+    #[test]
+    fn vieta_relations_hold() {
+        for &(j, f) in &[(0.0, 0.5), (0.3, 0.1), (0.7, 0.9), (0.99, 0.5)] {
+            let h = f * crate::solver::h_max(1.0, j);
+            let r = roots(&Reduced::new(1.0, j, h));
+            assert!((r.c1_sq + r.c2_sq + r.c3_sq - 1.0).abs() < 1e-15);
+            assert!((r.c1_sq * r.c2_sq * r.c3_sq - h * h).abs() < 1e-15 * h * h + 1e-300);
+            for z in [r.c1_sq, r.c2_sq, r.c3_sq] {
+                assert!(phi(1.0, j, h, z).abs() < 1e-15);
+            }
+            assert!(r.c1_sq >= r.c2_sq && r.c2_sq >= r.c3_sq);
+        }
+    }
+
+    #[test]
+    fn reduction_is_exact_powers_of_two() {
+        let r = Reduced::new(1e6, -3e5, 1.0);
+        assert!((1.0..4.0).contains(&r.n));
+        assert_eq!(r.j / r.n, 0.3);
+        assert_eq!(r.h * pow2(3 * r.q), 1.0);
+    }
+
+    #[test]
+    fn homoclinic_roots_are_exact() {
+        let r = roots(&Reduced::new(1.0, 0.0, 0.0));
+        assert_eq!(r.c1_sq, 0.5);
+        assert_eq!(r.c3_sq, 0.0);
+        assert_eq!(r.d12, 0.0);
+        assert!((r.c2_sq - 0.5).abs() < 1e-15);
+    }
+}

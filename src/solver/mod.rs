@@ -1,0 +1,19 @@
+//! The mathematics of Lynch & Houghton, *Pulsation and precession of the
+//! resonant swinging spring*: validated states, the cubic's roots, the
+//! envelope and the precession angle. Pure functions, no HTTP.
+
+pub mod alpha;
+pub(crate) mod cubic;
+pub mod envelope;
+pub mod error;
+pub mod precession;
+pub mod regime;
+pub mod state;
+pub mod tol;
+
+pub use alpha::Alpha;
+pub use envelope::Envelope;
+pub use error::{InvalidInput, InvalidKind, SolverError};
+pub use precession::Approximations;
+pub use regime::Regime;
+pub use state::{h_max, Amplitudes, Invariants};

@@ -1,0 +1,114 @@
+//! Exact precession angle per pulsation, Jacobi form, eq. (dphi):
+//! `Δφ = −(λ+ Π(γ+², k) − λ− Π(γ−², k))`.
+
+use crate::elliptic::{complete_e, complete_k, lambda_pi_carlson, lambda_pi_heuman, EllipticError};
+use crate::solver::cubic::{Reduced, Roots};
+use crate::solver::tol::HEUMAN_SWITCH_NC;
+use std::f64::consts::FRAC_PI_2;
+
+/// The complete elliptic integrals of the state's modulus, shared by both terms
+/// and by the period.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Modulus {
+    /// `m = k² = (C2²−C3²)/(C1²−C3²)`.
+    pub m: f64,
+    /// `mc = 1 − m = (C1²−C2²)/(C1²−C3²)`, from the accurate difference.
+    pub mc: f64,
+    /// `K(k)`; `None` at the homoclinic point (`mc = 0`, `K = ∞`).
+    pub k: Option<f64>,
+}
+
+impl Modulus {
+    pub fn new(roots: &Roots) -> Result<Modulus, EllipticError> {
+        let m = roots.d21 / roots.d13;
+        let mc = roots.d12 / roots.d13;
+        let k = if mc > 0.0 { Some(complete_k(mc)?) } else { None };
+        Ok(Modulus { m, mc, k })
+    }
+}
+
+/// One side (`+`: `|A|`, `−`: `|B|`) of eq. (dphi), for `J ≥ 0`.
+struct Side {
+    /// `λ = H / (ν√N (N± − C3²))`.
+    lambda: f64,
+    /// `γ² = (C2²−C3²)/(N± − C3²)`.
+    gamma_sq: f64,
+    /// `1 − γ² = (N± − C2²)/(N± − C3²)`.
+    nc: f64,
+    /// `√(1 − γ²)`, formed without squaring `H`.
+    sqrt_nc: f64,
+    /// `γ² − m = (C2²−C3²)(C1² − N±)/((N± − C3²)(C1²−C3²))`.
+    gamma_sq_minus_m: f64,
+}
+
+impl Side {
+    /// `sqrt_gap = √(N± − C2²)`, `gap1 = C1² − N±`.
+    fn new(h: f64, roots: &Roots, sqrt_gap: f64, gap1: f64) -> Side {
+        let gap = sqrt_gap * sqrt_gap;
+        let to_c3 = gap + roots.d21; // N± − C3²
+        Side {
+            lambda: h / (roots.d13.sqrt() * to_c3),
+            gamma_sq: roots.d21 / to_c3,
+            nc: gap / to_c3,
+            sqrt_nc: sqrt_gap / to_c3.sqrt(),
+            gamma_sq_minus_m: roots.d21 * gap1 / (to_c3 * roots.d13),
+        }
+    }
+
+    /// `λ Π(γ², m)`, in Carlson's form, or Heuman's near `γ² → 1`.
+    fn lambda_pi(&self, modulus: &Modulus, k: f64) -> Result<f64, EllipticError> {
+        if self.nc >= HEUMAN_SWITCH_NC {
+            lambda_pi_carlson(self.lambda, self.gamma_sq, self.nc, modulus.mc, k)
+        } else {
+            let e = complete_e(modulus.mc)?;
+            let sin_eps = self.sqrt_nc / modulus.mc.sqrt();
+            let cos2_eps = self.gamma_sq_minus_m / modulus.mc;
+            lambda_pi_heuman(self.lambda, self.gamma_sq, sin_eps, cos2_eps, modulus.mc, k, e)
+        }
+    }
+}
+
+/// `Δφ ≥ 0` of a reduced state (`J ≥ 0`, `H ≥ 0`), eq. (dphi).
+///
+/// # Special cases
+/// - `J = 0` (planar, including the homoclinic point): `λ+ = λ−`, `γ+ = γ−`, so `Δφ = 0`.
+/// - `J = N` (conical; then `H = 0`): `π/2`, the common limit of `h → 0` and of
+///   the elliptic-parabolic edge (`delphiEP → π/2` as `J → N`).
+/// - `H → 0`: `λ− Π(γ−², k) → π/2` while `λ+ Π(γ+², k) → 0`, so `Δφ → π/2`
+///   (eq. dphihalfpi). This is not a special case in the code: Heuman's form
+///   of `λ Π` is regular there (see [`crate::elliptic::lambda_pi_heuman`]).
+pub(crate) fn precession_reduced(
+    state: &Reduced,
+    roots: &Roots,
+    modulus: &Modulus,
+) -> Result<f64, EllipticError> {
+    let (n, j, h) = (state.n, state.j, state.h);
+    if j == 0.0 {
+        return Ok(0.0);
+    }
+    if n - j == 0.0 {
+        return Ok(FRAC_PI_2);
+    }
+    let k = modulus
+        .k
+        .ok_or(EllipticError("precession: K infinite off the homoclinic point"))?;
+    let half_j = 0.5 * j;
+    // N+ − C2² = J/2 + y2; N− − C2² = (H²/C2²)/(J/2 + y2), as square roots.
+    let sqrt_gap_plus = (half_j + roots.y2).sqrt();
+    let sqrt_gap_minus = if h == 0.0 {
+        0.0
+    } else {
+        (h / roots.c2_sq.sqrt()) / (half_j + roots.y2).sqrt()
+    };
+    // C1² − N+ = (H²/C1²)/(y1 + J/2); C1² − N− = y1 + J/2.
+    let gap1_plus = if h == 0.0 {
+        0.0
+    } else {
+        let t = h / roots.c1_sq.sqrt();
+        t * t / (roots.y1 + half_j)
+    };
+    let gap1_minus = roots.y1 + half_j;
+    let plus = Side::new(h, roots, sqrt_gap_plus, gap1_plus);
+    let minus = Side::new(h, roots, sqrt_gap_minus, gap1_minus);
+    Ok(minus.lambda_pi(modulus, k)? - plus.lambda_pi(modulus, k)?)
+}

@@ -1,0 +1,38 @@
+//! Named tolerances of the solver, in one place, each with the reason for its value.
+
+/// Relative tolerance for classifying a state's regime (Fig. QED): `j` counts as
+/// 0 when `|j| ≤ REGIME_REL_TOL · n`, as `±n` when `n − |j| ≤ REGIME_REL_TOL · n`,
+/// `h` as 0 when `|h| ≤ REGIME_REL_TOL · h00 · n^{3/2}` and as `±h_max` when
+/// `h_max − |h| ≤ REGIME_REL_TOL · h_max`. States built from amplitudes carry
+/// rounding of about 10⁻¹⁶ in `j` and `h`; 10⁻¹⁰ is far above that and far
+/// below any physically distinguishable difference.
+pub const REGIME_REL_TOL: f64 = 1e-10;
+
+/// `|h|` is accepted up to `h_max · (1 + H_MAX_ACCEPT_REL)`: `h_max` itself is
+/// computed to within about 2 ulps, so a value the service reported as
+/// `h_max` (or `h` computed from amplitudes of an elliptic-parabolic mode) must
+/// not be refused. Such a state is treated as lying on the edge (`P = 0`).
+pub const H_MAX_ACCEPT_REL: f64 = 4.0 * f64::EPSILON;
+
+/// Below this value of `1 − γ²` the term `λ Π(γ², m)` of eq. (dphi) is
+/// evaluated in Heuman's form, which stays finite as `h → 0`; above it, in
+/// Carlson's `R_J` form. Both are exact; the tests check they agree across
+/// the switch.
+pub const HEUMAN_SWITCH_NC: f64 = 1e-3;
+
+/// Smallest and largest accepted `n`. Every derived quantity (`h_max ∝ n^{3/2}`,
+/// the period `∝ n^{-1/2}`, and the squares used internally) then stays a
+/// normal, finite double. The physics is scale invariant (amplitudes × s,
+/// time ÷ s), so any state can be rescaled into this range.
+pub const N_MIN: f64 = 1e-100;
+/// See [`N_MIN`].
+pub const N_MAX: f64 = 1e100;
+
+/// Default `α` of the optimal formula (Optform) and of `Z0` in (Papprox): the
+/// value the paper found by experiment.
+pub const ALPHA_DEFAULT: f64 = 0.458;
+
+/// Iteration cap of the Newton solve for the largest root `C1²`. The iteration
+/// map has slope in `[1, 1.25]`, so convergence is quadratic from the first
+/// step; 3–5 iterations are typical and the cap is never reached in practice.
+pub const ROOT_MAX_ITER: usize = 40;

@@ -1,0 +1,4 @@
+//! Solver tests: reference table, numerical integration, properties.
+
+mod reference;
+mod tolerances;
