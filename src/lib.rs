@@ -11,3 +11,7 @@
 
 pub mod elliptic;
 pub mod solver;
+pub mod config;
+pub mod http;
+pub mod startup;
+pub mod telemetry;

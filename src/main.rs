@@ -1,1 +1,44 @@
-fn main(){}
+//! The `swinging-spring` binary: parse flags, then serve (or print the OpenAPI document).
+
+use clap::Parser;
+use swinging_spring::config::{Cli, Command};
+use swinging_spring::startup::Application;
+
+fn main() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Some(Command::Openapi) => {
+            println!("{}", swinging_spring::http::openapi_json());
+            std::process::ExitCode::SUCCESS
+        }
+        Some(Command::Serve) | None => serve(cli.config),
+    }
+}
+
+fn serve(config: swinging_spring::config::Config) -> std::process::ExitCode {
+    swinging_spring::telemetry::init(config.log_format, &config.log);
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .max_blocking_threads(config.max_blocking_threads as usize)
+        .build();
+    let runtime = match runtime {
+        Ok(rt) => rt,
+        Err(e) => {
+            eprintln!("cannot start the runtime: {e}");
+            return std::process::ExitCode::FAILURE;
+        }
+    };
+    let result = runtime.block_on(async move {
+        let app = Application::bind(config).await?;
+        tracing::info!(addr = %app.local_addr()?, "listening");
+        app.serve().await
+    });
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            tracing::error!(error = %e, "server failed");
+            eprintln!("swinging-spring: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

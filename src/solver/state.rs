@@ -100,7 +100,12 @@ fn format_bound(x: f64) -> String {
         return "0".to_string();
     }
     let digits = (3 - x.abs().log10().floor() as i32).max(0) as usize;
-    format!("{x:.digits$}")
+    let text = format!("{x:.digits$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
 }
 
 /// Largest `|H|` of a real motion for given `N`, `J`: `h_max = √Φ0(Z_max)` with

@@ -1,0 +1,87 @@
+//! Process configuration: command-line flags, each with an environment twin.
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::net::SocketAddr;
+
+/// The swinging-spring service.
+#[derive(Debug, Clone, Parser)]
+#[command(name = "swinging-spring", version, about)]
+pub struct Cli {
+    /// What to do (default: serve).
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    /// Settings of the service.
+    #[command(flatten)]
+    pub config: Config,
+}
+
+/// Subcommands.
+#[derive(Debug, Clone, Subcommand)]
+pub enum Command {
+    /// Serve HTTP (the default).
+    Serve,
+    /// Print the OpenAPI document (regenerates `openapi/openapi.json`).
+    Openapi,
+}
+
+/// Log output format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LogFormat {
+    /// Human-readable lines.
+    Text,
+    /// One JSON object per line.
+    Json,
+}
+
+/// Settings of the service.
+#[derive(Debug, Clone, Parser)]
+pub struct Config {
+    /// Address to listen on.
+    #[arg(long, env = "SPRING_BIND", default_value = "127.0.0.1:8080")]
+    pub bind: SocketAddr,
+    /// Log format.
+    #[arg(long, env = "SPRING_LOG_FORMAT", value_enum, default_value = "text")]
+    pub log_format: LogFormat,
+    /// Log filter (tracing-subscriber `EnvFilter` syntax); `RUST_LOG` overrides it.
+    #[arg(long, env = "SPRING_LOG", default_value = "info")]
+    pub log: String,
+    /// Maximum number of solver computations running at once on the blocking pool.
+    #[arg(long, env = "SPRING_MAX_CONCURRENT_SOLVES", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub max_concurrent_solves: u32,
+    /// Threads of tokio's blocking pool.
+    #[arg(long, env = "SPRING_MAX_BLOCKING_THREADS", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub max_blocking_threads: u32,
+    /// Largest accepted request body, in bytes (larger: 413).
+    #[arg(long, env = "SPRING_BODY_LIMIT", default_value_t = 64 * 1024)]
+    pub body_limit: usize,
+    /// Time limit of a request, in milliseconds (exceeded: 503).
+    #[arg(long, env = "SPRING_REQUEST_TIMEOUT_MS", default_value_t = 10_000, value_parser = clap::value_parser!(u64).range(1..))]
+    pub request_timeout_ms: u64,
+    /// Origins allowed by CORS: `*` for any, or a comma-separated list.
+    #[arg(long, env = "SPRING_CORS_ORIGINS", default_value = "*")]
+    pub cors_origins: String,
+    /// Also allow cross-origin POST (JSON bodies), not only GET/HEAD.
+    #[arg(long, env = "SPRING_CORS_ALLOW_POST", default_value_t = false)]
+    pub cors_allow_post: bool,
+    /// Grace period for in-flight requests after SIGTERM / Ctrl-C, in milliseconds.
+    #[arg(long, env = "SPRING_SHUTDOWN_GRACE_MS", default_value_t = 20_000)]
+    pub shutdown_grace_ms: u64,
+}
+
+impl Default for Config {
+    /// The defaults of the flags (as if run with no arguments and no environment).
+    fn default() -> Self {
+        Config {
+            bind: SocketAddr::from(([127, 0, 0, 1], 8080)),
+            log_format: LogFormat::Text,
+            log: "info".to_string(),
+            max_concurrent_solves: 16,
+            max_blocking_threads: 16,
+            body_limit: 64 * 1024,
+            request_timeout_ms: 10_000,
+            cors_origins: "*".to_string(),
+            cors_allow_post: false,
+            shutdown_grace_ms: 20_000,
+        }
+    }
+}

@@ -1,0 +1,167 @@
+//! Request and response types shared by several resources, with their OpenAPI
+//! schemas, and their conversion into validated solver types.
+
+use super::error::ApiError;
+use crate::solver::{Alpha, Amplitudes, Envelope, Invariants};
+use axum::http::StatusCode;
+use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
+use utoipa::{IntoParams, ToSchema};
+
+/// A complex number.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"re": 0.6, "im": 0.0}))]
+pub struct ComplexDto {
+    /// Real part.
+    pub re: f64,
+    /// Imaginary part.
+    pub im: f64,
+}
+
+impl From<ComplexDto> for Complex64 {
+    fn from(c: ComplexDto) -> Self {
+        Complex64::new(c.re, c.im)
+    }
+}
+
+/// The invariants of the three-wave equations.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema, IntoParams)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"n": 1.0, "j": 0.3, "h": 0.05}))]
+pub struct InvariantsDto {
+    /// `N = |A|²+|B|²+2|C|²`, in `[1e-100, 1e100]`.
+    pub n: f64,
+    /// `J = |A|²−|B|²` (angular momentum), `|j| ≤ n`.
+    pub j: f64,
+    /// `H = Re(A B C*)` (Hamiltonian), `|h| ≤ h_max(n, j)`.
+    pub h: f64,
+}
+
+/// The three-wave amplitudes `A`, `B`, `C` (eqs. TWEa–TWEc).
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"a": {"re": 0.6, "im": 0.0}, "b": {"re": 0.3, "im": 0.1}, "c": {"re": 0.2, "im": -0.1}}))]
+pub struct AmplitudesDto {
+    /// `A = κ(a + i b)/2` of the pendulum's horizontal amplitudes.
+    pub a: ComplexDto,
+    /// `B = κ(a − i b)/2`.
+    pub b: ComplexDto,
+    /// `C = κ c` of the vertical amplitude.
+    pub c: ComplexDto,
+}
+
+/// A state in one of two forms (exactly one must be given), and the optional
+/// `α` of the optimal formula.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"invariants": {"n": 1.0, "j": 0.3, "h": 0.05}}))]
+pub struct StateRequest {
+    /// The state as invariants.
+    #[serde(default)]
+    pub invariants: Option<InvariantsDto>,
+    /// The state as complex amplitudes (N, J, H are computed from them).
+    #[serde(default)]
+    pub amplitudes: Option<AmplitudesDto>,
+    /// `α ∈ [0, 1]` of (Optform) and of `Z0` in (Papprox); default 0.458.
+    #[serde(default)]
+    pub alpha: Option<f64>,
+}
+
+impl StateRequest {
+    /// Validate into solver types.
+    pub fn parse(&self) -> Result<(Invariants, Alpha), ApiError> {
+        let alpha = parse_alpha(self.alpha)?;
+        let invariants = match (&self.invariants, &self.amplitudes) {
+            (Some(i), None) => {
+                Invariants::new(i.n, i.j, i.h).map_err(|e| ApiError::invalid("invariants", e))?
+            }
+            (None, Some(a)) => Amplitudes::new(a.a.into(), a.b.into(), a.c.into())
+                .and_then(|amps| amps.invariants())
+                .map_err(|e| ApiError::invalid("amplitudes", e))?,
+            (Some(_), Some(_)) => {
+                return Err(ApiError::new(
+                    StatusCode::UNPROCESSABLE_ENTITY,
+                    "invalid_state",
+                    "give the state either as `invariants` or as `amplitudes`, not both",
+                ))
+            }
+            (None, None) => {
+                return Err(ApiError::new(
+                    StatusCode::UNPROCESSABLE_ENTITY,
+                    "invalid_state",
+                    "a state is required: `invariants` {n, j, h} or `amplitudes` {a, b, c}",
+                ))
+            }
+        };
+        Ok((invariants, alpha))
+    }
+}
+
+/// Query form of a state: `?n=1&j=0.3&h=0.05[&alpha=0.458]`.
+#[derive(Debug, Clone, Copy, Deserialize, IntoParams)]
+#[serde(deny_unknown_fields)]
+#[into_params(parameter_in = Query)]
+pub struct StateQuery {
+    /// `N`, in `[1e-100, 1e100]`.
+    #[param(example = 1.0)]
+    pub n: f64,
+    /// `J`, `|j| ≤ n`.
+    #[param(example = 0.3)]
+    pub j: f64,
+    /// `H`, `|h| ≤ h_max(n, j)`.
+    #[param(example = 0.05)]
+    pub h: f64,
+    /// `α ∈ [0, 1]`; default 0.458.
+    #[param(example = 0.458)]
+    pub alpha: Option<f64>,
+}
+
+impl StateQuery {
+    /// Validate into solver types (error fields are the parameter names).
+    pub fn parse(&self) -> Result<(Invariants, Alpha), ApiError> {
+        let alpha = parse_alpha(self.alpha)?;
+        let invariants =
+            Invariants::new(self.n, self.j, self.h).map_err(|e| ApiError::invalid("", e))?;
+        Ok((invariants, alpha))
+    }
+}
+
+fn parse_alpha(alpha: Option<f64>) -> Result<Alpha, ApiError> {
+    alpha
+        .map(Alpha::new)
+        .transpose()
+        .map(Option::unwrap_or_default)
+        .map_err(|e| ApiError::invalid("", e))
+}
+
+/// The invariants of the state as the service used them.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct InvariantsOut {
+    /// `N`.
+    pub n: f64,
+    /// `J`.
+    pub j: f64,
+    /// `H`.
+    pub h: f64,
+    /// Manley–Rowe `N+ = (N+J)/2`.
+    pub n_plus: f64,
+    /// Manley–Rowe `N− = (N−J)/2`.
+    pub n_minus: f64,
+    /// `h_max(n, j) = √Φ0(Z_max)`, the edge of the accessible domain.
+    pub h_max: f64,
+}
+
+impl From<&Envelope> for InvariantsOut {
+    fn from(env: &Envelope) -> Self {
+        let i = env.invariants;
+        InvariantsOut {
+            n: i.n(),
+            j: i.j(),
+            h: i.h(),
+            n_plus: i.n_plus(),
+            n_minus: i.n_minus(),
+            h_max: env.h_max,
+        }
+    }
+}

@@ -1,0 +1,157 @@
+//! The one error type of the HTTP layer and its JSON body, used for every
+//! non-2xx response (extractor rejections, validation, 404/405/413/415, timeouts,
+//! panics).
+
+use crate::solver::{InvalidInput, SolverError};
+use axum::http::{header, HeaderValue, StatusCode};
+use axum::response::{IntoResponse, Response};
+use serde::Serialize;
+use utoipa::ToSchema;
+
+/// Body of every error response.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(example = json!({"error": {"code": "outside_accessible_domain", "field": "invariants.h", "message": "h = 0.2 exceeds h_max(n=1, j=0.5) = 0.09931: |h| ≤ h_max is required"}}))]
+pub struct ErrorBody {
+    /// What went wrong.
+    pub error: ErrorDetail,
+}
+
+/// What went wrong, for programs (`code`, `field`) and for people (`message`).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct ErrorDetail {
+    /// Stable machine-readable code, e.g. `malformed_json`, `invalid_body`,
+    /// `not_finite`, `out_of_range`, `outside_accessible_domain`, `invalid_state`,
+    /// `unsupported_media_type`, `payload_too_large`, `not_found`,
+    /// `method_not_allowed`, `timeout`, `overloaded`, `internal`.
+    pub code: String,
+    /// The offending input, as a dotted path (`invariants.h`, `amplitudes.a.re`,
+    /// or a query parameter name); `null` when no single field is to blame.
+    pub field: Option<String>,
+    /// Human-readable explanation, naming the value and the bound.
+    pub message: String,
+}
+
+/// An error answered as JSON with a status code.
+#[derive(Debug, Clone)]
+pub struct ApiError {
+    /// HTTP status.
+    pub status: StatusCode,
+    /// See [`ErrorDetail::code`].
+    pub code: &'static str,
+    /// See [`ErrorDetail::field`].
+    pub field: Option<String>,
+    /// See [`ErrorDetail::message`].
+    pub message: String,
+}
+
+impl ApiError {
+    /// A new error.
+    pub fn new(status: StatusCode, code: &'static str, message: impl Into<String>) -> Self {
+        ApiError {
+            status,
+            code,
+            field: None,
+            message: message.into(),
+        }
+    }
+
+    /// Attach the offending field.
+    pub fn with_field(mut self, field: impl Into<String>) -> Self {
+        self.field = Some(field.into());
+        self
+    }
+
+    /// 500: a bug. The message is logged, the client gets a generic one.
+    pub fn internal(detail: impl std::fmt::Display) -> Self {
+        tracing::error!(%detail, "internal error");
+        ApiError::new(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            "internal",
+            "internal error: this is a bug of the service; the request id is in the x-request-id header",
+        )
+    }
+
+    /// 422 for an invalid input whose field path is `prefix.field`.
+    pub fn invalid(prefix: &str, e: InvalidInput) -> Self {
+        let field = match (prefix.is_empty(), e.field.is_empty()) {
+            (true, _) => e.field.to_string(),
+            (false, true) => prefix.to_string(),
+            (false, false) => format!("{prefix}.{}", e.field),
+        };
+        ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, e.kind.code(), e.message).with_field(field)
+    }
+
+    /// The default error for a bare status code (used to give framework
+    /// responses the same JSON body).
+    pub fn from_status(status: StatusCode) -> Self {
+        let (code, message) = match status {
+            StatusCode::NOT_FOUND => ("not_found", "no such resource; see /openapi.json"),
+            StatusCode::METHOD_NOT_ALLOWED => ("method_not_allowed", "method not allowed on this resource; see the Allow header"),
+            StatusCode::PAYLOAD_TOO_LARGE => ("payload_too_large", "request body exceeds the configured limit"),
+            StatusCode::UNSUPPORTED_MEDIA_TYPE => ("unsupported_media_type", "expected Content-Type: application/json"),
+            StatusCode::REQUEST_TIMEOUT | StatusCode::SERVICE_UNAVAILABLE => ("timeout", "the request did not complete within the configured time limit"),
+            s if s.is_server_error() => ("internal", "internal error"),
+            _ => ("bad_request", "bad request"),
+        };
+        ApiError::new(status, code, message)
+    }
+}
+
+impl From<SolverError> for ApiError {
+    fn from(e: SolverError) -> Self {
+        match e {
+            SolverError::Invalid(invalid) => ApiError::invalid("", invalid),
+            SolverError::Elliptic(e) => ApiError::internal(e),
+        }
+    }
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
+        let body = ErrorBody {
+            error: ErrorDetail {
+                code: self.code.to_string(),
+                field: self.field,
+                message: self.message,
+            },
+        };
+        (self.status, axum::Json(body)).into_response()
+    }
+}
+
+/// Middleware: give any error response that is not already JSON (405 and 413
+/// from the framework and tower-http layers, timeouts, panics) the JSON
+/// error body, keeping its status and headers such as `Allow`.
+pub async fn json_error_bodies<B>(response: axum::http::Response<B>) -> Response
+where
+    B: http_body::Body<Data = bytes::Bytes> + Send + 'static,
+    B::Error: Into<axum::BoxError>,
+{
+    let status = response.status();
+    let is_json = response
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .is_some_and(|v| v.as_bytes().starts_with(b"application/json"));
+    if !(status.is_client_error() || status.is_server_error()) || is_json {
+        return response.map(axum::body::Body::new);
+    }
+    let (mut parts, _) = response.into_parts();
+    let mut fresh = ApiError::from_status(status).into_response();
+    parts.headers.remove(header::CONTENT_LENGTH);
+    parts.headers.insert(
+        header::CONTENT_TYPE,
+        HeaderValue::from_static("application/json"),
+    );
+    std::mem::swap(fresh.headers_mut(), &mut parts.headers);
+    for (name, value) in parts.headers.iter() {
+        if !fresh.headers().contains_key(name) {
+            fresh.headers_mut().insert(name.clone(), value.clone());
+        }
+    }
+    fresh
+}
+
+/// Fallback for unknown paths: 404 with the JSON body.
+pub async fn not_found() -> ApiError {
+    ApiError::from_status(StatusCode::NOT_FOUND)
+}

@@ -1,0 +1,153 @@
+//! The HTTP layer: routes, DTOs, errors and the OpenAPI document. Handlers are
+//! thin: extract → validated solver types → solver on the blocking pool → DTO.
+
+pub mod blocking;
+pub mod dto;
+pub mod envelope;
+pub mod error;
+pub mod extract;
+pub mod health;
+pub mod precession;
+
+use crate::config::Config;
+use axum::http::{header, HeaderName, HeaderValue, Method, Request, StatusCode};
+use axum::response::{IntoResponse, Response};
+use axum::Router;
+use blocking::SolverPool;
+use std::time::Duration;
+use tower::ServiceBuilder;
+use tower_http::catch_panic::CatchPanicLayer;
+use tower_http::compression::CompressionLayer;
+use tower_http::cors::{AllowOrigin, CorsLayer};
+use tower_http::limit::RequestBodyLimitLayer;
+use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetRequestIdLayer};
+use tower_http::timeout::TimeoutLayer;
+use tower_http::trace::TraceLayer;
+use utoipa::OpenApi;
+use utoipa_axum::{router::OpenApiRouter, routes};
+use utoipa_swagger_ui::SwaggerUi;
+
+/// Shared state of the handlers, plus the settings the layers need.
+#[derive(Debug, Clone)]
+pub struct AppState {
+    /// Bounded access to the blocking pool.
+    pub solver: SolverPool,
+    body_limit: usize,
+    request_timeout: Duration,
+    cors_origins: String,
+    cors_allow_post: bool,
+}
+
+impl AppState {
+    /// State for the given settings.
+    pub fn new(config: &Config) -> Self {
+        AppState {
+            solver: SolverPool::new(config.max_concurrent_solves as usize),
+            body_limit: config.body_limit,
+            request_timeout: Duration::from_millis(config.request_timeout_ms),
+            cors_origins: config.cors_origins.clone(),
+            cors_allow_post: config.cors_allow_post,
+        }
+    }
+}
+
+#[derive(OpenApi)]
+#[openapi(
+    info(
+        title = "swinging-spring",
+        description = "Pulsation and precession of the resonant swinging spring (elastic pendulum at 2:1 resonance), computed exactly from the invariants of the three-wave equations after Lynch & Houghton, *Pulsation and precession of the resonant swinging spring*. Equation labels such as (dphi) refer to that paper.",
+        license(name = "MIT OR Apache-2.0")
+    ),
+    tags(
+        (name = "envelope", description = "Envelope of a state: roots, pulsation, period, precession, regime"),
+        (name = "precession", description = "Exact precession angle and the paper's approximations"),
+        (name = "health", description = "Liveness and readiness probes"),
+    )
+)]
+struct ApiDoc;
+
+fn routes() -> OpenApiRouter<AppState> {
+    OpenApiRouter::with_openapi(ApiDoc::openapi())
+        .routes(routes!(envelope::envelope_post, envelope::envelope_get))
+        .routes(routes!(precession::precession_post, precession::precession_get))
+        .routes(routes!(health::healthz))
+        .routes(routes!(health::readyz))
+}
+
+/// The OpenAPI 3.1 document of the service.
+pub fn openapi() -> utoipa::openapi::OpenApi {
+    routes().split_for_parts().1
+}
+
+/// The OpenAPI document as pretty JSON (the committed `openapi/openapi.json`).
+pub fn openapi_json() -> String {
+    openapi()
+        .to_pretty_json()
+        .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+}
+
+/// The application: routes, Swagger UI at `/docs/`, `/openapi.json`, and the
+/// tower-http layers (request id, trace, panic → 500, JSON error bodies, CORS,
+/// gzip, timeout, body limit).
+pub fn app(state: AppState) -> Router {
+    let (router, api) = routes().split_for_parts();
+    let request_id = HeaderName::from_static("x-request-id");
+    let layers = ServiceBuilder::new()
+        .layer(SetRequestIdLayer::new(request_id.clone(), MakeRequestUuid))
+        .layer(
+            TraceLayer::new_for_http().make_span_with(|request: &Request<_>| {
+                let id = request
+                    .headers()
+                    .get("x-request-id")
+                    .and_then(|v| v.to_str().ok())
+                    .unwrap_or("-");
+                tracing::info_span!("request", method = %request.method(), uri = %request.uri(), request_id = %id)
+            }),
+        )
+        .layer(PropagateRequestIdLayer::new(request_id))
+        .layer(CatchPanicLayer::custom(panic_response))
+        .layer(axum::middleware::map_response(error::json_error_bodies))
+        .layer(cors(&state))
+        .layer(CompressionLayer::new())
+        .layer(TimeoutLayer::with_status_code(
+            StatusCode::SERVICE_UNAVAILABLE,
+            state.request_timeout,
+        ))
+        .layer(RequestBodyLimitLayer::new(state.body_limit));
+    router
+        .merge(SwaggerUi::new("/docs").url("/openapi.json", api))
+        .fallback(error::not_found)
+        .with_state(state)
+        .layer(layers)
+}
+
+fn cors(state: &AppState) -> CorsLayer {
+    let mut methods = vec![Method::GET, Method::HEAD];
+    if state.cors_allow_post {
+        methods.push(Method::POST);
+    }
+    let origins = if state.cors_origins.trim() == "*" {
+        AllowOrigin::any()
+    } else {
+        AllowOrigin::list(
+            state
+                .cors_origins
+                .split(',')
+                .filter_map(|o| HeaderValue::from_str(o.trim()).ok()),
+        )
+    };
+    CorsLayer::new()
+        .allow_origin(origins)
+        .allow_methods(methods)
+        .allow_headers([header::CONTENT_TYPE])
+        .expose_headers([HeaderName::from_static("x-request-id")])
+}
+
+fn panic_response(panic: Box<dyn std::any::Any + Send + 'static>) -> Response {
+    let detail = panic
+        .downcast_ref::<String>()
+        .map(String::as_str)
+        .or_else(|| panic.downcast_ref::<&str>().copied())
+        .unwrap_or("panic");
+    error::ApiError::internal(format!("handler panicked: {detail}")).into_response()
+}

@@ -1,0 +1,185 @@
+//! `/precession`: the exact precession angle and every approximation, with errors.
+
+use super::dto::{InvariantsOut, StateQuery, StateRequest};
+use super::error::{ApiError, ErrorBody};
+use super::extract::{ApiJson, ApiQuery};
+use super::AppState;
+use crate::solver::{Alpha, Envelope, Invariants};
+use axum::extract::State;
+use axum::Json;
+use serde::Serialize;
+use utoipa::ToSchema;
+
+/// The precession angle per pulsation, exact and approximate.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct PrecessionResponse {
+    /// The invariants used.
+    pub invariants: InvariantsOut,
+    /// The exact angle (Jacobi form, eq. (dphi)).
+    pub exact: Angle,
+    /// Every method, exact ones first.
+    pub methods: Vec<MethodResult>,
+    /// The `α` used by `optimal`.
+    pub alpha: f64,
+}
+
+/// An angle in radians and degrees.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct Angle {
+    /// Radians.
+    pub rad: f64,
+    /// Degrees.
+    pub deg: f64,
+}
+
+/// Which formula.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Exact, Jacobi form with complete elliptic integrals of the third kind, eq. (dphi).
+    Jacobi,
+    /// Small-amplitude EP estimate `Ω T_P`, eq. (delphiEP).
+    EllipticParabolic,
+    /// Dullin–Giacobbe–Cushman, eq. (DulCush).
+    Dgc,
+    /// Alternative quadratic fit, eq. (Altform).
+    Alternative,
+    /// Optimal formula with parameter α, eq. (Optform).
+    Optimal,
+    /// Best quadratic fit at `Z = N+`, Appendix C.
+    AppendixC,
+}
+
+impl Method {
+    /// The paper's equation label.
+    pub fn equation(self) -> &'static str {
+        match self {
+            Method::Jacobi => "dphi",
+            Method::EllipticParabolic => "delphiEP",
+            Method::Dgc => "DulCush",
+            Method::Alternative => "Altform",
+            Method::Optimal => "Optform",
+            Method::AppendixC => "Appendix C",
+        }
+    }
+}
+
+/// One method's value and its difference from the exact angle.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct MethodResult {
+    /// The method.
+    pub method: Method,
+    /// The paper's equation label.
+    pub equation: String,
+    /// Radians; `null` where the formula is undefined (see `note`).
+    pub rad: Option<f64>,
+    /// Degrees; `null` where the formula is undefined.
+    pub deg: Option<f64>,
+    /// `deg − exact.deg`; `null` where the formula is undefined.
+    pub error_deg: Option<f64>,
+    /// Why the value is `null`, when it is.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+}
+
+impl MethodResult {
+    fn new(method: Method, rad: Option<f64>, exact_rad: f64, note: &str) -> Self {
+        MethodResult {
+            method,
+            equation: method.equation().to_string(),
+            rad,
+            deg: rad.map(f64::to_degrees),
+            error_deg: rad.map(|r| (r - exact_rad).to_degrees()),
+            note: rad.is_none().then(|| note.to_string()),
+        }
+    }
+}
+
+impl PrecessionResponse {
+    /// Build the response from a computed envelope.
+    pub fn new(env: &Envelope, alpha: Alpha) -> Self {
+        let exact = env.precession_rad;
+        let a = env.approximations;
+        let m = |method, rad| MethodResult::new(method, rad, exact, "");
+        PrecessionResponse {
+            invariants: InvariantsOut::from(env),
+            exact: Angle {
+                rad: exact,
+                deg: exact.to_degrees(),
+            },
+            methods: vec![
+                m(Method::Jacobi, Some(exact)),
+                MethodResult::new(
+                    Method::EllipticParabolic,
+                    a.elliptic_parabolic,
+                    exact,
+                    "undefined at h = 0: the small-amplitude estimate diverges there",
+                ),
+                m(Method::Dgc, Some(a.dgc)),
+                m(Method::Alternative, Some(a.alternative)),
+                m(Method::Optimal, Some(a.optimal)),
+                m(Method::AppendixC, Some(a.appendix_c)),
+            ],
+            alpha: alpha.value(),
+        }
+    }
+}
+
+async fn respond(
+    state: &AppState,
+    invariants: Invariants,
+    alpha: Alpha,
+) -> Result<Json<PrecessionResponse>, ApiError> {
+    state
+        .solver
+        .run(move || {
+            let env = Envelope::new(&invariants, alpha)?;
+            Ok(Json(PrecessionResponse::new(&env, alpha)))
+        })
+        .await
+}
+
+/// Precession of a state given in the body.
+#[utoipa::path(
+    post,
+    path = "/precession",
+    tag = "precession",
+    request_body(content = StateRequest, examples(
+        ("invariants" = (value = json!({"invariants": {"n": 1.0, "j": 0.3, "h": 0.05}, "alpha": 0.458}))),
+        ("amplitudes" = (value = json!({"amplitudes": {"a": {"re": 0.6, "im": 0.0}, "b": {"re": 0.3, "im": 0.1}, "c": {"re": 0.2, "im": -0.1}}}))),
+    )),
+    responses(
+        (status = 200, description = "Exact and approximate precession", body = PrecessionResponse),
+        (status = 400, description = "Malformed JSON", body = ErrorBody),
+        (status = 413, description = "Body too large", body = ErrorBody),
+        (status = 415, description = "Not JSON", body = ErrorBody),
+        (status = 422, description = "Invalid state or alpha", body = ErrorBody),
+    )
+)]
+pub async fn precession_post(
+    State(state): State<AppState>,
+    ApiJson(request): ApiJson<StateRequest>,
+) -> Result<Json<PrecessionResponse>, ApiError> {
+    let (invariants, alpha) = request.parse()?;
+    respond(&state, invariants, alpha).await
+}
+
+/// Precession of a state given as query parameters.
+#[utoipa::path(
+    get,
+    path = "/precession",
+    tag = "precession",
+    params(StateQuery),
+    responses(
+        (status = 200, description = "Exact and approximate precession", body = PrecessionResponse),
+        (status = 400, description = "Missing, unknown or non-numeric parameter", body = ErrorBody),
+        (status = 422, description = "Invalid state or alpha", body = ErrorBody),
+    )
+)]
+pub async fn precession_get(
+    State(state): State<AppState>,
+    ApiQuery(query): ApiQuery<StateQuery>,
+) -> Result<Json<PrecessionResponse>, ApiError> {
+    let (invariants, alpha) = query.parse()?;
+    respond(&state, invariants, alpha).await
+}
