@@ -9,9 +9,9 @@
 //! [`solver`] (the paper's mathematics), [`http`] (routes, DTOs, errors,
 //! OpenAPI), and [`config`] / [`telemetry`] / [`startup`] (the process).
 
-pub mod elliptic;
-pub mod solver;
 pub mod config;
+pub mod elliptic;
 pub mod http;
+pub mod solver;
 pub mod startup;
 pub mod telemetry;

@@ -46,7 +46,9 @@ pub fn lambda_pi_carlson(
     k: f64,
 ) -> Result<f64, EllipticError> {
     if !(nc > 0.0 && mc > 0.0) {
-        return Err(EllipticError("lambda_pi_carlson: nc and mc must be positive"));
+        return Err(EllipticError(
+            "lambda_pi_carlson: nc and mc must be positive",
+        ));
     }
     Ok(lambda * (k + n / 3.0 * elliprj(0.0, mc, 1.0, nc)?))
 }

@@ -133,7 +133,10 @@ impl EnvelopeResponse {
                 p: env.p,
                 p_approx: env.p_approx,
                 period: env.period,
-                period_note: env.period.is_none().then(|| HOMOCLINIC_PERIOD_NOTE.to_string()),
+                period_note: env
+                    .period
+                    .is_none()
+                    .then(|| HOMOCLINIC_PERIOD_NOTE.to_string()),
                 frequency: env.frequency,
                 ep_frequency: env.ep_frequency,
             },

@@ -35,36 +35,41 @@ where
                 "expected Content-Type: application/json",
             ));
         }
-        let bytes = bytes::Bytes::from_request(req, state).await.map_err(|rejection| {
-            let status = rejection.status();
-            if status == StatusCode::PAYLOAD_TOO_LARGE {
-                ApiError::from_status(status)
-            } else {
-                ApiError::new(StatusCode::BAD_REQUEST, "bad_request", rejection.body_text())
-            }
-        })?;
-        let mut de = serde_json::Deserializer::from_slice(&bytes);
-        let value = serde_path_to_error::deserialize(&mut de)
-            .map_err(|e| {
-                let path = e.path().to_string();
-                let inner = e.into_inner();
-                use serde_json::error::Category;
-                match inner.classify() {
-                    Category::Syntax | Category::Eof | Category::Io => malformed(&inner),
-                    Category::Data => {
-                        let err = ApiError::new(
-                            StatusCode::UNPROCESSABLE_ENTITY,
-                            "invalid_body",
-                            format!("request body does not match the schema: {inner}"),
-                        );
-                        if path == "." || path.is_empty() {
-                            err
-                        } else {
-                            err.with_field(path)
-                        }
-                    }
+        let bytes = bytes::Bytes::from_request(req, state)
+            .await
+            .map_err(|rejection| {
+                let status = rejection.status();
+                if status == StatusCode::PAYLOAD_TOO_LARGE {
+                    ApiError::from_status(status)
+                } else {
+                    ApiError::new(
+                        StatusCode::BAD_REQUEST,
+                        "bad_request",
+                        rejection.body_text(),
+                    )
                 }
             })?;
+        let mut de = serde_json::Deserializer::from_slice(&bytes);
+        let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            use serde_json::error::Category;
+            match inner.classify() {
+                Category::Syntax | Category::Eof | Category::Io => malformed(&inner),
+                Category::Data => {
+                    let err = ApiError::new(
+                        StatusCode::UNPROCESSABLE_ENTITY,
+                        "invalid_body",
+                        format!("request body does not match the schema: {inner}"),
+                    );
+                    if path == "." || path.is_empty() {
+                        err
+                    } else {
+                        err.with_field(path)
+                    }
+                }
+            }
+        })?;
         de.end().map_err(|e| malformed(&e))?;
         Ok(ApiJson(value))
     }

@@ -69,7 +69,10 @@ struct ApiDoc;
 fn routes() -> OpenApiRouter<AppState> {
     OpenApiRouter::with_openapi(ApiDoc::openapi())
         .routes(routes!(envelope::envelope_post, envelope::envelope_get))
-        .routes(routes!(precession::precession_post, precession::precession_get))
+        .routes(routes!(
+            precession::precession_post,
+            precession::precession_get
+        ))
         .routes(routes!(health::healthz))
         .routes(routes!(health::readyz))
 }

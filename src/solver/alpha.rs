@@ -24,7 +24,9 @@ impl Alpha {
             return Err(InvalidInput::new(
                 "alpha",
                 InvalidKind::OutOfRange,
-                format!("alpha = {alpha} is outside [0, 1] (0: DGC formula, 1: alternative formula)"),
+                format!(
+                    "alpha = {alpha} is outside [0, 1] (0: DGC formula, 1: alternative formula)"
+                ),
             ));
         }
         Ok(Alpha(alpha))

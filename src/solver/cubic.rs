@@ -108,7 +108,7 @@ fn largest_root(n: f64, j: f64, h: f64) -> f64 {
         let slope = 1.0 + (h / z) * (h / z) / (2.0 * y);
         let step = g / slope;
         let next = z - step;
-        if !(next > half_n) {
+        if next <= half_n {
             z = half_n + 0.5 * (z - half_n);
             continue;
         }

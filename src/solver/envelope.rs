@@ -69,15 +69,13 @@ impl Envelope {
         let precession_rad = sign_factor(j, h) * precession_abs;
         let time_scale = pow2(-reduced.q); // T = T′ · 2^{−q}
         let root_scale = pow2(2 * reduced.q);
-        let period = modulus
-            .k
-            .map(|k| 2.0 * k / r.d13.sqrt() * time_scale);
+        let period = modulus.k.map(|k| 2.0 * k / r.d13.sqrt() * time_scale);
         let (frequency, precession_rate) = match period {
             Some(t) => (2.0 * PI / t, precession_rad / t),
             None => (0.0, 0.0),
         };
-        let ep_frequency = SQRT_2 * (reduced.n * reduced.n + 3.0 * reduced.j * reduced.j).powf(0.25)
-            / time_scale;
+        let ep_frequency =
+            SQRT_2 * (reduced.n * reduced.n + 3.0 * reduced.j * reduced.j).powf(0.25) / time_scale;
         let h_max = invariants.h_max();
         Ok(Envelope {
             invariants: *invariants,
@@ -94,7 +92,12 @@ impl Envelope {
             precession_rate,
             m: modulus.m,
             k_complete: modulus.k,
-            approximations: Approximations::new(reduced.n, sign_j(j) * reduced.j, sign_h(h) * reduced.h, alpha),
+            approximations: Approximations::new(
+                reduced.n,
+                sign_j(j) * reduced.j,
+                sign_h(h) * reduced.h,
+                alpha,
+            ),
             regime: Regime::classify(n, j, h, h_max),
         })
     }

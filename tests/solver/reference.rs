@@ -60,15 +60,24 @@ struct Worst {
 
 impl Worst {
     fn new(name: &'static str, limit: f64) -> Self {
-        Worst { name, limit, worst: 0.0, at: String::new(), failures: vec![] }
+        Worst {
+            name,
+            limit,
+            worst: 0.0,
+            at: String::new(),
+            failures: vec![],
+        }
     }
     fn record(&mut self, label: &str, err: f64, got: f64, want: f64) {
         if err > self.worst || err.is_nan() {
             self.worst = err;
             self.at = label.to_string();
         }
-        if !(err <= self.limit) {
-            self.failures.push(format!("{label}: {} = {got:e}, want {want:e} (err {err:e})", self.name));
+        if err.is_nan() || err > self.limit {
+            self.failures.push(format!(
+                "{label}: {} = {got:e}, want {want:e} (err {err:e})",
+                self.name
+            ));
         }
     }
 }
@@ -84,7 +93,10 @@ fn table_covers_every_edge() {
     let rows = table();
     assert!(rows.len() >= 50, "only {} rows", rows.len());
     for needle in ["rel1e-6", "homoclinic", "conical"] {
-        assert!(rows.iter().any(|r| r.label.contains(needle)), "no {needle} row");
+        assert!(
+            rows.iter().any(|r| r.label.contains(needle)),
+            "no {needle} row"
+        );
     }
 }
 
@@ -131,13 +143,18 @@ fn envelope_matches_reference_table() {
             let want = row.opt(check.name);
             match (got, want) {
                 (Some(g), Some(w)) => {
-                    let err = if relative { rel_err(g, w) } else { (g - w).abs() };
+                    let err = if relative {
+                        rel_err(g, w)
+                    } else {
+                        (g - w).abs()
+                    };
                     check.record(&row.label, err, g, w);
                 }
                 (None, None) => {}
-                (g, w) => check
-                    .failures
-                    .push(format!("{}: {} is {g:?}, table says {w:?}", row.label, check.name)),
+                (g, w) => check.failures.push(format!(
+                    "{}: {} is {g:?}, table says {w:?}",
+                    row.label, check.name
+                )),
             }
         }
     }
@@ -146,5 +163,10 @@ fn envelope_matches_reference_table() {
         println!("{:>16}: worst {:.2e} at {}", c.name, c.worst, c.at);
         failures.extend(c.failures.iter().cloned());
     }
-    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} failures:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }

@@ -22,7 +22,11 @@ impl Modulus {
     pub fn new(roots: &Roots) -> Result<Modulus, EllipticError> {
         let m = roots.d21 / roots.d13;
         let mc = roots.d12 / roots.d13;
-        let k = if mc > 0.0 { Some(complete_k(mc)?) } else { None };
+        let k = if mc > 0.0 {
+            Some(complete_k(mc)?)
+        } else {
+            None
+        };
         Ok(Modulus { m, mc, k })
     }
 }
@@ -63,7 +67,15 @@ impl Side {
             let e = complete_e(modulus.mc)?;
             let sin_eps = self.sqrt_nc / modulus.mc.sqrt();
             let cos2_eps = self.gamma_sq_minus_m / modulus.mc;
-            lambda_pi_heuman(self.lambda, self.gamma_sq, sin_eps, cos2_eps, modulus.mc, k, e)
+            lambda_pi_heuman(
+                self.lambda,
+                self.gamma_sq,
+                sin_eps,
+                cos2_eps,
+                modulus.mc,
+                k,
+                e,
+            )
         }
     }
 }
@@ -89,9 +101,9 @@ pub(crate) fn precession_reduced(
     if n - j == 0.0 {
         return Ok(FRAC_PI_2);
     }
-    let k = modulus
-        .k
-        .ok_or(EllipticError("precession: K infinite off the homoclinic point"))?;
+    let k = modulus.k.ok_or(EllipticError(
+        "precession: K infinite off the homoclinic point",
+    ))?;
     let half_j = 0.5 * j;
     // N+ − C2² = J/2 + y2; N− − C2² = (H²/C2²)/(J/2 + y2), as square roots.
     let sqrt_gap_plus = (half_j + roots.y2).sqrt();

@@ -1,0 +1,270 @@
+//! Every error status, with the JSON error envelope naming the field.
+
+use crate::helpers::{assert_error, get, post_json, send, send_with};
+use axum::body::Body;
+use axum::http::{Request, StatusCode};
+use swinging_spring::config::Config;
+
+#[tokio::test]
+async fn h_above_h_max_is_422_naming_the_field_and_bound() {
+    let reply = post_json(
+        "/envelope",
+        r#"{"invariants": {"n": 1, "j": 0.5, "h": 0.2}}"#,
+    )
+    .await;
+    assert_error(
+        &reply,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "outside_accessible_domain",
+        Some("invariants.h"),
+    );
+    let message = reply.json["error"]["message"].as_str().expect("message");
+    assert!(
+        message.contains("h = 0.2 exceeds h_max(n=1, j=0.5) = 0.0993"),
+        "{message}"
+    );
+}
+
+#[tokio::test]
+async fn invalid_invariants_name_their_field() {
+    for (body, code, field) in [
+        (
+            r#"{"invariants": {"n": 0, "j": 0, "h": 0}}"#,
+            "out_of_range",
+            "invariants.n",
+        ),
+        (
+            r#"{"invariants": {"n": -1, "j": 0, "h": 0}}"#,
+            "out_of_range",
+            "invariants.n",
+        ),
+        (
+            r#"{"invariants": {"n": 1e-320, "j": 0, "h": 0}}"#,
+            "out_of_range",
+            "invariants.n",
+        ),
+        (
+            r#"{"invariants": {"n": 1, "j": 1.5, "h": 0}}"#,
+            "out_of_range",
+            "invariants.j",
+        ),
+        (
+            r#"{"invariants": {"n": 1, "j": -1.0000001, "h": 0}}"#,
+            "out_of_range",
+            "invariants.j",
+        ),
+        (
+            r#"{"invariants": {"n": 1, "j": 0.3, "h": -0.2}}"#,
+            "outside_accessible_domain",
+            "invariants.h",
+        ),
+        (
+            r#"{"invariants": {"n": 1, "j": 0.3, "h": 0.05}, "alpha": 2}"#,
+            "out_of_range",
+            "alpha",
+        ),
+    ] {
+        let reply = post_json("/envelope", body).await;
+        assert_error(&reply, StatusCode::UNPROCESSABLE_ENTITY, code, Some(field));
+    }
+}
+
+#[tokio::test]
+async fn zero_amplitudes_are_refused() {
+    let reply = post_json(
+        "/precession",
+        r#"{"amplitudes": {"a": {"re": 0, "im": 0}, "b": {"re": 0, "im": 0}, "c": {"re": 0, "im": 0}}}"#,
+    )
+    .await;
+    assert_error(
+        &reply,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "out_of_range",
+        Some("amplitudes"),
+    );
+}
+
+#[tokio::test]
+async fn both_or_neither_state_form_is_422() {
+    let both = post_json(
+        "/envelope",
+        r#"{"invariants": {"n": 1, "j": 0, "h": 0}, "amplitudes": {"a": {"re": 1, "im": 0}, "b": {"re": 0, "im": 0}, "c": {"re": 0, "im": 0}}}"#,
+    )
+    .await;
+    assert_error(
+        &both,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "invalid_state",
+        None,
+    );
+    let neither = post_json("/envelope", "{}").await;
+    assert_error(
+        &neither,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "invalid_state",
+        None,
+    );
+}
+
+#[tokio::test]
+async fn unknown_missing_and_mistyped_fields_are_rejected() {
+    for (body, field) in [
+        (
+            r#"{"invariants": {"n": 1, "j": 0, "h": 0, "k": 1}}"#,
+            "invariants.k",
+        ),
+        (r#"{"invariants": {"n": 1, "j": 0}}"#, "invariants"),
+        (
+            r#"{"invariants": {"n": 1, "j": 0, "h": "0"}}"#,
+            "invariants.h",
+        ),
+        (r#"{"state": {}}"#, "."),
+    ] {
+        let reply = post_json("/envelope", body).await;
+        assert_error(
+            &reply,
+            StatusCode::UNPROCESSABLE_ENTITY,
+            "invalid_body",
+            None,
+        );
+        if field != "." {
+            assert_eq!(
+                reply.json["error"]["field"], field,
+                "{body}: {}",
+                reply.json
+            );
+        }
+    }
+}
+
+#[tokio::test]
+async fn malformed_json_is_400() {
+    for body in [
+        r#"{"invariants": "#,
+        "not json",
+        r#"{"invariants": {"n": 1, "j": 0, "h": 0}} trailing"#,
+    ] {
+        let reply = post_json("/envelope", body).await;
+        assert_error(&reply, StatusCode::BAD_REQUEST, "malformed_json", None);
+    }
+}
+
+#[tokio::test]
+async fn wrong_content_type_is_415() {
+    let reply = send(
+        Request::post("/envelope")
+            .header("content-type", "text/plain")
+            .body(Body::from(r#"{"invariants": {"n": 1, "j": 0, "h": 0}}"#))
+            .expect("request"),
+    )
+    .await;
+    assert_error(
+        &reply,
+        StatusCode::UNSUPPORTED_MEDIA_TYPE,
+        "unsupported_media_type",
+        None,
+    );
+}
+
+#[tokio::test]
+async fn oversized_body_is_413() {
+    let config = Config {
+        body_limit: 1024,
+        ..Config::default()
+    };
+    let padding = " ".repeat(4096);
+    let reply = send_with(
+        config,
+        Request::post("/envelope")
+            .header("content-type", "application/json")
+            .body(Body::from(format!(
+                r#"{{"invariants": {{"n": 1, "j": 0, "h": 0}}}}{padding}"#
+            )))
+            .expect("request"),
+    )
+    .await;
+    assert_error(
+        &reply,
+        StatusCode::PAYLOAD_TOO_LARGE,
+        "payload_too_large",
+        None,
+    );
+}
+
+#[tokio::test]
+async fn wrong_method_is_405_with_allow() {
+    let reply = send(
+        Request::delete("/envelope")
+            .body(Body::empty())
+            .expect("request"),
+    )
+    .await;
+    assert_error(
+        &reply,
+        StatusCode::METHOD_NOT_ALLOWED,
+        "method_not_allowed",
+        None,
+    );
+    let allow = reply
+        .headers
+        .get("allow")
+        .and_then(|v| v.to_str().ok())
+        .unwrap_or("");
+    assert!(allow.contains("GET") && allow.contains("POST"), "{allow}");
+}
+
+#[tokio::test]
+async fn unknown_path_is_404() {
+    assert_error(
+        &get("/nowhere").await,
+        StatusCode::NOT_FOUND,
+        "not_found",
+        None,
+    );
+}
+
+#[tokio::test]
+async fn bad_queries_are_400_or_422() {
+    assert_error(
+        &get("/envelope?n=1&j=0").await,
+        StatusCode::BAD_REQUEST,
+        "invalid_query",
+        None,
+    );
+    assert_error(
+        &get("/envelope?n=1&j=0&h=x").await,
+        StatusCode::BAD_REQUEST,
+        "invalid_query",
+        Some("h"),
+    );
+    assert_error(
+        &get("/precession?n=1&j=0&h=0&z=1").await,
+        StatusCode::BAD_REQUEST,
+        "invalid_query",
+        None,
+    );
+    assert_error(
+        &get("/envelope?n=NaN&j=0&h=0").await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "not_finite",
+        Some("n"),
+    );
+    assert_error(
+        &get("/envelope?n=1&j=inf&h=0").await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "not_finite",
+        Some("j"),
+    );
+    assert_error(
+        &get("/precession?n=1&j=0.5&h=0.2").await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "outside_accessible_domain",
+        Some("h"),
+    );
+    assert_error(
+        &get("/precession?n=1&j=0&h=0&alpha=-1").await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "out_of_range",
+        Some("alpha"),
+    );
+}

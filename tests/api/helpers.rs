@@ -1,0 +1,104 @@
+//! Shared helpers: the router, requests, JSON bodies, and a spawned server.
+
+use axum::body::Body;
+use axum::http::{Request, StatusCode};
+use http_body_util::BodyExt;
+use serde_json::Value;
+use swinging_spring::config::Config;
+use swinging_spring::http::{app, AppState};
+use swinging_spring::startup::Application;
+use tower::ServiceExt;
+
+/// A response: status, content type, JSON body (or `Value::Null` if not JSON).
+pub struct Reply {
+    pub status: StatusCode,
+    pub content_type: String,
+    pub json: Value,
+    pub headers: axum::http::HeaderMap,
+}
+
+/// Send `request` through a fresh router.
+pub async fn send(request: Request<Body>) -> Reply {
+    send_with(Config::default(), request).await
+}
+
+/// Send `request` through a router built with `config`.
+pub async fn send_with(config: Config, request: Request<Body>) -> Reply {
+    let response = app(AppState::new(&config))
+        .oneshot(request)
+        .await
+        .expect("infallible");
+    let status = response.status();
+    let headers = response.headers().clone();
+    let content_type = headers
+        .get("content-type")
+        .and_then(|v| v.to_str().ok())
+        .unwrap_or("")
+        .to_string();
+    let bytes = response
+        .into_body()
+        .collect()
+        .await
+        .expect("body")
+        .to_bytes();
+    let json = serde_json::from_slice(&bytes).unwrap_or(Value::Null);
+    Reply {
+        status,
+        content_type,
+        json,
+        headers,
+    }
+}
+
+/// `GET uri`.
+pub async fn get(uri: &str) -> Reply {
+    send(Request::get(uri).body(Body::empty()).expect("request")).await
+}
+
+/// `POST uri` with a JSON body.
+pub async fn post_json(uri: &str, body: &str) -> Reply {
+    send(
+        Request::post(uri)
+            .header("content-type", "application/json")
+            .body(Body::from(body.to_string()))
+            .expect("request"),
+    )
+    .await
+}
+
+/// A number at a JSON pointer.
+pub fn num(value: &Value, pointer: &str) -> f64 {
+    value
+        .pointer(pointer)
+        .and_then(Value::as_f64)
+        .unwrap_or_else(|| panic!("no number at {pointer} in {value}"))
+}
+
+/// Assert the JSON error envelope: status, code and (optionally) field.
+pub fn assert_error(reply: &Reply, status: StatusCode, code: &str, field: Option<&str>) {
+    assert_eq!(reply.status, status, "{}", reply.json);
+    assert!(
+        reply.content_type.starts_with("application/json"),
+        "{}",
+        reply.content_type
+    );
+    assert_eq!(reply.json["error"]["code"], code, "{}", reply.json);
+    assert!(reply.json["error"]["message"]
+        .as_str()
+        .is_some_and(|m| !m.is_empty()));
+    if let Some(field) = field {
+        assert_eq!(reply.json["error"]["field"], field, "{}", reply.json);
+    }
+}
+
+/// A server on a free port of 127.0.0.1; returns its base URL.
+pub async fn spawn_app() -> String {
+    let config = Config {
+        bind: "127.0.0.1:0".parse().expect("address"),
+        ..Config::default()
+    };
+    let application = Application::bind(config).await.expect("bind");
+    let addr = application.local_addr().expect("address");
+    tokio::spawn(application.serve_until(std::future::pending()));
+    format!("http://{addr}")
+}

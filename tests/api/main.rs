@@ -1,0 +1,9 @@
+//! Integration tests of the HTTP API: through the router with `oneshot`, and
+//! over a real socket on port 0.
+
+mod envelope;
+mod errors;
+mod helpers;
+mod openapi;
+mod precession;
+mod socket;

@@ -1,0 +1,73 @@
+//! The served OpenAPI document equals the committed `openapi/openapi.json`.
+//! Regenerate with: `cargo run --release -- openapi > openapi/openapi.json`.
+
+use crate::helpers::get;
+use axum::http::StatusCode;
+use serde_json::Value;
+
+fn committed() -> Value {
+    serde_json::from_str(include_str!("../../openapi/openapi.json")).expect("committed JSON")
+}
+
+#[tokio::test]
+async fn served_document_equals_committed_copy() {
+    let reply = get("/openapi.json").await;
+    assert_eq!(reply.status, StatusCode::OK);
+    assert_eq!(
+        reply.json,
+        committed(),
+        "openapi/openapi.json is stale: run `cargo run --release -- openapi > openapi/openapi.json`"
+    );
+    assert_eq!(reply.json["openapi"], "3.1.0");
+}
+
+#[test]
+fn committed_copy_is_byte_identical_to_the_generator() {
+    let generated = swinging_spring::http::openapi_json();
+    assert_eq!(
+        generated.trim_end(),
+        include_str!("../../openapi/openapi.json").trim_end(),
+        "openapi/openapi.json is stale: run `cargo run --release -- openapi > openapi/openapi.json`"
+    );
+}
+
+#[tokio::test]
+async fn document_lists_every_operation_and_error_schema() {
+    let doc = committed();
+    for (path, method) in [
+        ("/envelope", "get"),
+        ("/envelope", "post"),
+        ("/precession", "get"),
+        ("/precession", "post"),
+        ("/healthz", "get"),
+        ("/readyz", "get"),
+    ] {
+        assert!(
+            doc["paths"][path][method].is_object(),
+            "{method} {path} missing"
+        );
+    }
+    assert!(doc["components"]["schemas"]["ErrorBody"].is_object());
+    assert!(
+        doc["paths"]["/envelope"]["post"]["requestBody"]["content"]["application/json"]["examples"]
+            .is_object()
+    );
+}
+
+#[tokio::test]
+async fn swagger_ui_is_served_offline() {
+    let reply = crate::helpers::send(
+        axum::http::Request::get("/docs/")
+            .body(axum::body::Body::empty())
+            .expect("request"),
+    )
+    .await;
+    assert_eq!(reply.status, StatusCode::OK);
+    assert!(
+        reply.content_type.starts_with("text/html"),
+        "{}",
+        reply.content_type
+    );
+    let js = get("/docs/swagger-ui-bundle.js").await;
+    assert_eq!(js.status, StatusCode::OK);
+}
