@@ -124,3 +124,81 @@ pub(crate) fn precession_reduced(
     let minus = Side::new(h, roots, sqrt_gap_minus, gap1_minus);
     Ok(minus.lambda_pi(modulus, k)? - plus.lambda_pi(modulus, k)?)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::elliptic::complete_e;
+    use crate::solver::cubic::roots;
+    use crate::solver::h_max;
+
+    fn sides(j: f64, h: f64) -> (Roots, Modulus, Side, Side) {
+        let state = Reduced::new(1.0, j, h);
+        let r = roots(&state);
+        let modulus = Modulus::new(&r).expect("modulus");
+        let half_j = 0.5 * j;
+        let sqrt_gap_minus = (h / r.c2_sq.sqrt()) / (half_j + r.y2).sqrt();
+        let t = h / r.c1_sq.sqrt();
+        let plus = Side::new(h, &r, (half_j + r.y2).sqrt(), t * t / (r.y1 + half_j));
+        let minus = Side::new(h, &r, sqrt_gap_minus, r.y1 + half_j);
+        (r, modulus, plus, minus)
+    }
+
+    /// Heuman's and Carlson's forms of `λ Π` are the same function: they
+    /// agree to a few ε on both sides, over the domain.
+    #[test]
+    fn carlson_and_heuman_forms_agree() {
+        let mut worst: f64 = 0.0;
+        for &j in &[0.05, 0.2, 0.5, 0.8, 0.97] {
+            for &f in &[1e-4, 0.01, 0.1, 0.4, 0.8, 0.99] {
+                let (_, modulus, plus, minus) = sides(j, f * h_max(1.0, j));
+                let k = modulus.k.expect("K");
+                let e = complete_e(modulus.mc).expect("E");
+                for side in [&plus, &minus] {
+                    let carlson =
+                        lambda_pi_carlson(side.lambda, side.gamma_sq, side.nc, modulus.mc, k)
+                            .expect("carlson");
+                    let heuman = lambda_pi_heuman(
+                        side.lambda,
+                        side.gamma_sq,
+                        side.sqrt_nc / modulus.mc.sqrt(),
+                        side.gamma_sq_minus_m / modulus.mc,
+                        modulus.mc,
+                        k,
+                        e,
+                    )
+                    .expect("heuman");
+                    worst = worst.max((carlson - heuman).abs());
+                }
+            }
+        }
+        assert!(worst < 1e-14, "forms differ by {worst:e}");
+    }
+
+    /// `h → 0`: Δφ tends to π/2 continuously (eq. dphihalfpi), and the value
+    /// at h = 0 is that limit, with no jump.
+    #[test]
+    fn h_to_zero_limit_is_continuous() {
+        for &j in &[0.01, 0.3, 0.9] {
+            let at = |h: f64| {
+                let state = Reduced::new(1.0, j, h);
+                let r = roots(&state);
+                precession_reduced(&state, &r, &Modulus::new(&r).expect("K")).expect("dphi")
+            };
+            let mut previous_gap = f64::INFINITY;
+            for k in 1..=40 {
+                let h = h_max(1.0, j) * 10f64.powi(-k * 5);
+                let gap = FRAC_PI_2 - at(h);
+                assert!(
+                    gap >= -1e-15 && gap <= previous_gap + 1e-15,
+                    "j={j} h={h:e}: gap {gap:e}"
+                );
+                previous_gap = gap;
+            }
+            assert!(previous_gap < 1e-15);
+            assert_eq!(at(0.0), FRAC_PI_2);
+            // Subnormal h: still finite and at the limit.
+            assert!((at(5e-320) - FRAC_PI_2).abs() < 1e-15);
+        }
+    }
+}
