@@ -56,7 +56,7 @@ impl AppState {
     info(
         title = "swinging-spring",
         description = "Pulsation and precession of the resonant swinging spring (elastic pendulum at 2:1 resonance), computed exactly from the invariants of the three-wave equations after Lynch & Houghton, *Pulsation and precession of the resonant swinging spring*. Equation labels such as (dphi) refer to that paper.",
-        license(name = "MIT OR Apache-2.0")
+        license(name = "MIT", identifier = "MIT")
     ),
     tags(
         (name = "envelope", description = "Envelope of a state: roots, pulsation, period, precession, regime"),
