@@ -17,8 +17,13 @@
 //! 3. Deflation by `w1 = C1² − Z̃` gives `w2 + w3 = (φ1 w1 + φ0)/w1²` and
 //!    `w2 w3 = −φ0/w1`, a quadratic solved in its stable form: `C2² = Z̃ + w2`,
 //!    `C2² − C3² = w2 − w3`, both sums of positive numbers.
-//! 4. `C3² = H²/(C1² C2²)` (Vieta), and the distances to `N±` from
-//!    `(Z − N/2)² = J²/4 + H²/Z`, which holds at every root.
+//! 4. `C1² − C2² = √(J²/4 + H²/C1²) + √(J²/4 + H²/C2²)`, from
+//!    `(Z − N/2)² = J²/4 + H²/Z`, which holds at every root; `C2² = C1² − (C1²−C2²)`
+//!    where `C2² ≥ C1²/2`.
+//! 5. `C3² = H²/(C1² C2²)` (Vieta), or `C2² − (w2 − w3)` near the double root.
+//!
+//! The results are consistently ordered: `C1² ≥ C2² ≥ C3² ≥ 0`, and
+//! `(C2²−C3²) + (C1²−C2²) = C1²−C3²` holds exactly as computed.
 
 use twofloat::TwoFloat;
 
@@ -149,21 +154,40 @@ pub(crate) fn roots(state: &Reduced) -> Roots {
         let w3 = 0.5 * (sum - r);
         (-prod / w3, w3)
     };
-    let c2_sq = z + w2;
-    let c3_sq = if h == 0.0 {
-        0.0
-    } else {
-        (h / c1_sq) * (h / c2_sq)
-    };
     let y1 = distance_to_half_n(half_j, h, c1_sq);
+    // C1² − C2² = (C1² − N/2) + (N/2 − C2²), both terms from the root identity.
+    let d12_estimate = y1 + distance_to_half_n(half_j, h, z + w2);
+    // C2²: from C1² where that subtraction is benign (C2² ≥ C1²/2; this makes
+    // C2² = C1² exact at the homoclinic point), else from the shifted cubic.
+    let c2_sq = if d12_estimate <= 0.5 * c1_sq {
+        c1_sq - d12_estimate
+    } else {
+        z + w2
+    };
     let y2 = distance_to_half_n(half_j, h, c2_sq);
+    let d12 = y1 + y2;
+    // C3² and C2² − C3²: near the double root (h → h_max) from w2 − w3, which
+    // keeps C3² ≤ C2²; elsewhere from Vieta's C1²C2²C3² = H².
+    let near_double_root = w2 - w3 <= 0.5 * c2_sq;
+    let (c3_sq, d21) = if near_double_root {
+        (c2_sq - (w2 - w3), w2 - w3)
+    } else {
+        let c3_sq = if h == 0.0 {
+            0.0
+        } else {
+            (h / c1_sq) * (h / c2_sq)
+        };
+        (c3_sq, c2_sq - c3_sq)
+    };
     Roots {
         c1_sq,
         c2_sq,
         c3_sq,
-        d21: w2 - w3,
-        d13: w1 - w3,
-        d12: y1 + y2,
+        d21,
+        // C1² − C3² = (C1² − C2²) + (C2² − C3²): a sum of two accurate
+        // positives, so m = d21/d13 and mc = d12/d13 add up to 1 and lie in [0, 1].
+        d13: d12 + d21,
+        d12,
         y1,
         y2,
     }

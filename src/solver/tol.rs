@@ -11,14 +11,18 @@ pub const REGIME_REL_TOL: f64 = 1e-10;
 /// `|h|` is accepted up to `h_max · (1 + H_MAX_ACCEPT_REL)`: `h_max` itself is
 /// computed to within about 2 ulps, so a value the service reported as
 /// `h_max` (or `h` computed from amplitudes of an elliptic-parabolic mode) must
-/// not be refused. Such a state is treated as lying on the edge (`P = 0`).
+/// not be refused. A state beyond the true edge by less than this is treated
+/// as lying on it (`P = 0`); a double just inside the edge keeps its true, small
+/// `P ∝ √(h_max² − h²)` (about 1e-8 for `h` one ulp inside).
 pub const H_MAX_ACCEPT_REL: f64 = 4.0 * f64::EPSILON;
 
 /// Below this value of `1 − γ²` the term `λ Π(γ², m)` of eq. (dphi) is
-/// evaluated in Heuman's form, which stays finite as `h → 0`; above it, in
-/// Carlson's `R_J` form. Both are exact; the tests check they agree across
-/// the switch.
-pub const HEUMAN_SWITCH_NC: f64 = 1e-3;
+/// evaluated in Heuman's form, which stays finite as `h → 0` (`1 − γ² → 0`,
+/// where `R_J` diverges and, at `h = 0`, is undefined); above it, in Carlson's
+/// `R_J` form, which is accurate for any positive `1 − γ²`. The switch sits
+/// far below every physically meaningful state (it needs `|h|/n^{3/2} ≲ 1e-100`),
+/// so the production path is Carlson's; the tests check the two forms agree.
+pub const HEUMAN_SWITCH_NC: f64 = 1e-200;
 
 /// Smallest and largest accepted `n`. Every derived quantity (`h_max ∝ n^{3/2}`,
 /// the period `∝ n^{-1/2}`, and the squares used internally) then stays a
