@@ -10,3 +10,36 @@ pub const ABS_PRECESSION_RAD: f64 = 1e-14;
 /// Elementary approximations: absolute error in radians (closed forms with a
 /// handful of operations; limited only by rounding).
 pub const ABS_APPROX_RAD: f64 = 1e-13;
+/// `rtol = atol` of the DOP853 reference integration: near the smallest
+/// tolerance at which an 8th-order method in double precision still behaves.
+pub const DOP853_TOL: f64 = 1e-12;
+/// Exact `Δφ` against DOP853 over one period, in radians: a loose bound for
+/// an independent check, set by `DOP853_TOL` (measured: ≤ 6.5e-15 rad over the
+/// grid, at (1, −0.1, −0.05·h_max), with one 8th-order step per segment).
+pub const ABS_DOP853_PRECESSION_RAD: f64 = 1e-9;
+/// `||C(T)|² − |C(0)|²|` after one solver period `T` of the DOP853
+/// trajectory: checks `T` to first order, since the start is no turning point
+/// (measured: ≤ 3.7e-15).
+pub const ABS_DOP853_PERIODICITY: f64 = 1e-9;
+/// Drift of `N`, `J`, `H` along the DOP853 trajectory (`N = 1`): the
+/// integrator is not symplectic, but at `DOP853_TOL` it conserves them closely
+/// (measured: ≤ 5.7e-15).
+pub const ABS_DOP853_INVARIANT_DRIFT: f64 = 1e-10;
+/// Largest change of `arg(A conj B)` between two samples for the phase
+/// unwrapping to be trustworthy (an ambiguity needs a step of π; measured:
+/// ≤ 0.122 rad with 1000 samples per period).
+pub const MAX_PHASE_STEP_RAD: f64 = std::f64::consts::FRAC_PI_2;
+/// Invariants of the amplitudes built for a state `(N = 1, J, H)`, absolute:
+/// a few ulps of rounding in the square roots and the complex product.
+pub const ABS_SETUP_INVARIANT: f64 = 1e-15;
+/// `|Δφ| ≤ π/2 + this`: `π/2` itself is attained (h → 0, conical) and may be
+/// reported an ulp high.
+pub const ABS_PRECESSION_BOUND_RAD: f64 = 1e-15;
+/// `Δφ(−j, h) = Δφ(j, −h) = −Δφ(j, h)`: the solver evaluates every sign at
+/// `(|j|, |h|)`, so the symmetry is exact up to rounding of `Δφ ≤ π/2`.
+pub const ABS_SIGN_SYMMETRY_RAD: f64 = 1e-15;
+/// Scale invariance `(n, j, h) → (s²n, s²j, s³h)` for a generic `s`: the
+/// scaled inputs are rounded (≈ 2 ε relative), which the envelope amplifies
+/// only mildly away from the domain's edges (measured over 2·10⁵ random
+/// states: P 1.5e-14, Δφ 2.2e-15, T 6.5e-16 relative).
+pub const REL_SCALE_INVARIANCE: f64 = 1e-13;
