@@ -140,19 +140,14 @@ pub(crate) fn roots(state: &Reduced) -> Roots {
     let half_j = 0.5 * j;
     let c1_sq = largest_root(n, j, h);
     let z = z_max(n, j);
-    let (phi0_raw, phi1) = shifted_coefficients(n, j, h, z);
-    // φ0 < 0 only for a state accepted within rounding of h_max: on the edge.
-    let phi0 = phi0_raw.max(0.0);
+    let (phi0, phi1) = shifted_coefficients(n, j, h, z);
     let w1 = c1_sq - z;
-    let sum = (phi1 * w1 + phi0) / (w1 * w1); // w2 + w3
-    let prod = phi0 / w1; // −w2 w3 ≥ 0
-    let r = (sum * sum + 4.0 * prod).sqrt();
-    let (w2, w3) = if sum >= 0.0 {
-        let w2 = 0.5 * (sum + r);
-        (w2, if w2 > 0.0 { -prod / w2 } else { 0.0 })
+    let (w2, w3) = if phi0 <= 0.0 {
+        // Only a state accepted within rounding of h_max (tol::H_MAX_ACCEPT_REL)
+        // has Φ(Z_max) ≤ 0: it lies on the edge, the double root C2² = C3².
+        (0.0, 0.0)
     } else {
-        let w3 = 0.5 * (sum - r);
-        (-prod / w3, w3)
+        deflate(phi0, phi1, w1)
     };
     let y1 = distance_to_half_n(half_j, h, c1_sq);
     // C1² − C2² = (C1² − N/2) + (N/2 − C2²), both terms from the root identity.
@@ -190,6 +185,22 @@ pub(crate) fn roots(state: &Reduced) -> Roots {
         d12,
         y1,
         y2,
+    }
+}
+
+/// The small roots `w2 ≥ 0 ≥ w3` of `w³ + φ2 w² + φ1 w + φ0` given its large
+/// root `w1` and `φ0 > 0`: `w2 + w3 = (φ1 w1 + φ0)/w1²`, `w2 w3 = −φ0/w1`,
+/// solved in the stable form of the quadratic.
+fn deflate(phi0: f64, phi1: f64, w1: f64) -> (f64, f64) {
+    let sum = (phi1 * w1 + phi0) / (w1 * w1);
+    let prod = phi0 / w1;
+    let r = (sum * sum + 4.0 * prod).sqrt();
+    if sum >= 0.0 {
+        let w2 = 0.5 * (sum + r);
+        (w2, -prod / w2)
+    } else {
+        let w3 = 0.5 * (sum - r);
+        (-prod / w3, w3)
     }
 }
 
