@@ -1,6 +1,12 @@
 //! Special functions with no knowledge of springs.
 //!
-//! Thin wrappers over the [`ellip`] crate's Carlson symmetric integrals. Every
+//! Thin wrappers over the [`ellip`] crate's Carlson symmetric integrals, and
+//! the few functions no maintained crate offers, written here: Jacobi's
+//! `sn, cn, dn, am` ([`JacobiElliptic`]), theta functions of complex argument
+//! ([`Theta`]), Jacobi's zeta of complex argument ([`jacobi_zeta`]) and the
+//! Weierstrass functions ([`Weierstrass`]).
+//!
+//! The wrappers over `ellip`:
 //! function here takes the *complements* (`1 − m`, `1 − n`) as arguments
 //! instead of forming them internally: near the edges of the swinging
 //! spring's domain those complements are tiny and are known accurately from
@@ -9,10 +15,20 @@
 //! routines (a few ε) in the complements as given.
 
 mod complete;
+mod incomplete;
+mod jacobi;
+mod jacobi_zeta;
+mod theta;
 mod third_kind;
+mod weierstrass;
 
 pub use complete::{complete_e, complete_k};
+pub use incomplete::incomplete_f;
+pub use jacobi::{JacobiElliptic, JacobiValues};
+pub use jacobi_zeta::jacobi_zeta;
+pub use theta::Theta;
 pub use third_kind::{lambda_pi_carlson, lambda_pi_heuman};
+pub use weierstrass::Weierstrass;
 
 /// A Carlson integral was called outside its domain.
 ///

@@ -1,0 +1,43 @@
+//! The incomplete elliptic integral of the first kind with the amplitude and
+//! the parameter both given through complements.
+
+use super::EllipticError;
+use ellip::elliprf;
+
+/// `F(φ | 1 − mc)` where `sin²φ = a/(a+b)`, `cos²φ = b/(a+b)` and `mc` is the
+/// complement of the parameter.
+///
+/// # Parameters
+/// - `a`, `b ≥ 0`, not both zero: the amplitude as `tan²φ = a/b`.
+/// - `mc ∈ [0, 1]`: `1 − m` for the parameter `m` of `F`.
+///
+/// # Formula
+/// `F = sin φ · R_F(cos²φ, cos²φ + mc sin²φ, 1)` (DLMF 19.25.5), since
+/// `1 − m sin²φ = cos²φ + mc sin²φ`: no `1 − (…)` is formed, so `F` stays
+/// accurate for `m → 1` and `φ → π/2` together, where `ellip::ellipf(φ, m)`
+/// would lose the digits of `1 − m sin²φ`.
+///
+/// # Special cases
+/// `a = 0`: 0. `b = 0`: the complete `K(m) = R_F(0, mc, 1)`.
+///
+/// # Examples
+/// ```
+/// use swinging_spring::elliptic::incomplete_f;
+/// // φ = π/4, m = 0: F = π/4.
+/// let f = incomplete_f(1.0, 1.0, 1.0).unwrap();
+/// assert!((f - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+/// ```
+pub fn incomplete_f(a: f64, b: f64, mc: f64) -> Result<f64, EllipticError> {
+    if !(a >= 0.0 && b >= 0.0 && a + b > 0.0 && (0.0..=1.0).contains(&mc)) {
+        return Err(EllipticError(
+            "incomplete_f: need a, b ≥ 0, a + b > 0, mc ∈ [0, 1]",
+        ));
+    }
+    if a == 0.0 {
+        return Ok(0.0);
+    }
+    let total = a + b;
+    let sin2 = a / total;
+    let cos2 = b / total;
+    Ok(sin2.sqrt() * elliprf(cos2, cos2 + mc * sin2, 1.0)?)
+}

@@ -1,0 +1,34 @@
+//! Jacobi's zeta function `Z(u | m)` of complex argument.
+//!
+//! # Parameters
+//! `u` complex; `K = K(m)`, `K′ = K(1 − m)`.
+//!
+//! # Formula
+//! `Z(u) = E(u) − (E/K) u = (π/(2K)) θ4′(v)/θ4(v)`, `v = πu/(2K)`, nome
+//! `q = exp(−πK′/K)` (DLMF 22.16.32 with 22.2), evaluated by [`Theta`].
+//!
+//! # Special cases
+//! `Z(0) = Z(K) = 0`; `Z` is odd with period `2K`;
+//! `Z(u + iK′) = Z(u) − iπ/(2K) + cn u dn u / sn u` (tested).
+//!
+//! # Examples
+//! ```
+//! use num_complex::Complex64;
+//! use swinging_spring::elliptic::{complete_k, jacobi_zeta};
+//! let (k, kp) = (complete_k(0.5).unwrap(), complete_k(0.5).unwrap());
+//! assert!(jacobi_zeta(Complex64::new(k, 0.0), k, kp).norm() < 1e-15);
+//! ```
+//!
+//! # References
+//! DLMF §22.16(iii); Byrd & Friedman 140–143.
+
+use super::Theta;
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+/// `Z(u | m)` for complex `u`, given `K` and `K′`.
+pub fn jacobi_zeta(u: Complex64, k: f64, k_prime: f64) -> Complex64 {
+    let theta = Theta::new(k_prime / k);
+    let s = PI / (2.0 * k);
+    theta.log_deriv4(u * s) * s
+}
