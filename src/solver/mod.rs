@@ -14,6 +14,6 @@ pub mod tol;
 pub use alpha::Alpha;
 pub use envelope::Envelope;
 pub use error::{InvalidInput, InvalidKind, SolverError};
-pub use precession::Approximations;
+pub use precession::{Approximations, ExactForms, FormValue};
 pub use regime::Regime;
 pub use state::{h_max, Amplitudes, Invariants};

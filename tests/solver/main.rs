@@ -1,6 +1,9 @@
 //! Solver tests: reference table, numerical integration, properties.
 
 mod dop853;
+mod exact_forms;
 mod properties;
 mod reference;
+#[path = "../support/table.rs"]
+mod table;
 mod tolerances;

@@ -2,84 +2,12 @@
 //! digits by `tests/data/generate_envelope_reference.py` (mpmath, independent
 //! of this code).
 
+use crate::table::{parse, rel_err, report, Row, Worst};
 use crate::tolerances::{ABS_APPROX_RAD, ABS_PRECESSION_RAD, REL_ENVELOPE};
-use std::collections::HashMap;
 use swinging_spring::solver::{Alpha, Envelope, Invariants};
 
-struct Row {
-    label: String,
-    cells: HashMap<String, String>,
-}
-
-impl Row {
-    fn num(&self, column: &str) -> f64 {
-        self.opt(column)
-            .unwrap_or_else(|| panic!("{}: column {column} is empty", self.label))
-    }
-    fn opt(&self, column: &str) -> Option<f64> {
-        let cell = self.cells.get(column).expect("known column");
-        (!cell.is_empty()).then(|| cell.parse().expect("number"))
-    }
-}
-
 fn table() -> Vec<Row> {
-    let text = include_str!("../data/envelope_reference.csv");
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    lines
-        .map(|line| {
-            let cells: Vec<&str> = line.split(',').collect();
-            assert_eq!(cells.len(), header.len(), "{line}");
-            Row {
-                label: cells[0].to_string(),
-                cells: header
-                    .iter()
-                    .zip(&cells)
-                    .map(|(h, c)| (h.to_string(), c.to_string()))
-                    .collect(),
-            }
-        })
-        .collect()
-}
-
-fn rel_err(got: f64, want: f64) -> f64 {
-    if want == 0.0 {
-        got.abs()
-    } else {
-        ((got - want) / want).abs()
-    }
-}
-
-struct Worst {
-    name: &'static str,
-    limit: f64,
-    worst: f64,
-    at: String,
-    failures: Vec<String>,
-}
-
-impl Worst {
-    fn new(name: &'static str, limit: f64) -> Self {
-        Worst {
-            name,
-            limit,
-            worst: 0.0,
-            at: String::new(),
-            failures: vec![],
-        }
-    }
-    fn record(&mut self, label: &str, err: f64, got: f64, want: f64) {
-        if err > self.worst || err.is_nan() {
-            self.worst = err;
-            self.at = label.to_string();
-        }
-        if err.is_nan() || err > self.limit {
-            self.failures.push(format!(
-                "{label}: {} = {got:e}, want {want:e} (err {err:e})",
-                self.name
-            ));
-        }
-    }
+    parse(include_str!("../data/envelope_reference.csv"))
 }
 
 fn envelope(row: &Row) -> Envelope {
@@ -158,15 +86,5 @@ fn envelope_matches_reference_table() {
             }
         }
     }
-    let mut failures = vec![];
-    for c in &checks {
-        println!("{:>16}: worst {:.2e} at {}", c.name, c.worst, c.at);
-        failures.extend(c.failures.iter().cloned());
-    }
-    assert!(
-        failures.is_empty(),
-        "{} failures:\n{}",
-        failures.len(),
-        failures.join("\n")
-    );
+    report(&checks);
 }

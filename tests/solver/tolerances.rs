@@ -43,3 +43,9 @@ pub const ABS_SIGN_SYMMETRY_RAD: f64 = 1e-15;
 /// only mildly away from the domain's edges (measured over 2·10⁵ random
 /// states: P 1.5e-14, Δφ 2.2e-15, T 6.5e-16 relative).
 pub const REL_SCALE_INVARIANCE: f64 = 1e-13;
+
+/// Weierstrass and theta forms against the table and each other: promised
+/// 1e-10 rad; measured ≤ 4.5e-15 (about 20 ε of π/2), held to 1e-13.
+pub const ABS_FORMS_RAD: f64 = 1e-13;
+/// Imaginary part left by eqs. (delphi1), (delphi3), zero in exact arithmetic.
+pub const ABS_FORMS_IMAG: f64 = 1e-12;

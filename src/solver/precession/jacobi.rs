@@ -32,17 +32,22 @@ impl Modulus {
 }
 
 /// One side (`+`: `|A|`, `−`: `|B|`) of eq. (dphi), for `J ≥ 0`.
-struct Side {
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Side {
     /// `λ = H / (ν√N (N± − C3²))`.
-    lambda: f64,
+    pub lambda: f64,
     /// `γ² = (C2²−C3²)/(N± − C3²)`.
-    gamma_sq: f64,
+    pub gamma_sq: f64,
     /// `1 − γ² = (N± − C2²)/(N± − C3²)`.
-    nc: f64,
+    pub nc: f64,
     /// `√(1 − γ²)`, formed without squaring `H`.
-    sqrt_nc: f64,
+    pub sqrt_nc: f64,
     /// `γ² − m = (C2²−C3²)(C1² − N±)/((N± − C3²)(C1²−C3²))`.
-    gamma_sq_minus_m: f64,
+    pub gamma_sq_minus_m: f64,
+    /// `C1² − N±`.
+    pub gap1: f64,
+    /// `√(N± − C2²)`, formed without squaring `H`.
+    pub sqrt_gap: f64,
 }
 
 impl Side {
@@ -56,6 +61,8 @@ impl Side {
             nc: gap / to_c3,
             sqrt_nc: sqrt_gap / to_c3.sqrt(),
             gamma_sq_minus_m: roots.d21 * gap1 / (to_c3 * roots.d13),
+            gap1,
+            sqrt_gap,
         }
     }
 
@@ -80,30 +87,9 @@ impl Side {
     }
 }
 
-/// `Δφ ≥ 0` of a reduced state (`J ≥ 0`, `H ≥ 0`), eq. (dphi).
-///
-/// # Special cases
-/// - `J = 0` (planar, including the homoclinic point): `λ+ = λ−`, `γ+ = γ−`, so `Δφ = 0`.
-/// - `J = N` (conical; then `H = 0`): `π/2`, the common limit of `h → 0` and of
-///   the elliptic-parabolic edge (`delphiEP → π/2` as `J → N`).
-/// - `H → 0`: `λ− Π(γ−², k) → π/2` while `λ+ Π(γ+², k) → 0`, so `Δφ → π/2`
-///   (eq. dphihalfpi). This is not a special case in the code: Heuman's form
-///   of `λ Π` is regular there (see [`crate::elliptic::lambda_pi_heuman`]).
-pub(crate) fn precession_reduced(
-    state: &Reduced,
-    roots: &Roots,
-    modulus: &Modulus,
-) -> Result<f64, EllipticError> {
-    let (n, j, h) = (state.n, state.j, state.h);
-    if j == 0.0 {
-        return Ok(0.0);
-    }
-    if n - j == 0.0 {
-        return Ok(FRAC_PI_2);
-    }
-    let k = modulus.k.ok_or(EllipticError(
-        "precession: K infinite off the homoclinic point",
-    ))?;
+/// The `+` and `−` sides of a reduced state with `0 < J < N`.
+pub(crate) fn sides(state: &Reduced, roots: &Roots) -> [Side; 2] {
+    let (j, h) = (state.j, state.h);
     let half_j = 0.5 * j;
     // N+ − C2² = J/2 + y2; N− − C2² = (H²/C2²)/(J/2 + y2), as square roots.
     let sqrt_gap_plus = (half_j + roots.y2).sqrt();
@@ -120,8 +106,37 @@ pub(crate) fn precession_reduced(
         t * t / (roots.y1 + half_j)
     };
     let gap1_minus = roots.y1 + half_j;
-    let plus = Side::new(h, roots, sqrt_gap_plus, gap1_plus);
-    let minus = Side::new(h, roots, sqrt_gap_minus, gap1_minus);
+    [
+        Side::new(h, roots, sqrt_gap_plus, gap1_plus),
+        Side::new(h, roots, sqrt_gap_minus, gap1_minus),
+    ]
+}
+
+/// `Δφ ≥ 0` of a reduced state (`J ≥ 0`, `H ≥ 0`), eq. (dphi).
+///
+/// # Special cases
+/// - `J = 0` (planar, including the homoclinic point): `λ+ = λ−`, `γ+ = γ−`, so `Δφ = 0`.
+/// - `J = N` (conical; then `H = 0`): `π/2`, the common limit of `h → 0` and of
+///   the elliptic-parabolic edge (`delphiEP → π/2` as `J → N`).
+/// - `H → 0`: `λ− Π(γ−², k) → π/2` while `λ+ Π(γ+², k) → 0`, so `Δφ → π/2`
+///   (eq. dphihalfpi). This is not a special case in the code: Heuman's form
+///   of `λ Π` is regular there (see [`crate::elliptic::lambda_pi_heuman`]).
+pub(crate) fn precession_reduced(
+    state: &Reduced,
+    roots: &Roots,
+    modulus: &Modulus,
+) -> Result<f64, EllipticError> {
+    let (n, j) = (state.n, state.j);
+    if j == 0.0 {
+        return Ok(0.0);
+    }
+    if n - j == 0.0 {
+        return Ok(FRAC_PI_2);
+    }
+    let k = modulus.k.ok_or(EllipticError(
+        "precession: K infinite off the homoclinic point",
+    ))?;
+    let [plus, minus] = sides(state, roots);
     Ok(minus.lambda_pi(modulus, k)? - plus.lambda_pi(modulus, k)?)
 }
 
@@ -132,15 +147,11 @@ mod tests {
     use crate::solver::cubic::roots;
     use crate::solver::h_max;
 
-    fn sides(j: f64, h: f64) -> (Roots, Modulus, Side, Side) {
+    fn state_sides(j: f64, h: f64) -> (Roots, Modulus, Side, Side) {
         let state = Reduced::new(1.0, j, h);
         let r = roots(&state);
         let modulus = Modulus::new(&r).expect("modulus");
-        let half_j = 0.5 * j;
-        let sqrt_gap_minus = (h / r.c2_sq.sqrt()) / (half_j + r.y2).sqrt();
-        let t = h / r.c1_sq.sqrt();
-        let plus = Side::new(h, &r, (half_j + r.y2).sqrt(), t * t / (r.y1 + half_j));
-        let minus = Side::new(h, &r, sqrt_gap_minus, r.y1 + half_j);
+        let [plus, minus] = sides(&state, &r);
         (r, modulus, plus, minus)
     }
 
@@ -151,7 +162,7 @@ mod tests {
         let mut worst: f64 = 0.0;
         for &j in &[0.05, 0.2, 0.5, 0.8, 0.97] {
             for &f in &[1e-4, 0.01, 0.1, 0.4, 0.8, 0.99] {
-                let (_, modulus, plus, minus) = sides(j, f * h_max(1.0, j));
+                let (_, modulus, plus, minus) = state_sides(j, f * h_max(1.0, j));
                 let k = modulus.k.expect("K");
                 let e = complete_e(modulus.mc).expect("E");
                 for side in [&plus, &minus] {

@@ -10,9 +10,14 @@
 //! is itself), so the limit `h → 0⁺` is reported: `sign(j) · π/2`.
 
 pub mod approximations;
+pub mod exact_forms;
 pub mod jacobi;
+pub(crate) mod lattice;
+pub(crate) mod theta;
+pub(crate) mod weierstrass;
 
 pub use approximations::Approximations;
+pub use exact_forms::{ExactForms, FormValue};
 
 /// `sign(J) · sign(H)` of the sign convention, with `sign(±0 H) = +1`.
 pub(crate) fn sign_factor(j: f64, h: f64) -> f64 {
