@@ -5,8 +5,14 @@
 //! wrong for `|u| ≥ 1`).
 //!
 //! # Method
-//! The arithmetic–geometric mean (descending Landen transformation, DLMF
-//! §22.20(ii)) after an argument reduction in double-double arithmetic:
+//! For `m ≤ 1/2`, the arithmetic–geometric mean (descending Landen
+//! transformation, DLMF §22.20(ii)); for `m > 1/2`, the theta-function
+//! quotients (DLMF 22.2.4–6) after Jacobi's imaginary transformation
+//! (DLMF 20.7.30–33), i.e. rapidly convergent series in the complementary nome
+//! `q′ = exp(−πK/K′) < e^{−π}` of hyperbolic functions of `y = πu/(2K′)`, which
+//! tend to `tanh`, `sech`, `sech` as `m → 1` and keep `cn`, `dn` accurate where
+//! the AGM's `cos(am)` would cancel. Both follow an argument reduction in
+//! double-double arithmetic:
 //! `u = r + 2kK` with `|r| ≤ K` (`K` known to about 32 digits), then, for
 //! `|r| > K/2`, the quarter-period reflection `t = K − |r|`,
 //! `sn r = cn t / dn t`, `cn r = k′ sn t / dn t`, `dn r = k′ / dn t`
@@ -21,8 +27,8 @@
 //! # References
 //! DLMF §22.20 (Reinhardt & Walker); Abramowitz & Stegun 16.4.
 
+use super::double_double::DoubleDouble;
 use super::EllipticError;
-use twofloat::TwoFloat;
 
 /// Maximum number of AGM steps. The AGM converges quadratically; even for
 /// `1 − m = 10⁻³⁰⁰` it needs fewer than 15 steps.
@@ -60,16 +66,90 @@ pub struct JacobiValues {
 pub struct JacobiElliptic {
     m: f64,
     k_prime: f64,
-    quarter: TwoFloat,
+    quarter: DoubleDouble,
     steps: usize,
     a: [f64; AGM_MAX_STEPS + 1],
     c: [f64; AGM_MAX_STEPS + 1],
+    complementary: Option<Complementary>,
+}
+
+/// The complementary-nome series used for `m > 1/2`.
+#[derive(Debug, Clone, Copy)]
+struct Complementary {
+    /// `ln q′ = −πK/K′`.
+    ln_q: f64,
+    /// `π/(2K′)`.
+    y_per_u: f64,
+    /// `θ3(0|τ′)/θ4(0|τ′)`, `θ2(0|τ′)/θ4(0|τ′)`, `θ2(0|τ′)/θ3(0|τ′)`.
+    c_sn: f64,
+    c_cn: f64,
+    c_dn: f64,
+}
+
+/// Terms of the complementary series (with `q′ ≤ e^{−π}`, the fifth term is
+/// below 10⁻³⁰ of the first for every argument after reduction).
+const COMPLEMENTARY_TERMS: usize = 6;
+
+impl Complementary {
+    fn new(k: f64, k_big_prime: f64) -> Complementary {
+        let ln_q = -std::f64::consts::PI * k / k_big_prime;
+        let (mut t2, mut t3, mut t4) = (0.0, 1.0, 1.0);
+        for n in 0..COMPLEMENTARY_TERMS {
+            let half = n as f64 + 0.5;
+            t2 += 2.0 * (ln_q * half * half).exp();
+            let n1 = (n + 1) as f64;
+            let w = 2.0 * (ln_q * n1 * n1).exp();
+            t3 += w;
+            t4 += if n % 2 == 0 { -w } else { w };
+        }
+        Complementary {
+            ln_q,
+            y_per_u: std::f64::consts::PI / (2.0 * k_big_prime),
+            c_sn: t3 / t4,
+            c_cn: t2 / t4,
+            c_dn: t2 / t3,
+        }
+    }
+
+    /// `(sn, cn, dn)` at `0 ≤ x ≤ K/2`.
+    fn eval(&self, x: f64) -> (f64, f64, f64) {
+        let y = self.y_per_u * x;
+        let (mut s1, mut c2, mut t3, mut t4) = (0.0, 0.0, 1.0, 1.0);
+        for n in 0..COMPLEMENTARY_TERMS {
+            let half = n as f64 + 0.5;
+            let p = (2 * n + 1) as f64;
+            let w = self.ln_q * half * half;
+            let sign = if n % 2 == 0 { 1.0 } else { -1.0 };
+            // e^w sinh(py), e^w cosh(py): libm's sinh keeps small py accurate;
+            // split exponentials avoid overflow for large py.
+            let (sinh, cosh) = if p * y < 300.0 {
+                let scale = w.exp();
+                (scale * (p * y).sinh(), scale * (p * y).cosh())
+            } else {
+                let up = (w + p * y).exp();
+                let down = (w - p * y).exp();
+                (0.5 * (up - down), 0.5 * (up + down))
+            };
+            s1 += sign * sinh;
+            c2 += cosh;
+            let n1 = (n + 1) as f64;
+            let w = self.ln_q * n1 * n1;
+            let cosh = (w + 2.0 * n1 * y).exp() + (w - 2.0 * n1 * y).exp();
+            t3 += cosh;
+            t4 += if n % 2 == 0 { -cosh } else { cosh };
+        }
+        (
+            self.c_sn * s1 / c2,
+            self.c_cn * t4 / (2.0 * c2),
+            self.c_dn * t3 / (2.0 * c2),
+        )
+    }
 }
 
 impl JacobiElliptic {
     /// Prepare the functions of parameter `m ∈ [0, 1)`.
     pub fn new(m: f64) -> Result<Self, EllipticError> {
-        Self::with_complement(m, 1.0 - m)
+        Self::build(m, 1.0 - m, DoubleDouble::diff(1.0, m))
     }
 
     /// Prepare the functions given both `m` and `mc = 1 − m`, when the caller
@@ -78,6 +158,10 @@ impl JacobiElliptic {
     /// # Domain
     /// `0 ≤ m < 1`, `0 < mc ≤ 1`, `m + mc = 1` to rounding.
     pub fn with_complement(m: f64, mc: f64) -> Result<Self, EllipticError> {
+        Self::build(m, mc, DoubleDouble::from_f64(mc))
+    }
+
+    fn build(m: f64, mc: f64, mc_dd: DoubleDouble) -> Result<Self, EllipticError> {
         if !((0.0..1.0).contains(&m) && mc > 0.0 && mc <= 1.0) {
             return Err(EllipticError("jacobi: need 0 ≤ m < 1 and 0 < 1 − m ≤ 1"));
         }
@@ -95,13 +179,21 @@ impl JacobiElliptic {
             b = (an * bn).sqrt();
             steps += 1;
         }
+        let quarter = quarter_period_dd(mc_dd);
+        let complementary = if m > 0.5 {
+            let k_big_prime = super::complete_k(m)?;
+            Some(Complementary::new(quarter.hi, k_big_prime))
+        } else {
+            None
+        };
         Ok(JacobiElliptic {
             m,
             k_prime,
-            quarter: quarter_period_dd(k_prime),
+            quarter,
             steps,
             a,
             c,
+            complementary,
         })
     }
 
@@ -112,7 +204,7 @@ impl JacobiElliptic {
 
     /// The quarter period `K(m)`.
     pub fn quarter_period(&self) -> f64 {
-        self.quarter.hi()
+        self.quarter.hi
     }
 
     /// `sn, cn, dn, am` at `u` (NaN for non-finite `u`).
@@ -138,16 +230,15 @@ impl JacobiElliptic {
             };
         }
         // u = r + 2kK, |r| ≤ K, in double-double.
-        let half_period = self.quarter * 2.0;
-        let k = (u / half_period.hi()).round();
-        let r = TwoFloat::from(u) - half_period * k;
-        let r_hi = r.hi();
-        let negative = r_hi < 0.0;
+        let half_period = self.quarter.mul_f64(2.0);
+        let k = (u / half_period.hi).round();
+        let r = DoubleDouble::from_f64(u) - half_period.mul_f64(k);
+        let negative = r.hi < 0.0;
         let r_abs = if negative { -r } else { r };
-        let (mut sn, cn, dn) = if r_abs.hi() <= 0.5 * self.quarter.hi() {
-            self.agm(r_abs.hi())
+        let (mut sn, cn, dn) = if r_abs.hi <= 0.5 * self.quarter.hi {
+            self.agm(r_abs.to_f64())
         } else {
-            let t = (self.quarter - r_abs).hi();
+            let t = (self.quarter - r_abs).to_f64();
             let (sn_t, cn_t, dn_t) = self.agm(t);
             (cn_t / dn_t, self.k_prime * sn_t / dn_t, self.k_prime / dn_t)
         };
@@ -165,8 +256,16 @@ impl JacobiElliptic {
         JacobiValues { sn, cn, dn, am }
     }
 
-    /// The AGM descent for `0 ≤ x ≤ K/2` (DLMF 22.20.4–6).
+    /// `(sn, cn, dn)` at `0 ≤ x ≤ K/2`.
     fn agm(&self, x: f64) -> (f64, f64, f64) {
+        match &self.complementary {
+            Some(series) => series.eval(x),
+            None => self.descend(x),
+        }
+    }
+
+    /// The AGM descent for `0 ≤ x ≤ K/2` (DLMF 22.20.4–6).
+    fn descend(&self, x: f64) -> (f64, f64, f64) {
         let n = self.steps;
         let mut phi = (2f64).powi(n as i32) * self.a[n] * x;
         let mut phi_prev = phi;
@@ -184,20 +283,20 @@ impl JacobiElliptic {
     }
 }
 
-/// `K = π / (2 AGM(1, k′))` in double-double arithmetic.
-fn quarter_period_dd(k_prime: f64) -> TwoFloat {
-    let mut a = TwoFloat::from(1.0);
-    let mut b = TwoFloat::from(k_prime);
+/// `K = π / (2 AGM(1, k′))` in double-double arithmetic, from `mc = k′²`.
+fn quarter_period_dd(mc: DoubleDouble) -> DoubleDouble {
+    let mut a = DoubleDouble::from_f64(1.0);
+    let mut b = mc.sqrt();
     for _ in 0..AGM_MAX_STEPS * 2 {
-        let next = (a + b) * 0.5;
-        let diff = (a - b).hi().abs();
+        let next = (a + b).mul_f64(0.5);
+        let diff = (a - b).hi.abs();
         b = (a * b).sqrt();
         a = next;
-        if diff <= 1e-32 * a.hi() {
+        if diff <= 1e-32 * a.hi {
             break;
         }
     }
-    twofloat::consts::FRAC_PI_2 / a
+    DoubleDouble::FRAC_PI_2 / a
 }
 
 #[cfg(test)]

@@ -15,6 +15,7 @@
 //! routines (a few ε) in the complements as given.
 
 mod complete;
+pub mod double_double;
 mod incomplete;
 mod jacobi;
 mod jacobi_zeta;

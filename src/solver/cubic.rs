@@ -25,7 +25,7 @@
 //! The results are consistently ordered: `C1² ≥ C2² ≥ C3² ≥ 0`, and
 //! `(C2²−C3²) + (C1²−C2²) = C1²−C3²` holds exactly as computed.
 
-use twofloat::TwoFloat;
+use crate::elliptic::double_double::DoubleDouble as Dd;
 
 /// A state reduced to `J ≥ 0`, `H ≥ 0`, `N ∈ [1, 4)`.
 ///
@@ -88,14 +88,12 @@ pub(crate) fn z_max(n: f64, j: f64) -> f64 {
 
 /// `Φ(Z̃)` and `Φ′(Z̃)` in double-double arithmetic, rounded to `f64`.
 fn shifted_coefficients(n: f64, j: f64, h: f64, z: f64) -> (f64, f64) {
-    let half = TwoFloat::from(0.5);
-    let n_plus = TwoFloat::new_add(n, j) * half;
-    let n_minus = TwoFloat::new_sub(n, j) * half;
-    let zz = TwoFloat::from(z);
-    let phi0 = zz * (zz - n_plus) * (zz - n_minus) - TwoFloat::new_mul(h, h);
-    let phi1 = TwoFloat::from(3.0) * zz * zz - TwoFloat::from(2.0) * TwoFloat::from(n) * zz
-        + n_plus * n_minus;
-    (f64::from(phi0), f64::from(phi1))
+    let n_plus = Dd::sum(n, j).mul_f64(0.5);
+    let n_minus = Dd::diff(n, j).mul_f64(0.5);
+    let zz = Dd::from_f64(z);
+    let phi0 = zz * (zz - n_plus) * (zz - n_minus) - Dd::product(h, h);
+    let phi1 = Dd::product(3.0 * z, z) - Dd::product(2.0 * n, z) + n_plus * n_minus;
+    (phi0.to_f64(), phi1.to_f64())
 }
 
 /// `C1²`: Newton's method on `G(Z) = (Z − N/2) − √(J²/4 + H²/Z)`.
