@@ -1,6 +1,9 @@
 //! Reading the committed reference tables (`tests/data/*.csv`, written by the
 //! mpmath scripts beside them). Shared by the test binaries with `#[path]`.
 
+// Shared by several test binaries, each using a different subset.
+#![allow(dead_code)]
+
 use std::collections::HashMap;
 
 /// One row: its cells by column name.

@@ -1,0 +1,23 @@
+//! The hand-written elliptic functions against mpmath tables, and the
+//! identities the paper relies on.
+
+mod identities;
+mod jacobi_table;
+mod weierstrass_table;
+
+#[path = "../support/table.rs"]
+mod table;
+
+/// Named tolerances of these tests.
+mod tolerances {
+    /// `sn, cn, dn`: error in units of ε relative to the value (the
+    /// "few ulps" of the issue), for |u| up to 10⁴ periods.
+    pub const ULPS_SN_CN_DN: f64 = 8.0;
+    /// `am`: absolute error in units of ε·max(1, |am|).
+    pub const ULPS_AM: f64 = 8.0;
+    /// Weierstrass and Jacobi-zeta values against mpmath: relative to
+    /// max(1, |value|).
+    pub const REL_LATTICE: f64 = 1e-13;
+    /// Identities evaluated in double precision.
+    pub const ABS_IDENTITY: f64 = 1e-13;
+}
