@@ -4,7 +4,7 @@ use super::dto::{InvariantsOut, StateQuery, StateRequest};
 use super::error::{ApiError, ErrorBody};
 use super::extract::{ApiJson, ApiQuery};
 use super::AppState;
-use crate::solver::{Alpha, Envelope, Invariants};
+use crate::solver::{Alpha, Envelope, ExactForms, FormValue, Invariants};
 use axum::extract::State;
 use axum::Json;
 use serde::Serialize;
@@ -17,7 +17,8 @@ pub struct PrecessionResponse {
     pub invariants: InvariantsOut,
     /// The exact angle (Jacobi form, eq. (dphi)).
     pub exact: Angle,
-    /// Every method, exact ones first.
+    /// Every method: the exact forms (jacobi, weierstrass, theta), then the
+    /// approximations.
     pub methods: Vec<MethodResult>,
     /// The `α` used by `optimal`.
     pub alpha: f64,
@@ -38,6 +39,10 @@ pub struct Angle {
 pub enum Method {
     /// Exact, Jacobi form with complete elliptic integrals of the third kind, eq. (dphi).
     Jacobi,
+    /// Exact, Weierstrass form with `ζ(κ±)`, eq. (delphi1).
+    Weierstrass,
+    /// Exact, theta form of Appendix B with Jacobi's `Z(d±)`, eq. (delphi3).
+    Theta,
     /// Small-amplitude EP estimate `Ω T_P`, eq. (delphiEP).
     EllipticParabolic,
     /// Dullin–Giacobbe–Cushman, eq. (DulCush).
@@ -55,6 +60,8 @@ impl Method {
     pub fn equation(self) -> &'static str {
         match self {
             Method::Jacobi => "dphi",
+            Method::Weierstrass => "delphi1",
+            Method::Theta => "delphi3",
             Method::EllipticParabolic => "delphiEP",
             Method::Dgc => "DulCush",
             Method::Alternative => "Altform",
@@ -96,11 +103,15 @@ impl MethodResult {
 }
 
 impl PrecessionResponse {
-    /// Build the response from a computed envelope.
-    pub fn new(env: &Envelope, alpha: Alpha) -> Self {
+    /// Build the response from a computed envelope and the other exact forms.
+    pub fn new(env: &Envelope, forms: &ExactForms, alpha: Alpha) -> Self {
         let exact = env.precession_rad;
         let a = env.approximations;
         let m = |method, rad| MethodResult::new(method, rad, exact, "");
+        let form = |method, value: &Result<FormValue, &'static str>| match value {
+            Ok(v) => MethodResult::new(method, Some(v.rad), exact, ""),
+            Err(reason) => MethodResult::new(method, None, exact, reason),
+        };
         PrecessionResponse {
             invariants: InvariantsOut::from(env),
             exact: Angle {
@@ -109,6 +120,8 @@ impl PrecessionResponse {
             },
             methods: vec![
                 m(Method::Jacobi, Some(exact)),
+                form(Method::Weierstrass, &forms.weierstrass),
+                form(Method::Theta, &forms.theta),
                 MethodResult::new(
                     Method::EllipticParabolic,
                     a.elliptic_parabolic,
@@ -134,7 +147,8 @@ async fn respond(
         .solver
         .run(move || {
             let env = Envelope::new(&invariants, alpha)?;
-            Ok(Json(PrecessionResponse::new(&env, alpha)))
+            let forms = ExactForms::new(&invariants)?;
+            Ok(Json(PrecessionResponse::new(&env, &forms, alpha)))
         })
         .await
 }

@@ -19,6 +19,8 @@ async fn every_method_is_reported_with_its_error() {
     let exact_deg = num(body, "/exact/deg");
     for (name, equation) in [
         ("jacobi", "dphi"),
+        ("weierstrass", "delphi1"),
+        ("theta", "delphi3"),
         ("elliptic_parabolic", "delphiEP"),
         ("dgc", "DulCush"),
         ("alternative", "Altform"),
@@ -32,6 +34,11 @@ async fn every_method_is_reported_with_its_error() {
         assert!((deg - exact_deg - err).abs() < 1e-12, "{name}");
     }
     assert_eq!(method(body, "jacobi")["error_deg"], 0.0);
+    // The three exact forms agree to rounding.
+    for name in ["weierstrass", "theta"] {
+        let err = method(body, name)["error_deg"].as_f64().expect("error_deg");
+        assert!(err.abs() < 1e-11, "{name}: {err}");
+    }
     // The paper: the optimal formula is within 0.4° everywhere.
     assert!(
         method(body, "optimal")["error_deg"]
@@ -64,6 +71,23 @@ async fn sign_convention_holds_through_the_api() {
     assert_eq!(flip_j, -base);
     assert_eq!(flip_h, -base);
     assert_eq!(flip_both, base);
+}
+
+#[tokio::test]
+async fn exact_forms_follow_the_sign_convention_and_report_degenerate_lattices() {
+    let reply = get("/precession?n=1&j=-0.4&h=0.03").await;
+    let exact = num(&reply.json, "/exact/rad");
+    assert!(exact < 0.0);
+    for name in ["weierstrass", "theta"] {
+        let rad = method(&reply.json, name)["rad"].as_f64().expect("rad");
+        assert!((rad - exact).abs() < 1e-13, "{name}");
+    }
+    let homoclinic = get("/precession?n=1&j=0&h=0").await;
+    assert_eq!(homoclinic.status, StatusCode::OK);
+    let w = method(&homoclinic.json, "weierstrass");
+    assert!(w["rad"].is_null() && w["note"].as_str().is_some_and(|n| n.contains("homoclinic")));
+    let conical = get("/precession?n=1&j=1&h=0").await;
+    assert!(method(&conical.json, "theta")["rad"].is_null());
 }
 
 #[tokio::test]
