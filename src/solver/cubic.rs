@@ -32,7 +32,7 @@ use crate::elliptic::double_double::DoubleDouble as Dd;
 /// `N = 4^q N′`, `J = ±4^q J′`, `H = ±8^q H′` is an exact rescaling (powers of
 /// two), so nothing is lost; lengths of time scale by `2^{−q}`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Reduced {
+pub struct Reduced {
     pub n: f64,
     pub j: f64,
     pub h: f64,
@@ -64,7 +64,7 @@ impl Reduced {
 
 /// Roots of `Φ` and their differences, for a [`Reduced`] state.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Roots {
+pub struct Roots {
     pub c1_sq: f64,
     pub c2_sq: f64,
     pub c3_sq: f64,
@@ -81,7 +81,7 @@ pub(crate) struct Roots {
 }
 
 /// `Z_max = (2N − √(N²+3J²))/6 = 2N+N−/(2N+s)`, the maximum of `Φ0` on `[0, N−]`.
-pub(crate) fn z_max(n: f64, j: f64) -> f64 {
+pub fn z_max(n: f64, j: f64) -> f64 {
     let s = (n * n + 3.0 * j * j).sqrt();
     0.5 * (n - j) * (n + j) / (2.0 * n + s)
 }
@@ -133,7 +133,7 @@ fn distance_to_half_n(half_j: f64, h: f64, z: f64) -> f64 {
 }
 
 /// Solve for the roots of `Φ` of a reduced state.
-pub(crate) fn roots(state: &Reduced) -> Roots {
+pub fn roots(state: &Reduced) -> Roots {
     let (n, j, h) = (state.n, state.j, state.h);
     let half_j = 0.5 * j;
     let c1_sq = largest_root(n, j, h);

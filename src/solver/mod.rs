@@ -3,7 +3,7 @@
 //! envelope and the precession angle. Pure functions, no HTTP.
 
 pub mod alpha;
-pub(crate) mod cubic;
+pub mod cubic;
 pub mod envelope;
 pub mod error;
 pub mod precession;

@@ -9,7 +9,7 @@ use std::f64::consts::FRAC_PI_2;
 /// The complete elliptic integrals of the state's modulus, shared by both terms
 /// and by the period.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Modulus {
+pub struct Modulus {
     /// `m = k² = (C2²−C3²)/(C1²−C3²)`.
     pub m: f64,
     /// `mc = 1 − m = (C1²−C2²)/(C1²−C3²)`, from the accurate difference.
@@ -121,7 +121,7 @@ pub(crate) fn sides(state: &Reduced, roots: &Roots) -> [Side; 2] {
 /// - `H → 0`: `λ− Π(γ−², k) → π/2` while `λ+ Π(γ+², k) → 0`, so `Δφ → π/2`
 ///   (eq. dphihalfpi). This is not a special case in the code: Heuman's form
 ///   of `λ Π` is regular there (see [`crate::elliptic::lambda_pi_heuman`]).
-pub(crate) fn precession_reduced(
+pub fn precession_reduced(
     state: &Reduced,
     roots: &Roots,
     modulus: &Modulus,

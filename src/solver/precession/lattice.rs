@@ -9,7 +9,7 @@ use crate::solver::cubic::{Reduced, Roots};
 /// reduced state with `0 < J < N` and `0 < P` (off the edge `h = h_max`, where
 /// `K′ = ∞`).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Lattice {
+pub struct Lattice {
     /// `K(m)`.
     pub k: f64,
     /// `K′ = K(1 − m)`.

@@ -12,9 +12,9 @@
 pub mod approximations;
 pub mod exact_forms;
 pub mod jacobi;
-pub(crate) mod lattice;
-pub(crate) mod theta;
-pub(crate) mod weierstrass;
+pub mod lattice;
+pub mod theta;
+pub mod weierstrass;
 
 pub use approximations::Approximations;
 pub use exact_forms::{ExactForms, FormValue};

@@ -12,7 +12,7 @@ use num_complex::Complex64;
 /// relation (ozoz) gives `π/2` (eq. dphihalfpi). Both are covered by the
 /// formula itself; the caller handles `J = 0`, `J = N` and `m = 0`, where the
 /// lattice is degenerate or the sides coincide.
-pub(crate) fn precession_weierstrass(lattice: &Lattice) -> Complex64 {
+pub fn precession_weierstrass(lattice: &Lattice) -> Complex64 {
     let w = &lattice.weierstrass;
     let omega1 = Complex64::new(w.omega1(), 0.0);
     let kappa_plus = Complex64::new(w.omega1(), lattice.kappa_im[0]);

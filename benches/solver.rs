@@ -1,0 +1,91 @@
+//! Cost of the solver: the full envelope of a state, the roots of the cubic,
+//! and each exact form of the precession from given roots.
+//! Run: `cargo bench --bench solver`.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use swinging_spring::solver::cubic::{roots, Reduced};
+use swinging_spring::solver::precession::jacobi::{precession_reduced, Modulus};
+use swinging_spring::solver::precession::lattice::Lattice;
+use swinging_spring::solver::precession::theta::precession_theta;
+use swinging_spring::solver::precession::weierstrass::precession_weierstrass;
+use swinging_spring::solver::{h_max, Alpha, Envelope, ExactForms, Invariants};
+
+fn bench(c: &mut Criterion) {
+    let states: Vec<Invariants> = [(0.3, 0.4), (0.7, 0.9), (0.05, 0.1), (0.5, 0.01)]
+        .iter()
+        .map(|&(j, f)| Invariants::new(1.0, j, f * h_max(1.0, j)).expect("valid"))
+        .collect();
+    c.bench_function(
+        "envelope (roots, P, T, dphi, approximations), per state",
+        |b| {
+            let mut i = 0;
+            b.iter(|| {
+                i = (i + 1) % states.len();
+                black_box(Envelope::new(black_box(&states[i]), Alpha::default()))
+            })
+        },
+    );
+    let reduced: Vec<Reduced> = states
+        .iter()
+        .map(|s| Reduced::new(s.n(), s.j(), s.h()))
+        .collect();
+    c.bench_function("roots of the cubic", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % reduced.len();
+            black_box(roots(black_box(&reduced[i])))
+        })
+    });
+    let prepared: Vec<_> = reduced
+        .iter()
+        .map(|r| {
+            let rs = roots(r);
+            let modulus = Modulus::new(&rs).expect("K");
+            let lattice = Lattice::new(r, &rs, &modulus)
+                .expect("ok")
+                .expect("lattice");
+            (*r, rs, modulus, lattice)
+        })
+        .collect();
+    c.bench_function("dphi Jacobi form from roots (K + 2 lambda*Pi)", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % prepared.len();
+            let (r, rs, _, _) = &prepared[i];
+            let modulus = Modulus::new(rs).expect("K");
+            black_box(precession_reduced(r, rs, &modulus))
+        })
+    });
+    c.bench_function("lattice (K', kappa, d) from roots", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % prepared.len();
+            let (r, rs, modulus, _) = &prepared[i];
+            black_box(Lattice::new(r, rs, modulus))
+        })
+    });
+    c.bench_function("delphi1 Weierstrass form from lattice", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % prepared.len();
+            black_box(precession_weierstrass(&prepared[i].3))
+        })
+    });
+    c.bench_function("delphi3 theta form from lattice", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % prepared.len();
+            black_box(precession_theta(&prepared[i].3))
+        })
+    });
+    c.bench_function("all three exact forms from invariants", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % states.len();
+            black_box(ExactForms::new(black_box(&states[i])))
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
