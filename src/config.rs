@@ -63,6 +63,15 @@ pub struct Config {
     /// Also allow cross-origin POST (JSON bodies), not only GET/HEAD.
     #[arg(long, env = "SPRING_CORS_ALLOW_POST", default_value_t = false)]
     pub cors_allow_post: bool,
+    /// Most samples of one trajectory request.
+    #[arg(long, env = "SPRING_MAX_SAMPLES", default_value_t = 100_000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    pub max_samples: u64,
+    /// Longest three-wave trajectory, in pulsation periods.
+    #[arg(long, env = "SPRING_MAX_PULSATION_PERIODS", default_value_t = 10_000.0)]
+    pub max_pulsation_periods: f64,
+    /// Longest cubic or full-model trajectory, in pendular periods 2π/ω_R.
+    #[arg(long, env = "SPRING_MAX_PENDULAR_PERIODS", default_value_t = 100_000.0)]
+    pub max_pendular_periods: f64,
     /// Grace period for in-flight requests after SIGTERM / Ctrl-C, in milliseconds.
     #[arg(long, env = "SPRING_SHUTDOWN_GRACE_MS", default_value_t = 20_000)]
     pub shutdown_grace_ms: u64,
@@ -81,6 +90,9 @@ impl Default for Config {
             request_timeout_ms: 10_000,
             cors_origins: "*".to_string(),
             cors_allow_post: false,
+            max_samples: 100_000,
+            max_pulsation_periods: 10_000.0,
+            max_pendular_periods: 100_000.0,
             shutdown_grace_ms: 20_000,
         }
     }

@@ -267,6 +267,24 @@ impl JacobiElliptic {
         self.quarter.hi
     }
 
+    /// Split `u = 2kK + r` with `|r| ≤ K`, the reduction done in
+    /// double-double arithmetic (exact to about 10⁻³² relative in `K`).
+    ///
+    /// # Examples
+    /// ```
+    /// use swinging_spring::elliptic::JacobiElliptic;
+    /// let f = JacobiElliptic::new(0.5).unwrap();
+    /// let (k, r) = f.reduce(7.0 * f.quarter_period() + 0.25);
+    /// assert_eq!(k, 4.0);
+    /// assert!((r - (0.25 - f.quarter_period())).abs() < 1e-14);
+    /// ```
+    pub fn reduce(&self, u: f64) -> (f64, f64) {
+        let half_period = self.quarter.mul_f64(2.0);
+        let k = (u / half_period.hi).round();
+        let r = DoubleDouble::from_f64(u) - half_period.mul_f64(k);
+        (k, r.to_f64())
+    }
+
     /// `sn, cn, dn, am` at `u` (NaN for non-finite `u`).
     ///
     /// # Special cases

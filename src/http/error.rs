@@ -114,6 +114,11 @@ impl From<SolverError> for ApiError {
         match e {
             SolverError::Invalid(invalid) => ApiError::invalid("", invalid),
             SolverError::Elliptic(e) => ApiError::internal(e),
+            SolverError::Numerical(e) => ApiError::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "integration_failed",
+                e.to_string(),
+            ),
         }
     }
 }

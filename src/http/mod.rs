@@ -8,6 +8,7 @@ pub mod error;
 pub mod extract;
 pub mod health;
 pub mod precession;
+pub mod trajectory;
 
 use crate::config::Config;
 use axum::http::{header, HeaderName, HeaderValue, Method, Request, StatusCode};
@@ -32,6 +33,8 @@ use utoipa_swagger_ui::SwaggerUi;
 pub struct AppState {
     /// Bounded access to the blocking pool.
     pub solver: SolverPool,
+    /// Limits on the work of a trajectory request.
+    pub limits: crate::solver::trajectory::Limits,
     body_limit: usize,
     request_timeout: Duration,
     cors_origins: String,
@@ -43,6 +46,11 @@ impl AppState {
     pub fn new(config: &Config) -> Self {
         AppState {
             solver: SolverPool::new(config.max_concurrent_solves as usize),
+            limits: crate::solver::trajectory::Limits {
+                max_samples: config.max_samples,
+                max_pulsation_periods: config.max_pulsation_periods,
+                max_pendular_periods: config.max_pendular_periods,
+            },
             body_limit: config.body_limit,
             request_timeout: Duration::from_millis(config.request_timeout_ms),
             cors_origins: config.cors_origins.clone(),
@@ -61,6 +69,7 @@ impl AppState {
     tags(
         (name = "envelope", description = "Envelope of a state: roots, pulsation, period, precession, regime"),
         (name = "precession", description = "Exact precession angle and the paper's approximations"),
+        (name = "trajectory", description = "Time series of the amplitudes and of the bob: analytic, numerical, cubic and full models"),
         (name = "health", description = "Liveness and readiness probes"),
     )
 )]
@@ -73,6 +82,7 @@ fn routes() -> OpenApiRouter<AppState> {
             precession::precession_post,
             precession::precession_get
         ))
+        .routes(routes!(trajectory::trajectory_post))
         .routes(routes!(health::healthz))
         .routes(routes!(health::readyz))
 }

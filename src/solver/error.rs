@@ -71,4 +71,7 @@ pub enum SolverError {
     /// A special function was evaluated outside its domain: a bug, not bad input.
     #[error(transparent)]
     Elliptic(#[from] EllipticError),
+    /// DOP853 could not integrate the request (too many steps for its span).
+    #[error(transparent)]
+    Numerical(#[from] crate::solver::trajectory::numerical::NumericalError),
 }

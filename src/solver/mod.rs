@@ -10,6 +10,7 @@ pub mod precession;
 pub mod regime;
 pub mod state;
 pub mod tol;
+pub mod trajectory;
 
 pub use alpha::Alpha;
 pub use envelope::Envelope;

@@ -7,3 +7,4 @@ mod reference;
 #[path = "../support/table.rs"]
 mod table;
 mod tolerances;
+mod trajectory;

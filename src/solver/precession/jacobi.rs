@@ -48,6 +48,8 @@ pub(crate) struct Side {
     pub gap1: f64,
     /// `√(N± − C2²)`, formed without squaring `H`.
     pub sqrt_gap: f64,
+    /// `N± − C3²`, the largest value of `|A|²` (`+`) or `|B|²` (`−`).
+    pub to_c3: f64,
 }
 
 impl Side {
@@ -63,6 +65,7 @@ impl Side {
             gamma_sq_minus_m: roots.d21 * gap1 / (to_c3 * roots.d13),
             gap1,
             sqrt_gap,
+            to_c3,
         }
     }
 

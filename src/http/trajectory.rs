@@ -1,0 +1,443 @@
+//! `/trajectory`: time series of the amplitudes and of the bob, as columnar
+//! JSON or CSV.
+
+use super::dto::{AmplitudesDto, InvariantsDto, InvariantsOut};
+use super::error::{ApiError, ErrorBody};
+use super::extract::ApiJson;
+use super::AppState;
+use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
+use crate::solver::trajectory::{
+    compute, InitialState, Method, Model, TimeSpec, Trajectory, TrajectoryRequest,
+};
+use crate::solver::{Amplitudes, InvalidInput, Invariants};
+use axum::extract::{Query, State};
+use axum::http::{header, HeaderMap, StatusCode};
+use axum::response::{IntoResponse, Response};
+use axum::Json;
+use serde::{Deserialize, Serialize};
+use utoipa::{IntoParams, ToSchema};
+
+/// The physical bob: parameters and initial position and velocity.
+#[derive(Debug, Clone, Copy, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"g": 9.81, "length": 1.0, "x": 0.01, "y": 0.0, "z": 0.02, "vx": 0.0, "vy": 0.005, "vz": 0.0}))]
+pub struct PendulumDto {
+    /// Gravity, > 0 (SI: m/s²; any consistent units work).
+    pub g: f64,
+    /// Equilibrium length ℓ, > 0.
+    pub length: f64,
+    /// Position relative to the equilibrium of the bob (pivot at (0, 0, ℓ), z up).
+    pub x: f64,
+    /// See `x`.
+    pub y: f64,
+    /// See `x`.
+    pub z: f64,
+    /// Velocity.
+    pub vx: f64,
+    /// See `vx`.
+    pub vy: f64,
+    /// See `vx`.
+    pub vz: f64,
+    /// Elastic frequency ω_Z, to detune the cubic and full models (default
+    /// 2√(g/ℓ), exact resonance).
+    #[serde(default)]
+    pub omega_z: Option<f64>,
+}
+
+/// The initial state, in exactly one form.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TrajectoryStateDto {
+    /// Invariants: the paper's initial condition is used (`|C(0)|² = C2²`, real phases).
+    #[serde(default)]
+    pub invariants: Option<InvariantsDto>,
+    /// Three-wave amplitudes.
+    #[serde(default)]
+    pub amplitudes: Option<AmplitudesDto>,
+    /// The physical bob.
+    #[serde(default)]
+    pub pendulum: Option<PendulumDto>,
+}
+
+/// Which equations.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ModelDto {
+    /// The three-wave envelope equations (default).
+    ThreeWave,
+    /// The cubic-order Lagrangian (Lag-3D); needs a pendulum state.
+    Cubic,
+    /// The exact elastic pendulum in 3-D; needs a pendulum state.
+    Full,
+}
+
+/// How they are solved.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum MethodDto {
+    /// Closed form (three-wave only; its default).
+    Analytic,
+    /// DOP853, rtol = atol = 1e-12 (the cubic and full models' default).
+    Numerical,
+}
+
+/// A trajectory request. Sample times: exactly one of `times`,
+/// `t_end` + `samples`, or `periods` + `samples`.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"state": {"amplitudes": {"a": {"re": 0.6, "im": 0.0}, "b": {"re": 0.3, "im": 0.1}, "c": {"re": 0.2, "im": -0.1}}}, "model": "three_wave", "method": "analytic", "t_end": 20.0, "samples": 5}))]
+pub struct TrajectoryRequestDto {
+    /// Initial state.
+    pub state: TrajectoryStateDto,
+    /// Model; default `three_wave`.
+    #[serde(default)]
+    pub model: Option<ModelDto>,
+    /// Method; default `analytic` for `three_wave`, `numerical` otherwise.
+    #[serde(default)]
+    pub method: Option<MethodDto>,
+    /// Explicit sample times (≥ 0, strictly ascending; at most the sample limit).
+    #[serde(default)]
+    pub times: Option<Vec<f64>>,
+    /// End time of uniform sampling from 0.
+    #[serde(default)]
+    pub t_end: Option<f64>,
+    /// Length in pulsation periods of uniform sampling from 0.
+    #[serde(default)]
+    pub periods: Option<f64>,
+    /// Number of uniform samples, both ends included (1 to the sample limit, 100 000 by default).
+    #[serde(default)]
+    pub samples: Option<u64>,
+}
+
+/// Output format.
+#[derive(Debug, Clone, Copy, Deserialize, ToSchema, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum FormatDto {
+    /// Columnar JSON (default).
+    Json,
+    /// CSV with a header row (same columns).
+    Csv,
+}
+
+/// Query parameters of `POST /trajectory`.
+#[derive(Debug, Clone, Copy, Deserialize, IntoParams)]
+#[serde(deny_unknown_fields)]
+#[into_params(parameter_in = Query)]
+pub struct TrajectoryQuery {
+    /// `csv` for CSV (as does `Accept: text/csv`); default JSON.
+    pub format: Option<FormatDto>,
+}
+
+/// A trajectory.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct TrajectoryResponse {
+    /// Model used.
+    pub model: ModelDto,
+    /// Method used.
+    pub method: MethodDto,
+    /// Invariants of the initial three-wave state.
+    pub invariants: InvariantsOut,
+    /// Its envelope.
+    pub envelope: EnvelopeSummary,
+    /// Number of samples.
+    pub samples: usize,
+    /// The columns, each of length `samples`.
+    pub series: SeriesDto,
+}
+
+/// The envelope of the initial state.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct EnvelopeSummary {
+    /// Pulsation amplitude `P`, eq. (Pana).
+    pub p: f64,
+    /// Period `T`, eq. (Period-T); `null` at the homoclinic point.
+    pub period: Option<f64>,
+    /// Exact precession per pulsation, eq. (dphi).
+    pub precession_rad: f64,
+}
+
+/// Columns of the trajectory. Three-wave columns always; the bob's
+/// (`x` … `lz`) for the cubic and full models and for a three-wave model given
+/// a pendulum state.
+#[derive(Debug, Clone, Default, Serialize, ToSchema)]
+pub struct SeriesDto {
+    /// Time.
+    pub t: Vec<f64>,
+    /// `Re A`.
+    pub a_re: Vec<f64>,
+    /// `Im A`.
+    pub a_im: Vec<f64>,
+    /// `Re B`.
+    pub b_re: Vec<f64>,
+    /// `Im B`.
+    pub b_im: Vec<f64>,
+    /// `Re C`.
+    pub c_re: Vec<f64>,
+    /// `Im C`.
+    pub c_im: Vec<f64>,
+    /// `|A|`.
+    pub abs_a: Vec<f64>,
+    /// `|B|`.
+    pub abs_b: Vec<f64>,
+    /// `|C|`.
+    pub abs_c: Vec<f64>,
+    /// Azimuth `φ = ½(arg A − arg B)` of the swing plane, unwrapped (continuous).
+    pub phi: Vec<f64>,
+    /// Major axis `|A| + |B|` of the osculating ellipse.
+    pub a_major: Vec<f64>,
+    /// Minor axis `|A| − |B|`.
+    pub a_minor: Vec<f64>,
+    /// Bob position and velocity.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub x: Option<Vec<f64>>,
+    /// See `x`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub y: Option<Vec<f64>>,
+    /// See `x`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub z: Option<Vec<f64>>,
+    /// See `x`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vx: Option<Vec<f64>>,
+    /// See `x`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vy: Option<Vec<f64>>,
+    /// See `x`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vz: Option<Vec<f64>>,
+    /// Energy per unit mass (of the model; the cubic energy for a three-wave reconstruction).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub energy: Option<Vec<f64>>,
+    /// Angular momentum about the vertical per unit mass.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lz: Option<Vec<f64>>,
+}
+
+impl SeriesDto {
+    fn new(t: &Trajectory) -> SeriesDto {
+        let s = &t.series;
+        let col = |f: &dyn Fn(usize) -> f64| (0..s.t.len()).map(f).collect::<Vec<f64>>();
+        let mut out = SeriesDto {
+            t: s.t.clone(),
+            a_re: col(&|i| s.a[i].re),
+            a_im: col(&|i| s.a[i].im),
+            b_re: col(&|i| s.b[i].re),
+            b_im: col(&|i| s.b[i].im),
+            c_re: col(&|i| s.c[i].re),
+            c_im: col(&|i| s.c[i].im),
+            abs_a: col(&|i| s.a[i].norm()),
+            abs_b: col(&|i| s.b[i].norm()),
+            abs_c: col(&|i| s.c[i].norm()),
+            phi: s.phi.clone(),
+            a_major: col(&|i| s.a[i].norm() + s.b[i].norm()),
+            a_minor: col(&|i| s.a[i].norm() - s.b[i].norm()),
+            ..SeriesDto::default()
+        };
+        if let Some(p) = &s.physical {
+            let c = |k: usize| Some(p.states.iter().map(|y| y[k]).collect());
+            out.x = c(0);
+            out.y = c(1);
+            out.z = c(2);
+            out.vx = c(3);
+            out.vy = c(4);
+            out.vz = c(5);
+            out.energy = Some(p.energy.clone());
+            out.lz = Some(p.lz.clone());
+        }
+        out
+    }
+
+    /// The columns in order, with their names.
+    fn columns(&self) -> Vec<(&'static str, &Vec<f64>)> {
+        let mut cols: Vec<(&'static str, &Vec<f64>)> = vec![
+            ("t", &self.t),
+            ("a_re", &self.a_re),
+            ("a_im", &self.a_im),
+            ("b_re", &self.b_re),
+            ("b_im", &self.b_im),
+            ("c_re", &self.c_re),
+            ("c_im", &self.c_im),
+            ("abs_a", &self.abs_a),
+            ("abs_b", &self.abs_b),
+            ("abs_c", &self.abs_c),
+            ("phi", &self.phi),
+            ("a_major", &self.a_major),
+            ("a_minor", &self.a_minor),
+        ];
+        for (name, column) in [
+            ("x", &self.x),
+            ("y", &self.y),
+            ("z", &self.z),
+            ("vx", &self.vx),
+            ("vy", &self.vy),
+            ("vz", &self.vz),
+            ("energy", &self.energy),
+            ("lz", &self.lz),
+        ] {
+            if let Some(c) = column {
+                cols.push((name, c));
+            }
+        }
+        cols
+    }
+
+    fn to_csv(&self) -> String {
+        let cols = self.columns();
+        let mut out = String::with_capacity(self.t.len() * cols.len() * 24);
+        let header: Vec<&str> = cols.iter().map(|(n, _)| *n).collect();
+        out.push_str(&header.join(","));
+        out.push('\n');
+        for i in 0..self.t.len() {
+            for (k, (_, c)) in cols.iter().enumerate() {
+                if k > 0 {
+                    out.push(',');
+                }
+                out.push_str(&c[i].to_string());
+            }
+            out.push('\n');
+        }
+        out
+    }
+}
+
+fn model_of(m: Model) -> ModelDto {
+    match m {
+        Model::ThreeWave => ModelDto::ThreeWave,
+        Model::Cubic => ModelDto::Cubic,
+        Model::Full => ModelDto::Full,
+    }
+}
+
+fn method_of(m: Method) -> MethodDto {
+    match m {
+        Method::Analytic => MethodDto::Analytic,
+        Method::Numerical => MethodDto::Numerical,
+    }
+}
+
+impl TrajectoryRequestDto {
+    /// Validate into the solver's request.
+    pub fn parse(&self) -> Result<TrajectoryRequest, ApiError> {
+        let s = &self.state;
+        let state = match (&s.invariants, &s.amplitudes, &s.pendulum) {
+            (Some(i), None, None) => {
+                let inv = Invariants::new(i.n, i.j, i.h)
+                    .map_err(|e| ApiError::invalid("state.invariants", e))?;
+                InitialState::Invariants(inv)
+            }
+            (None, Some(a), None) => InitialState::Amplitudes(
+                Amplitudes::new(a.a.into(), a.b.into(), a.c.into())
+                    .map_err(|e| ApiError::invalid("state.amplitudes", e))?,
+            ),
+            (None, None, Some(p)) => {
+                let bad = |e: InvalidInput| ApiError::invalid("state.pendulum", e);
+                let params = PendulumParams::new(p.g, p.length, p.omega_z).map_err(bad)?;
+                InitialState::Pendulum(
+                    PendulumState::new(params, [p.x, p.y, p.z, p.vx, p.vy, p.vz]).map_err(bad)?,
+                )
+            }
+            _ => {
+                return Err(ApiError::new(
+                    StatusCode::UNPROCESSABLE_ENTITY,
+                    "invalid_state",
+                    "give `state` in exactly one form: `invariants`, `amplitudes` or `pendulum`",
+                )
+                .with_field("state"))
+            }
+        };
+        let times = match (&self.times, self.t_end, self.periods, self.samples) {
+            (Some(t), None, None, None) => TimeSpec::Times(t.clone()),
+            (None, Some(t_end), None, Some(samples)) => TimeSpec::Uniform { t_end, samples },
+            (None, None, Some(periods), Some(samples)) => TimeSpec::Periods { periods, samples },
+            _ => {
+                return Err(ApiError::new(
+                    StatusCode::UNPROCESSABLE_ENTITY,
+                    "invalid_times",
+                    "give the sample times as exactly one of: `times`, `t_end` + `samples`, `periods` + `samples`",
+                ))
+            }
+        };
+        Ok(TrajectoryRequest {
+            state,
+            model: match self.model.unwrap_or(ModelDto::ThreeWave) {
+                ModelDto::ThreeWave => Model::ThreeWave,
+                ModelDto::Cubic => Model::Cubic,
+                ModelDto::Full => Model::Full,
+            },
+            method: self.method.map(|m| match m {
+                MethodDto::Analytic => Method::Analytic,
+                MethodDto::Numerical => Method::Numerical,
+            }),
+            times,
+        })
+    }
+}
+
+/// Sample a trajectory.
+#[utoipa::path(
+    post,
+    path = "/trajectory",
+    tag = "trajectory",
+    params(TrajectoryQuery),
+    request_body(content = TrajectoryRequestDto, examples(
+        ("analytic three-wave" = (value = json!({"state": {"amplitudes": {"a": {"re": 0.6, "im": 0.0}, "b": {"re": 0.3, "im": 0.1}, "c": {"re": 0.2, "im": -0.1}}}, "t_end": 20.0, "samples": 5}))),
+        ("full pendulum over 2 pulsation periods" = (value = json!({"state": {"pendulum": {"g": 9.81, "length": 1.0, "x": 0.02, "y": 0.0, "z": 0.03, "vx": 0.0, "vy": 0.01, "vz": 0.0}}, "model": "full", "periods": 2.0, "samples": 400}))),
+    )),
+    responses(
+        (status = 200, description = "Columnar series (JSON), or CSV with `Accept: text/csv` or `?format=csv`", content(
+            (TrajectoryResponse = "application/json"),
+            (String = "text/csv"),
+        )),
+        (status = 400, description = "Malformed JSON or query", body = ErrorBody),
+        (status = 413, description = "Body too large", body = ErrorBody),
+        (status = 415, description = "Not JSON", body = ErrorBody),
+        (status = 422, description = "Invalid state, times or limits", body = ErrorBody),
+        (status = 503, description = "Over the request time limit", body = ErrorBody),
+    )
+)]
+pub async fn trajectory_post(
+    State(state): State<AppState>,
+    query: Result<Query<TrajectoryQuery>, axum::extract::rejection::QueryRejection>,
+    headers: HeaderMap,
+    ApiJson(request): ApiJson<TrajectoryRequestDto>,
+) -> Result<Response, ApiError> {
+    let query = query
+        .map_err(|e| ApiError::new(StatusCode::BAD_REQUEST, "invalid_query", e.body_text()))?
+        .0;
+    let csv = query.format == Some(FormatDto::Csv)
+        || (query.format.is_none()
+            && headers
+                .get(header::ACCEPT)
+                .and_then(|v| v.to_str().ok())
+                .is_some_and(|v| v.contains("text/csv")));
+    let request = request.parse()?;
+    let limits = state.limits;
+    let response = state
+        .solver
+        .run(move || {
+            let trajectory = compute(&request, &limits)?;
+            let env = &trajectory.envelope;
+            Ok(TrajectoryResponse {
+                model: model_of(trajectory.model),
+                method: method_of(trajectory.method),
+                invariants: InvariantsOut::from(env),
+                envelope: EnvelopeSummary {
+                    p: env.p,
+                    period: env.period,
+                    precession_rad: env.precession_rad,
+                },
+                samples: trajectory.series.t.len(),
+                series: SeriesDto::new(&trajectory),
+            })
+        })
+        .await?;
+    if csv {
+        Ok((
+            [(header::CONTENT_TYPE, "text/csv; charset=utf-8")],
+            response.series.to_csv(),
+        )
+            .into_response())
+    } else {
+        Ok(Json(response).into_response())
+    }
+}

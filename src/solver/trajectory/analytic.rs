@@ -1,0 +1,356 @@
+//! The analytic solution of the three-wave equations from arbitrary initial
+//! amplitudes: `|C|²` from eq. (Jsoln), the phases `ξ, η` from the incomplete
+//! elliptic integral of the third kind, eq. (xixi01), and the phase of `C`
+//! from eq. (zeta).
+//!
+//! # Formula
+//! With `s(t) = s₀ + ν√N t`:
+//! - `|C|² = C3² + (C2²−C3²) sn²s`; `|A|² = A2²(1 − γ+² sn²s)`, `|B|² = B2²(1 − γ−² sn²s)`
+//!   (for `J ≥ 0`; for `J < 0` the roles of `A` and `B` swap);
+//! - `ξ = ξ₀ − λ+ (Π(s; γ+²) − Π(s₀; γ+²))`, likewise `η` with `λ−, γ−²`
+//!   (signs of `H` carried by `λ`), `Π(s + 2K) = Π(s) + 2Π(γ²|m)`;
+//! - `C = e^{i(ξ+η)} (H − i q)/(|A||B|)` with `q = Im(A B C*) = ½ d|C|²/dt
+//!   = (C2²−C3²) ν√N sn cn dn`, which is eq. (zeta) written without angles.
+//!
+//! `s₀` is chosen so that `|C(0)|²` and the sign of `d|C|²/dt = 2 Im(A B C*)`
+//! match the given amplitudes, which need not be at a turning point.
+//!
+//! # Special cases
+//! - `H = 0`: an amplitude passes through zero, where its phase is undefined;
+//!   the solution is written with signed Jacobi functions, `A ∝ dn s`,
+//!   `B ∝ cn s`, `C ∝ sn s` (for `J > 0`), constant phasors with
+//!   `u_C = −i u_A u_B`, and the unwrapped `φ` jumps by `+π/2` (`J > 0`) at each
+//!   zero of `B`, the limit `h → 0⁺` of the smooth solution.
+//! - `J = H = 0` (homoclinic): `sn → tanh`, `cn, dn → sech`; at `A = B = 0` the
+//!   vertical oscillation is stationary.
+//! - `P = 0`: `|C|` constant, phases rotate uniformly (the same formula, `m = 0`).
+//! - `|J| = N` (conical): `B = C = 0` (or `A = C = 0`), `A` constant.
+
+use crate::elliptic::{incomplete_pi, lambda_pi_carlson, EllipticError, JacobiElliptic};
+use crate::solver::cubic::{pow2, roots, Reduced};
+use crate::solver::precession::jacobi::{sides, Modulus, Side};
+use crate::solver::state::Amplitudes;
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+/// The three amplitudes at one time, and the unwrapped azimuth `φ = ½(ξ − η)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThreeWavePoint {
+    /// `A(t)`.
+    pub a: Complex64,
+    /// `B(t)`.
+    pub b: Complex64,
+    /// `C(t)`.
+    pub c: Complex64,
+    /// `φ(t)`, continuous in `t`.
+    pub phi: f64,
+}
+
+/// The analytic solution from one initial condition, ready to be sampled.
+#[derive(Debug, Clone)]
+pub struct AnalyticThreeWave {
+    /// `t′ = t · 2^q`, amplitudes `× 2^q` back to the user's units.
+    scale: f64,
+    kind: Kind,
+}
+
+#[derive(Debug, Clone)]
+enum Kind {
+    /// `H ≠ 0`.
+    Regular(Box<Regular>),
+    /// `H = 0`, not homoclinic.
+    ZeroH(Box<ZeroH>),
+    /// `J = H = 0`, moving along the homoclinic orbit.
+    Homoclinic(Homoclinic),
+    /// Constant amplitudes (`A = B = 0`: the vertical oscillation).
+    Stationary(Amplitudes),
+}
+
+/// One of `|A|`, `|B|` in the regular case.
+#[derive(Debug, Clone, Copy)]
+struct Wave {
+    side: Side,
+    /// `2 Π(γ² | m)`, the increment of `Π` over a period `2K`.
+    pi_period: f64,
+    /// `Π(s₀; γ²)`.
+    pi_init: f64,
+    /// The initial phase.
+    phase0: f64,
+}
+
+#[derive(Debug, Clone)]
+struct Regular {
+    jacobi: JacobiElliptic,
+    omega: f64,
+    s_init: f64,
+    d21: f64,
+    h: f64,
+    /// `A` (index 0) and `B` (index 1).
+    waves: [Wave; 2],
+}
+
+#[derive(Debug, Clone)]
+struct ZeroH {
+    jacobi: JacobiElliptic,
+    k: f64,
+    omega: f64,
+    s_init: f64,
+    /// `√N_big`, `√N_small`.
+    root_big: f64,
+    root_small: f64,
+    /// Phasors of the big and small amplitude; `u_C = −i u_big u_small`.
+    u_big: Complex64,
+    u_small: Complex64,
+    /// `A` is the big amplitude (`J > 0`).
+    a_is_big: bool,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Homoclinic {
+    omega: f64,
+    s_init: f64,
+    root: f64,
+    u_a: Complex64,
+    u_b: Complex64,
+}
+
+impl AnalyticThreeWave {
+    /// Prepare the solution from validated amplitudes.
+    pub fn new(initial: &Amplitudes) -> Result<AnalyticThreeWave, crate::solver::SolverError> {
+        let inv = initial.invariants()?;
+        let (n, j, h) = (inv.n(), inv.j(), inv.h());
+        let reduced = Reduced::new(n, j, h);
+        let scale = pow2(reduced.q);
+        // Amplitudes scale as √N = 2^q, time as 2^{−q}.
+        let a0 = initial.a / scale;
+        let b0 = initial.b / scale;
+        let c0 = initial.c / scale;
+        let r = roots(&reduced);
+        let omega = r.d13.sqrt();
+        let c_sq0 = c0.norm_sqr();
+        let q0 = (a0 * b0 * c0.conj()).im; // ½ d|C|²/dt at t = 0
+        let a_is_big = j >= 0.0;
+        let [plus, minus] = sides(&reduced, &r);
+        // H so small that 1 − γ² underflows behaves as H = 0 to all digits.
+        let regular = h != 0.0 && plus.nc > 0.0 && minus.nc > 0.0;
+        let kind = if regular {
+            let modulus = Modulus::new(&r)?;
+            let jacobi = JacobiElliptic::with_complement(modulus.m, modulus.mc)?;
+            let k = jacobi.quarter_period();
+            let s_init = initial_argument(&jacobi, c_sq0 - r.c3_sq, r.d21, q0 >= 0.0, k);
+            let (side_a, side_b) = if a_is_big {
+                (plus, minus)
+            } else {
+                (minus, plus)
+            };
+            let wave = |side: Side, phase0: f64| -> Result<Wave, EllipticError> {
+                let pi_period =
+                    2.0 * lambda_pi_carlson(1.0, side.gamma_sq, side.nc, modulus.mc, k)?;
+                let mut w = Wave {
+                    side,
+                    pi_period,
+                    pi_init: 0.0,
+                    phase0,
+                };
+                w.pi_init = pi_at(&jacobi, &w, s_init)?;
+                Ok(w)
+            };
+            Kind::Regular(Box::new(Regular {
+                omega,
+                s_init,
+                d21: r.d21,
+                h: h / (scale * scale * scale),
+                waves: [wave(side_a, a0.arg())?, wave(side_b, b0.arg())?],
+                jacobi,
+            }))
+        } else if j == 0.0 {
+            // H = 0 and J = 0. Homoclinic: |C|² = (N/2) tanh² s.
+            let root = (0.5 * reduced.n).sqrt();
+            let s0 = (c0.norm() / root).min(1.0);
+            if s0 >= 1.0 || (a0.norm() == 0.0 && b0.norm() == 0.0) {
+                Kind::Stationary(*initial)
+            } else {
+                let base = s0.atanh();
+                let s_init = if q0 >= 0.0 { base } else { -base };
+                let sech = 1.0 / s_init.cosh();
+                let u_a = a0 / (root * sech);
+                let u_b = b0 / (root * sech);
+                Kind::Homoclinic(Homoclinic {
+                    omega,
+                    s_init,
+                    root,
+                    u_a: u_a / u_a.norm(),
+                    u_b: u_b / u_b.norm(),
+                })
+            }
+        } else {
+            let modulus = Modulus::new(&r)?;
+            let jacobi = JacobiElliptic::with_complement(modulus.m, modulus.mc)?;
+            let k = jacobi.quarter_period();
+            let n_small = 0.5 * (reduced.n - reduced.j); // C2² when H = 0
+            let n_big = 0.5 * (reduced.n + reduced.j);
+            let (big0, small0) = if a_is_big { (a0, b0) } else { (b0, a0) };
+            let root_small = n_small.sqrt();
+            let s_init = if n_small == 0.0 {
+                0.0
+            } else {
+                let s0 = (c0.norm() / root_small).min(1.0);
+                let base = incomplete_f_of_sn(s0, modulus.m)?;
+                if q0 >= 0.0 {
+                    base
+                } else {
+                    -base
+                }
+            };
+            let v = jacobi.eval(s_init);
+            let u_big = unit(big0);
+            // The small amplitude's phasor from whichever of it or C is larger.
+            let u_small = if root_small == 0.0 {
+                Complex64::new(1.0, 0.0)
+            } else if small0.norm() >= c0.norm() {
+                unit(small0 / v.cn)
+            } else {
+                // C = u_C √N_small sn, u_C = −i u_big u_small.
+                unit(Complex64::i() * c0 / (v.sn * u_big))
+            };
+            Kind::ZeroH(Box::new(ZeroH {
+                jacobi,
+                k,
+                omega,
+                s_init,
+                root_big: n_big.sqrt(),
+                root_small,
+                u_big,
+                u_small,
+                a_is_big,
+            }))
+        };
+        Ok(AnalyticThreeWave { scale, kind })
+    }
+
+    /// The amplitudes at time `t` (the user's units).
+    pub fn at(&self, t: f64) -> Result<ThreeWavePoint, EllipticError> {
+        let tr = t * self.scale;
+        let s = self.scale;
+        let point = match &self.kind {
+            Kind::Regular(r) => r.at(tr)?,
+            Kind::ZeroH(z) => z.at(tr),
+            Kind::Homoclinic(hc) => hc.at(tr),
+            Kind::Stationary(amps) => {
+                return Ok(ThreeWavePoint {
+                    a: amps.a,
+                    b: amps.b,
+                    c: amps.c,
+                    phi: 0.5 * (amps.a.arg() - amps.b.arg()),
+                })
+            }
+        };
+        Ok(ThreeWavePoint {
+            a: point.a * s,
+            b: point.b * s,
+            c: point.c * s,
+            phi: point.phi,
+        })
+    }
+}
+
+/// `F(arcsin x | m)` for `0 ≤ x ≤ 1`.
+fn incomplete_f_of_sn(x: f64, m: f64) -> Result<f64, EllipticError> {
+    crate::elliptic::incomplete_f(x * x, (1.0 - x) * (1.0 + x), 1.0 - m)
+}
+
+/// `s₀` with `sn² s₀ = (|C₀|² − C3²)/(C2² − C3²)` on the branch where
+/// `d(sn²)/ds` has the sign of `Im(A B C*)`: `[0, K]` rising, `(K, 2K)` falling.
+fn initial_argument(jacobi: &JacobiElliptic, above_c3: f64, d21: f64, rising: bool, k: f64) -> f64 {
+    if d21 == 0.0 {
+        return 0.0;
+    }
+    let x = (above_c3 / d21).clamp(0.0, 1.0).sqrt();
+    let base = incomplete_f_of_sn(x, jacobi.m()).unwrap_or(0.0).min(k);
+    if rising {
+        base
+    } else {
+        2.0 * k - base
+    }
+}
+
+fn unit(z: Complex64) -> Complex64 {
+    let r = z.norm();
+    if r > 0.0 && r.is_finite() {
+        z / r
+    } else {
+        Complex64::new(1.0, 0.0)
+    }
+}
+
+/// `Π(s; γ²)` for any real `s`, by `Π(s + 2K) = Π(s) + 2Π(γ²)` and oddness.
+fn pi_at(jacobi: &JacobiElliptic, wave: &Wave, s: f64) -> Result<f64, EllipticError> {
+    let (k, r) = jacobi.reduce(s);
+    let v = jacobi.eval(r.abs());
+    let side = &wave.side;
+    let p = side.nc + side.gamma_sq * v.cn * v.cn;
+    let inc = incomplete_pi(v.sn, v.cn, v.dn, side.gamma_sq, p)?;
+    Ok(k * wave.pi_period + r.signum() * inc)
+}
+
+impl Regular {
+    fn at(&self, t: f64) -> Result<ThreeWavePoint, EllipticError> {
+        let s = self.s_init + self.omega * t;
+        let v = self.jacobi.eval(s);
+        let mut phases = [0.0; 2];
+        let mut moduli = [0.0; 2];
+        for (i, w) in self.waves.iter().enumerate() {
+            let pi = pi_at(&self.jacobi, w, s)?;
+            // λ carries |H|; the sign of H turns the phase the other way.
+            phases[i] = w.phase0 - self.h.signum() * w.side.lambda * (pi - w.pi_init);
+            let p = w.side.nc + w.side.gamma_sq * v.cn * v.cn;
+            moduli[i] = (w.side.to_c3 * p).sqrt();
+        }
+        let a = Complex64::from_polar(moduli[0], phases[0]);
+        let b = Complex64::from_polar(moduli[1], phases[1]);
+        let q = self.d21 * self.omega * v.sn * v.cn * v.dn;
+        let c = Complex64::from_polar(1.0, phases[0] + phases[1]) * Complex64::new(self.h, -q)
+            / (moduli[0] * moduli[1]);
+        Ok(ThreeWavePoint {
+            a,
+            b,
+            c,
+            phi: 0.5 * (phases[0] - phases[1]),
+        })
+    }
+}
+
+impl ZeroH {
+    fn at(&self, t: f64) -> ThreeWavePoint {
+        let s = self.s_init + self.omega * t;
+        let v = self.jacobi.eval(s);
+        let big = self.u_big * (self.root_big * v.dn);
+        let small = self.u_small * (self.root_small * v.cn);
+        let c = -Complex64::i() * self.u_big * self.u_small * (self.root_small * v.sn);
+        // Zeros of cn at s = (2j+1)K crossed since s₀: each turns the small
+        // amplitude's phase by −π (the h → 0⁺ limit).
+        let count = |x: f64| ((x - self.k) / (2.0 * self.k)).floor();
+        let crossings = count(s) - count(self.s_init);
+        let small_phase = self.u_small.arg() - PI * crossings;
+        let big_phase = self.u_big.arg();
+        let (a, b, phi) = if self.a_is_big {
+            (big, small, 0.5 * (big_phase - small_phase))
+        } else {
+            (small, big, 0.5 * (small_phase - big_phase))
+        };
+        ThreeWavePoint { a, b, c, phi }
+    }
+}
+
+impl Homoclinic {
+    fn at(&self, t: f64) -> ThreeWavePoint {
+        let s = self.s_init + self.omega * t;
+        let sech = 1.0 / s.cosh();
+        ThreeWavePoint {
+            a: self.u_a * (self.root * sech),
+            b: self.u_b * (self.root * sech),
+            c: -Complex64::i() * self.u_a * self.u_b * (self.root * s.tanh()),
+            phi: 0.5 * (self.u_a.arg() - self.u_b.arg()),
+        }
+    }
+}
