@@ -49,3 +49,9 @@ pub const REL_SCALE_INVARIANCE: f64 = 1e-13;
 pub const ABS_FORMS_RAD: f64 = 1e-13;
 /// Imaginary part left by eqs. (delphi1), (delphi3), zero in exact arithmetic.
 pub const ABS_FORMS_IMAG: f64 = 1e-12;
+
+/// Trajectories (analytic and DOP853) against the mpmath reference over
+/// t ∈ [0, 20], absolute in the amplitudes (the target: 1e-8).
+pub const ABS_TRAJECTORY: f64 = 1e-8;
+/// N, J, H along a trajectory (the target: 1e-10).
+pub const ABS_INVARIANT_DRIFT: f64 = 1e-10;
