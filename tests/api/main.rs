@@ -7,3 +7,4 @@ mod helpers;
 mod openapi;
 mod precession;
 mod socket;
+mod trajectory;

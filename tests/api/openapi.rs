@@ -39,6 +39,7 @@ async fn document_lists_every_operation_and_error_schema() {
         ("/envelope", "post"),
         ("/precession", "get"),
         ("/precession", "post"),
+        ("/trajectory", "post"),
         ("/healthz", "get"),
         ("/readyz", "get"),
     ] {

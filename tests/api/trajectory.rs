@@ -1,0 +1,170 @@
+//! `/trajectory`: forms of input, models, CSV, limits and errors.
+
+use crate::helpers::{assert_error, post_json, send};
+use axum::body::Body;
+use axum::http::{Request, StatusCode};
+use serde_json::Value;
+
+const AMPLITUDES: &str = r#"{"amplitudes": {"a": {"re": 0.6, "im": 0}, "b": {"re": 0.3, "im": 0.1}, "c": {"re": 0.2, "im": -0.1}}}"#;
+const PENDULUM: &str = r#"{"pendulum": {"g": 9.81, "length": 1, "x": 0.02, "y": 0, "z": 0.03, "vx": 0, "vy": 0.01, "vz": 0}}"#;
+
+fn column<'a>(body: &'a Value, name: &str) -> &'a Vec<Value> {
+    body["series"][name]
+        .as_array()
+        .unwrap_or_else(|| panic!("no column {name} in {body}"))
+}
+
+#[tokio::test]
+async fn analytic_three_wave_is_columnar_and_consistent() {
+    let reply = post_json(
+        "/trajectory",
+        &format!(r#"{{"state": {AMPLITUDES}, "t_end": 20, "samples": 41}}"#),
+    )
+    .await;
+    assert_eq!(reply.status, StatusCode::OK, "{}", reply.json);
+    let body = &reply.json;
+    assert_eq!(body["model"], "three_wave");
+    assert_eq!(body["method"], "analytic");
+    assert_eq!(body["samples"], 41);
+    for name in [
+        "t", "a_re", "a_im", "b_re", "b_im", "c_re", "c_im", "abs_a", "abs_b", "abs_c", "phi",
+        "a_major", "a_minor",
+    ] {
+        assert_eq!(column(body, name).len(), 41, "{name}");
+    }
+    assert!(body["series"].get("x").is_none());
+    // Column identities and the invariants along the series.
+    let n = body["invariants"]["n"].as_f64().expect("n");
+    for i in 0..41 {
+        let get = |c: &str| column(body, c)[i].as_f64().expect("number");
+        let (aa, bb, cc) = (get("abs_a"), get("abs_b"), get("abs_c"));
+        assert!((get("a_major") - (aa + bb)).abs() < 1e-15);
+        assert!((aa * aa + bb * bb + 2.0 * cc * cc - n).abs() < 1e-12);
+    }
+    assert_eq!(column(body, "t")[40], 20.0);
+}
+
+#[tokio::test]
+async fn numerical_and_analytic_agree_through_the_api() {
+    let body = |method: &str| {
+        format!(r#"{{"state": {AMPLITUDES}, "method": "{method}", "periods": 2, "samples": 9}}"#)
+    };
+    let analytic = post_json("/trajectory", &body("analytic")).await;
+    let numerical = post_json("/trajectory", &body("numerical")).await;
+    assert_eq!(numerical.status, StatusCode::OK, "{}", numerical.json);
+    for name in ["a_re", "b_im", "c_re", "phi"] {
+        for (x, y) in column(&analytic.json, name)
+            .iter()
+            .zip(column(&numerical.json, name))
+        {
+            assert!(
+                (x.as_f64().expect("x") - y.as_f64().expect("y")).abs() < 1e-8,
+                "{name}"
+            );
+        }
+    }
+}
+
+#[tokio::test]
+async fn pendulum_models_add_the_bob() {
+    for model in ["three_wave", "cubic", "full"] {
+        let reply = post_json(
+            "/trajectory",
+            &format!(r#"{{"state": {PENDULUM}, "model": "{model}", "periods": 1, "samples": 50}}"#),
+        )
+        .await;
+        assert_eq!(reply.status, StatusCode::OK, "{model}: {}", reply.json);
+        for name in ["x", "y", "z", "vx", "vy", "vz", "energy", "lz"] {
+            assert_eq!(column(&reply.json, name).len(), 50, "{model} {name}");
+        }
+        let x0 = column(&reply.json, "x")[0].as_f64().expect("x");
+        assert!((x0 - 0.02).abs() < 1e-12, "{model}: x(0) = {x0}");
+    }
+}
+
+#[tokio::test]
+async fn csv_by_accept_header_or_query() {
+    let body = format!(r#"{{"state": {AMPLITUDES}, "times": [0, 1, 2.5]}}"#);
+    for (uri, accept) in [
+        ("/trajectory?format=csv", "application/json"),
+        ("/trajectory", "text/csv"),
+    ] {
+        let request = Request::post(uri)
+            .header("content-type", "application/json")
+            .header("accept", accept)
+            .body(Body::from(body.clone()))
+            .expect("request");
+        let response = tower::ServiceExt::oneshot(
+            swinging_spring::http::app(swinging_spring::http::AppState::new(&Default::default())),
+            request,
+        )
+        .await
+        .expect("response");
+        assert_eq!(response.status(), StatusCode::OK);
+        assert!(response.headers()["content-type"]
+            .to_str()
+            .expect("ct")
+            .starts_with("text/csv"));
+        let bytes = http_body_util::BodyExt::collect(response.into_body())
+            .await
+            .expect("body")
+            .to_bytes();
+        let text = String::from_utf8(bytes.to_vec()).expect("utf-8");
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next(),
+            Some("t,a_re,a_im,b_re,b_im,c_re,c_im,abs_a,abs_b,abs_c,phi,a_major,a_minor")
+        );
+        let rows: Vec<&str> = lines.collect();
+        assert_eq!(rows.len(), 3);
+        assert!(rows[2].starts_with("2.5,"));
+    }
+}
+
+#[tokio::test]
+async fn invalid_requests_are_422_naming_the_field() {
+    for (body, code, field) in [
+        (format!(r#"{{"state": {AMPLITUDES}, "t_end": 10, "samples": 0}}"#), "out_of_range", Some("samples")),
+        (format!(r#"{{"state": {AMPLITUDES}, "t_end": 10, "samples": 1000000000}}"#), "out_of_range", Some("samples")),
+        (format!(r#"{{"state": {AMPLITUDES}, "t_end": -1, "samples": 10}}"#), "out_of_range", Some("t_end")),
+        (format!(r#"{{"state": {AMPLITUDES}, "t_end": 1e12, "samples": 10}}"#), "out_of_range", Some("t_end")),
+        (format!(r#"{{"state": {AMPLITUDES}, "times": [0, 2, 1]}}"#), "out_of_range", Some("times")),
+        (format!(r#"{{"state": {AMPLITUDES}, "times": [-1, 2]}}"#), "out_of_range", Some("times")),
+        (format!(r#"{{"state": {AMPLITUDES}, "times": [0, 1], "t_end": 3, "samples": 4}}"#), "invalid_times", None),
+        (format!(r#"{{"state": {AMPLITUDES}, "model": "cubic", "t_end": 1, "samples": 4}}"#), "out_of_range", Some("model")),
+        (format!(r#"{{"state": {PENDULUM}, "model": "full", "method": "analytic", "t_end": 1, "samples": 4}}"#), "out_of_range", Some("method")),
+        (r#"{"state": {"invariants": {"n": 1, "j": 0, "h": 0}}, "periods": 2, "samples": 4}"#.to_string(), "out_of_range", Some("periods")),
+        (r#"{"state": {"pendulum": {"g": -9.81, "length": 1, "x": 0.02, "y": 0, "z": 0, "vx": 0, "vy": 0, "vz": 0}}, "model": "full", "t_end": 1, "samples": 4}"#.to_string(), "out_of_range", Some("state.pendulum.g")),
+        (r#"{"state": {}, "t_end": 1, "samples": 4}"#.to_string(), "invalid_state", Some("state")),
+    ] {
+        let reply = post_json("/trajectory", &body).await;
+        assert_error(&reply, StatusCode::UNPROCESSABLE_ENTITY, code, field);
+    }
+    let unknown_model = post_json(
+        "/trajectory",
+        &format!(r#"{{"state": {AMPLITUDES}, "model": "quantum", "t_end": 1, "samples": 4}}"#),
+    )
+    .await;
+    assert_error(
+        &unknown_model,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "invalid_body",
+        Some("model"),
+    );
+}
+
+#[tokio::test]
+async fn wrong_method_on_trajectory_is_405() {
+    let reply = send(
+        Request::get("/trajectory")
+            .body(Body::empty())
+            .expect("request"),
+    )
+    .await;
+    assert_error(
+        &reply,
+        StatusCode::METHOD_NOT_ALLOWED,
+        "method_not_allowed",
+        None,
+    );
+}
