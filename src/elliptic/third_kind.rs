@@ -92,37 +92,3 @@ pub fn lambda_pi_heuman(
     let f_inc = sin_eps * rf;
     Ok(lambda * k + FRAC_PI_2 - e * f_inc + k * (mc / 3.0) * sin_eps.powi(3) * rd)
 }
-
-/// Incomplete elliptic integral of the third kind in Jacobi's argument form,
-/// `Π(u; n | m) = ∫₀ᵘ dv / (1 − n sn² v)` for `0 ≤ u ≤ K`, from the Jacobi
-/// functions at `u` and the accurate `p = 1 − n sn² u`.
-///
-/// # Parameters
-/// - `sn, cn, dn`: the Jacobi functions at `u` (`sn ≥ 0`).
-/// - `n`: the characteristic, `n < 1`.
-/// - `p = 1 − n sn² u > 0`, computed by the caller without cancellation
-///   (for the swinging spring, `p = (1 − n) + n cn²`).
-///
-/// # Formula
-/// With `φ = am u`: `Π = sin φ R_F(cos²φ, Δ², 1) + (n/3) sin³φ R_J(cos²φ, Δ², 1, p)`,
-/// `Δ² = dn²` (DLMF 19.25.14).
-///
-/// # Examples
-/// ```
-/// use swinging_spring::elliptic::incomplete_pi;
-/// // m = 0, n = 0: Π(u) = u.
-/// let u: f64 = 0.7;
-/// let v = incomplete_pi(u.sin(), u.cos(), 1.0, 0.0, 1.0).unwrap();
-/// assert!((v - u).abs() < 1e-15);
-/// ```
-pub fn incomplete_pi(sn: f64, cn: f64, dn: f64, n: f64, p: f64) -> Result<f64, EllipticError> {
-    if sn == 0.0 {
-        return Ok(0.0);
-    }
-    let (c2, d2) = (cn * cn, dn * dn);
-    let rf = elliprf(c2, d2, 1.0)?;
-    if n == 0.0 {
-        return Ok(sn * rf);
-    }
-    Ok(sn * rf + n / 3.0 * sn * sn * sn * elliprj(c2, d2, 1.0, p)?)
-}

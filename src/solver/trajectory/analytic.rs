@@ -26,7 +26,7 @@
 //! - `P = 0`: `|C|` constant, phases rotate uniformly (the same formula, `m = 0`).
 //! - `|J| = N` (conical): `B = C = 0` (or `A = C = 0`), `A` constant.
 
-use crate::elliptic::{incomplete_pi, lambda_pi_carlson, EllipticError, JacobiElliptic};
+use crate::elliptic::{lambda_pi_carlson, EllipticError, JacobiElliptic, JacobiValues};
 use crate::solver::cubic::{pow2, roots, Reduced};
 use crate::solver::precession::jacobi::{sides, Modulus, Side};
 use crate::solver::state::Amplitudes;
@@ -283,32 +283,86 @@ fn unit(z: Complex64) -> Complex64 {
     }
 }
 
-/// `Π(s; γ²)` for any real `s`, by `Π(s + 2K) = Π(s) + 2Π(γ²)` and oddness.
+/// The Jacobi functions at `s`, with the reduction `s = 2kK + r` kept for `Π`.
+struct Reduction {
+    k: f64,
+    r_sign: f64,
+    /// `sn, cn, dn` at `|r| ≤ K`.
+    at_r: JacobiValues,
+    /// `F(am |r|)`-part `R_F(cn², dn², 1)`, shared by both waves.
+    rf: f64,
+}
+
+impl Reduction {
+    fn new(jacobi: &JacobiElliptic, s: f64) -> Result<Reduction, EllipticError> {
+        let (k, r) = jacobi.reduce(s);
+        let at_r = jacobi.eval(r.abs());
+        let rf = ellip::elliprf(at_r.cn * at_r.cn, at_r.dn * at_r.dn, 1.0)?;
+        Ok(Reduction {
+            k,
+            r_sign: if r < 0.0 { -1.0 } else { 1.0 },
+            at_r,
+            rf,
+        })
+    }
+
+    /// `(sn, cn, dn)` at `s` itself: `sn(s) = (−1)^k sn(r)`, `cn(s) = (−1)^k cn(r)`.
+    fn at_s(&self) -> (f64, f64, f64) {
+        let flip = if self.k % 2.0 != 0.0 { -1.0 } else { 1.0 };
+        (
+            flip * self.r_sign * self.at_r.sn,
+            flip * self.at_r.cn,
+            self.at_r.dn,
+        )
+    }
+
+    /// `Π(s; γ²)` by `Π(s + 2K) = Π(s) + 2Π(γ²)` and oddness; the incomplete
+    /// part `sn R_F + (n/3) sn³ R_J(cn², dn², 1, p)` with `p = (1 − n) + n cn²`
+    /// (DLMF 19.25.14).
+    fn pi(&self, wave: &Wave) -> Result<f64, EllipticError> {
+        let v = &self.at_r;
+        let side = &wave.side;
+        let inc = if v.sn == 0.0 {
+            0.0
+        } else {
+            let p = side.nc + side.gamma_sq * v.cn * v.cn;
+            let third = if side.gamma_sq == 0.0 {
+                0.0
+            } else {
+                side.gamma_sq / 3.0
+                    * v.sn
+                    * v.sn
+                    * v.sn
+                    * ellip::elliprj(v.cn * v.cn, v.dn * v.dn, 1.0, p)?
+            };
+            v.sn * self.rf + third
+        };
+        Ok(self.k * wave.pi_period + self.r_sign * inc)
+    }
+}
+
+/// `Π(s; γ²)` for any real `s`.
 fn pi_at(jacobi: &JacobiElliptic, wave: &Wave, s: f64) -> Result<f64, EllipticError> {
-    let (k, r) = jacobi.reduce(s);
-    let v = jacobi.eval(r.abs());
-    let side = &wave.side;
-    let p = side.nc + side.gamma_sq * v.cn * v.cn;
-    let inc = incomplete_pi(v.sn, v.cn, v.dn, side.gamma_sq, p)?;
-    Ok(k * wave.pi_period + r.signum() * inc)
+    Reduction::new(jacobi, s)?.pi(wave)
 }
 
 impl Regular {
     fn at(&self, t: f64) -> Result<ThreeWavePoint, EllipticError> {
         let s = self.s_init + self.omega * t;
-        let v = self.jacobi.eval(s);
+        let reduction = Reduction::new(&self.jacobi, s)?;
+        let (sn, cn, dn) = reduction.at_s();
         let mut phases = [0.0; 2];
         let mut moduli = [0.0; 2];
         for (i, w) in self.waves.iter().enumerate() {
-            let pi = pi_at(&self.jacobi, w, s)?;
+            let pi = reduction.pi(w)?;
             // λ carries |H|; the sign of H turns the phase the other way.
             phases[i] = w.phase0 - self.h.signum() * w.side.lambda * (pi - w.pi_init);
-            let p = w.side.nc + w.side.gamma_sq * v.cn * v.cn;
+            let p = w.side.nc + w.side.gamma_sq * cn * cn;
             moduli[i] = (w.side.to_c3 * p).sqrt();
         }
         let a = Complex64::from_polar(moduli[0], phases[0]);
         let b = Complex64::from_polar(moduli[1], phases[1]);
-        let q = self.d21 * self.omega * v.sn * v.cn * v.dn;
+        let q = self.d21 * self.omega * sn * cn * dn;
         let c = Complex64::from_polar(1.0, phases[0] + phases[1]) * Complex64::new(self.h, -q)
             / (moduli[0] * moduli[1]);
         Ok(ThreeWavePoint {
