@@ -2,6 +2,7 @@
 
 mod dop853;
 mod exact_forms;
+mod pendulum;
 mod properties;
 mod reference;
 #[path = "../support/table.rs"]

@@ -55,3 +55,27 @@ pub const ABS_FORMS_IMAG: f64 = 1e-12;
 pub const ABS_TRAJECTORY: f64 = 1e-8;
 /// N, J, H along a trajectory (the target: 1e-10).
 pub const ABS_INVARIANT_DRIFT: f64 = 1e-10;
+
+/// Relative drift of the energy (`energy_full` / `energy_cubic`) and of `L_z`
+/// along the DOP853 pendulum over 100 pendular periods, sampled 2000 times
+/// (each interval integrated afresh at `DOP853_TOL`; measured ≤ 7.2e-11 for
+/// the energy, ≤ 2.7e-12 for `L_z`).
+pub const REL_PENDULUM_DRIFT: f64 = 1e-8;
+/// The measuring procedure of the pendulum precession (period-averaged
+/// demodulated amplitudes, least-squares peaks) applied to the exact envelope:
+/// it must return the envelope's `Δφ` (measured: ≤ 4.9e-7 rad, from the
+/// averaging and the fits).
+pub const ABS_PRECESSION_PROCEDURE_RAD: f64 = 1e-5;
+/// Error of the pendulum's precession against the envelope at the smallest
+/// amplitude `ε = 0.005` (measured: 3.5e-4 rad full, 1.4e-3 rad cubic); the
+/// error is O(ε) (second-order frequency shifts accumulated over a pulsation
+/// period of O(1/ε) pendular periods).
+pub const ABS_PENDULUM_PRECESSION_RAD: f64 = 5e-3;
+/// Largest ratio of the precession errors at `ε/2` and `ε`: first-order
+/// convergence gives 0.5 (measured: 0.47–0.50).
+pub const MAX_PRECESSION_ERROR_RATIO: f64 = 0.6;
+/// Positions of the bob reconstructed by the three-wave model at `t = 0`,
+/// absolute in metres for excursions of a few cm (rounding of `κ` and the
+/// complex map; measured: 3.5e-18, and 2.8e-17 m/s for the velocities, which
+/// the map reproduces exactly at `t = 0`).
+pub const ABS_RECONSTRUCTION: f64 = 1e-12;
