@@ -50,6 +50,7 @@ impl AppState {
                 max_samples: config.max_samples,
                 max_pulsation_periods: config.max_pulsation_periods,
                 max_pendular_periods: config.max_pendular_periods,
+                time_budget_s: config.request_timeout_ms as f64 / 1000.0,
             },
             body_limit: config.body_limit,
             request_timeout: Duration::from_millis(config.request_timeout_ms),

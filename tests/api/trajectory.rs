@@ -168,3 +168,30 @@ async fn wrong_method_on_trajectory_is_405() {
         None,
     );
 }
+
+#[tokio::test]
+async fn work_predicted_past_the_time_limit_is_refused_up_front() {
+    let config = swinging_spring::config::Config {
+        request_timeout_ms: 200,
+        ..Default::default()
+    };
+    // 50 000 pendular periods (2π/ω_R ≈ 2 s) of the full model: seconds of work.
+    let body =
+        format!(r#"{{"state": {PENDULUM}, "model": "full", "t_end": 100000, "samples": 1000}}"#);
+    let reply = crate::helpers::send_with(
+        config,
+        Request::post("/trajectory")
+            .header("content-type", "application/json")
+            .body(Body::from(body))
+            .expect("request"),
+    )
+    .await;
+    assert_error(
+        &reply,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "out_of_range",
+        Some("t_end"),
+    );
+    let message = reply.json["error"]["message"].as_str().expect("message");
+    assert!(message.contains("predicted"), "{message}");
+}

@@ -77,6 +77,9 @@ pub struct Limits {
     pub max_pulsation_periods: f64,
     /// Longest span of the cubic and full models, in pendular periods `2π/ω_R`.
     pub max_pendular_periods: f64,
+    /// Time a request may take, in seconds: requests whose predicted cost
+    /// ([`predicted_seconds`]) exceeds it are refused before any work.
+    pub time_budget_s: f64,
 }
 
 impl Default for Limits {
@@ -85,8 +88,29 @@ impl Default for Limits {
             max_samples: 100_000,
             max_pulsation_periods: 10_000.0,
             max_pendular_periods: 100_000.0,
+            time_budget_s: 10.0,
         }
     }
+}
+
+/// Conservative cost per unit of work, in seconds, twice what
+/// `cargo bench --bench trajectory` measured on the 2-core development VM
+/// (see BENCHMARKS.md): per sample (analytic solution and output), per
+/// pulsation period of DOP853 on the three-wave equations, per pendular
+/// period of DOP853 on the cubic and full models.
+const COST_PER_SAMPLE_S: f64 = 2.0e-6;
+const COST_PER_PULSATION_PERIOD_S: f64 = 25e-6;
+const COST_PER_PENDULAR_PERIOD_S: f64 = 40e-6;
+
+/// Predicted run time of a request: samples, plus integration span for the
+/// numerical methods.
+pub fn predicted_seconds(samples: usize, method: Method, model: Model, span_periods: f64) -> f64 {
+    let integration = match (model, method) {
+        (Model::ThreeWave, Method::Analytic) => 0.0,
+        (Model::ThreeWave, Method::Numerical) => span_periods * COST_PER_PULSATION_PERIOD_S,
+        (Model::Cubic | Model::Full, _) => span_periods * COST_PER_PENDULAR_PERIOD_S,
+    };
+    samples as f64 * COST_PER_SAMPLE_S + integration
 }
 
 /// The columns of a trajectory, one entry per sample time.
@@ -203,7 +227,7 @@ pub fn compute(request: &TrajectoryRequest, limits: &Limits) -> Result<Trajector
     let envelope = Envelope::new(&invariants, Alpha::default())?;
     let times = sample_times(&request.times, &envelope, limits)?;
     let t_end = times.last().copied().unwrap_or(0.0);
-    match model {
+    let span_periods = match model {
         Model::ThreeWave => {
             let reference = envelope.period.unwrap_or(2.0 * PI / envelope.ep_frequency);
             if t_end > limits.max_pulsation_periods * reference {
@@ -215,6 +239,7 @@ pub fn compute(request: &TrajectoryRequest, limits: &Limits) -> Result<Trajector
                     ),
                 ));
             }
+            t_end / reference
         }
         Model::Cubic | Model::Full => {
             let p = pendulum
@@ -230,7 +255,18 @@ pub fn compute(request: &TrajectoryRequest, limits: &Limits) -> Result<Trajector
                     ),
                 ));
             }
+            t_end / pendular
         }
+    };
+    let predicted = predicted_seconds(times.len(), method, model, span_periods);
+    if predicted > limits.time_budget_s {
+        return Err(invalid(
+            "t_end",
+            format!(
+                "this request is predicted to take about {predicted:.1} s, over the request time limit of {} s: ask for fewer samples or a shorter span",
+                limits.time_budget_s
+            ),
+        ));
     }
     let series = match (model, method) {
         (Model::ThreeWave, Method::Analytic) => {
