@@ -201,3 +201,33 @@ fn degenerate_states_have_finite_solutions() {
         }
     }
 }
+
+/// Starting exactly at a turning point (the paper's `|C(0)|² = C2²`): the
+/// analytic solution reproduces the initial amplitudes to rounding (not to the
+/// `√ε` a naive inversion of `sn²` would give) and follows DOP853.
+#[test]
+fn turning_point_starts_are_exact() {
+    use swinging_spring::solver::trajectory::amplitudes_at_turning_point;
+    use swinging_spring::solver::{h_max, Invariants};
+    for (j, f) in [
+        (0.3, 0.4),
+        (0.7, 0.9),
+        (0.05, 0.05),
+        (0.5, 0.0),
+        (-0.4, -0.3),
+    ] {
+        let inv = Invariants::new(1.0, j, f * h_max(1.0, j)).expect("valid");
+        let state = amplitudes_at_turning_point(&inv).expect("amplitudes");
+        let an = three_wave(state, Method::Analytic, 10.0, 101);
+        let d0 =
+            (an.a[0] - state.a).norm() + (an.b[0] - state.b).norm() + (an.c[0] - state.c).norm();
+        assert!(d0 < 1e-14, "j={j} f={f}: initial amplitudes off by {d0:e}");
+        let nu = three_wave(state, Method::Numerical, 10.0, 101);
+        for i in 0..an.t.len() {
+            let d = (an.a[i] - nu.a[i]).norm()
+                + (an.b[i] - nu.b[i]).norm()
+                + (an.c[i] - nu.c[i]).norm();
+            assert!(d < 1e-9, "j={j} f={f}: {d:e} at t = {}", an.t[i]);
+        }
+    }
+}

@@ -137,7 +137,7 @@ impl AnalyticThreeWave {
             let modulus = Modulus::new(&r)?;
             let jacobi = JacobiElliptic::with_complement(modulus.m, modulus.mc)?;
             let k = jacobi.quarter_period();
-            let s_init = initial_argument(&jacobi, c_sq0 - r.c3_sq, r.d21, q0 >= 0.0, k);
+            let s_init = initial_argument(&jacobi, c_sq0 - r.c3_sq, r.d21, q0, omega, modulus.mc)?;
             let (side_a, side_b) = if a_is_big {
                 (plus, minus)
             } else {
@@ -194,8 +194,10 @@ impl AnalyticThreeWave {
             let s_init = if n_small == 0.0 {
                 0.0
             } else {
-                let s0 = (c0.norm() / root_small).min(1.0);
-                let base = incomplete_f_of_sn(s0, modulus.m)?;
+                // C3² = 0, C2² = N_small, ν√N = √N_big.
+                let x2 = c_sq0 / n_small;
+                let base =
+                    amplitude_argument(x2, q0, n_small * omega, modulus.m, modulus.mc)?.min(k);
                 if q0 >= 0.0 {
                     base
                 } else {
@@ -254,24 +256,39 @@ impl AnalyticThreeWave {
     }
 }
 
-/// `F(arcsin x | m)` for `0 ≤ x ≤ 1`.
-fn incomplete_f_of_sn(x: f64, m: f64) -> Result<f64, EllipticError> {
-    crate::elliptic::incomplete_f(x * x, (1.0 - x) * (1.0 + x), 1.0 - m)
+/// `F(φ | m)` for the amplitude `φ ∈ [0, π/2]` of a point with
+/// `sn² = sin²φ = x2` and `|sn cn dn| = |q|/scale`. Near `φ = π/2` (a turning
+/// point of `|C|²` at `C2²`) `cos²φ` is taken from `q` rather than from `1 − x2`,
+/// which would leave it with the rounding of `|C|²` and put the argument
+/// `O(√ε)` off the turning point.
+fn amplitude_argument(x2: f64, q: f64, scale: f64, m: f64, mc: f64) -> Result<f64, EllipticError> {
+    let x2 = x2.clamp(0.0, 1.0);
+    let cos2 = if x2 <= 0.5 {
+        1.0 - x2
+    } else {
+        let dn = (mc + m * (1.0 - x2)).sqrt(); // √(1 − m sn²)
+        let cn = q.abs() / (scale * x2.sqrt() * dn);
+        (cn * cn).min(0.5)
+    };
+    crate::elliptic::incomplete_f(x2, cos2, mc)
 }
 
 /// `s₀` with `sn² s₀ = (|C₀|² − C3²)/(C2² − C3²)` on the branch where
-/// `d(sn²)/ds` has the sign of `Im(A B C*)`: `[0, K]` rising, `(K, 2K)` falling.
-fn initial_argument(jacobi: &JacobiElliptic, above_c3: f64, d21: f64, rising: bool, k: f64) -> f64 {
+/// `d(sn²)/ds` has the sign of `q = Im(A B C*)`: `[0, K]` rising, `(K, 2K)` falling.
+fn initial_argument(
+    jacobi: &JacobiElliptic,
+    above_c3: f64,
+    d21: f64,
+    q: f64,
+    omega: f64,
+    mc: f64,
+) -> Result<f64, EllipticError> {
     if d21 == 0.0 {
-        return 0.0;
+        return Ok(0.0);
     }
-    let x = (above_c3 / d21).clamp(0.0, 1.0).sqrt();
-    let base = incomplete_f_of_sn(x, jacobi.m()).unwrap_or(0.0).min(k);
-    if rising {
-        base
-    } else {
-        2.0 * k - base
-    }
+    let k = jacobi.quarter_period();
+    let base = amplitude_argument(above_c3 / d21, q, d21 * omega, jacobi.m(), mc)?.min(k);
+    Ok(if q >= 0.0 { base } else { 2.0 * k - base })
 }
 
 fn unit(z: Complex64) -> Complex64 {
