@@ -284,6 +284,8 @@ impl SeriesDto {
     fn to_csv(&self) -> String {
         let cols = self.columns();
         let mut out = String::with_capacity(self.t.len() * cols.len() * 24);
+        // Shortest round-trip representation, as in the JSON body.
+        let mut number = ryu::Buffer::new();
         let header: Vec<&str> = cols.iter().map(|(n, _)| *n).collect();
         out.push_str(&header.join(","));
         out.push('\n');
@@ -292,7 +294,7 @@ impl SeriesDto {
                 if k > 0 {
                     out.push(',');
                 }
-                out.push_str(&c[i].to_string());
+                out.push_str(number.format(c[i]));
             }
             out.push('\n');
         }
