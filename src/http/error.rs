@@ -29,6 +29,11 @@ pub struct ErrorDetail {
     pub field: Option<String>,
     /// Human-readable explanation, naming the value and the bound.
     pub message: String,
+    /// Machine-readable particulars, when there are any (e.g. the offending
+    /// `h` and `h_max` of an approximate inverse outside the domain).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<Object>)]
+    pub details: Option<serde_json::Value>,
 }
 
 /// An error answered as JSON with a status code.
@@ -42,6 +47,8 @@ pub struct ApiError {
     pub field: Option<String>,
     /// See [`ErrorDetail::message`].
     pub message: String,
+    /// See [`ErrorDetail::details`].
+    pub details: Option<serde_json::Value>,
 }
 
 impl ApiError {
@@ -52,7 +59,14 @@ impl ApiError {
             code,
             field: None,
             message: message.into(),
+            details: None,
         }
+    }
+
+    /// Attach machine-readable particulars.
+    pub fn with_details(mut self, details: serde_json::Value) -> Self {
+        self.details = Some(details);
+        self
     }
 
     /// Attach the offending field.
@@ -130,6 +144,7 @@ impl IntoResponse for ApiError {
                 code: self.code.to_string(),
                 field: self.field,
                 message: self.message,
+                details: self.details,
             },
         };
         (self.status, axum::Json(body)).into_response()

@@ -7,6 +7,7 @@ pub mod envelope;
 pub mod error;
 pub mod extract;
 pub mod health;
+pub mod inverse;
 pub mod precession;
 pub mod trajectory;
 
@@ -70,6 +71,7 @@ impl AppState {
     tags(
         (name = "envelope", description = "Envelope of a state: roots, pulsation, period, precession, regime"),
         (name = "precession", description = "Exact precession angle and the paper's approximations"),
+        (name = "inverse", description = "Initial conditions for a prescribed pulsation and precession"),
         (name = "trajectory", description = "Time series of the amplitudes and of the bob: analytic, numerical, cubic and full models"),
         (name = "health", description = "Liveness and readiness probes"),
     )
@@ -84,6 +86,7 @@ fn routes() -> OpenApiRouter<AppState> {
             precession::precession_get
         ))
         .routes(routes!(trajectory::trajectory_post))
+        .routes(routes!(inverse::inverse_post))
         .routes(routes!(health::healthz))
         .routes(routes!(health::readyz))
 }

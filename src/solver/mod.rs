@@ -6,6 +6,7 @@ pub mod alpha;
 pub mod cubic;
 pub mod envelope;
 pub mod error;
+pub mod inverse;
 pub mod precession;
 pub mod regime;
 pub mod state;

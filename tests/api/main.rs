@@ -4,6 +4,7 @@
 mod envelope;
 mod errors;
 mod helpers;
+mod inverse;
 mod openapi;
 mod precession;
 mod socket;

@@ -40,6 +40,7 @@ async fn document_lists_every_operation_and_error_schema() {
         ("/precession", "get"),
         ("/precession", "post"),
         ("/trajectory", "post"),
+        ("/inverse", "post"),
         ("/healthz", "get"),
         ("/readyz", "get"),
     ] {

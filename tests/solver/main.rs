@@ -2,6 +2,7 @@
 
 mod dop853;
 mod exact_forms;
+mod inverse;
 mod pendulum;
 mod properties;
 mod reference;

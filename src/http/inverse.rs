@@ -1,0 +1,294 @@
+//! `/inverse`: initial conditions for a prescribed envelope (the paper's
+//! Question 2), approximately (InverseJH) or exactly.
+
+use super::dto::ComplexDto;
+use super::error::{ApiError, ErrorBody};
+use super::extract::ApiJson;
+use super::AppState;
+use crate::solver::inverse::{inverse_approximate, inverse_exact, Inverse, InverseError, Target};
+use crate::solver::trajectory::amplitudes_at_turning_point;
+use crate::solver::trajectory::pendulum::PendulumParams;
+use crate::solver::{Alpha, Envelope, InvalidInput};
+use axum::extract::State;
+use axum::http::StatusCode;
+use axum::Json;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+/// Which inverse.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum InverseMethod {
+    /// Damped Newton on the exact map (default).
+    Exact,
+    /// The paper's closed form, eq. (InverseJH).
+    Approximate,
+}
+
+/// The spring for which the bob's initial state is wanted.
+#[derive(Debug, Clone, Copy, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SpringDto {
+    /// Gravity, > 0.
+    pub g: f64,
+    /// Equilibrium length, > 0.
+    pub length: f64,
+}
+
+/// A target envelope. Exactly one of `precession_deg`, `precession_rad`.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"n": 1.0, "p": 0.9, "precession_deg": 30.0}))]
+pub struct InverseRequest {
+    /// Scale `N` of the three-wave amplitudes, in `[1e-100, 1e100]`.
+    pub n: f64,
+    /// Pulsation amplitude `P ∈ [0, 1]` (P = 1 only with zero precession).
+    pub p: f64,
+    /// Precession per pulsation in degrees, `|Δφ| ≤ 90`; its sign is given to `J`.
+    #[serde(default)]
+    pub precession_deg: Option<f64>,
+    /// The same in radians, `|Δφ| ≤ π/2`.
+    #[serde(default)]
+    pub precession_rad: Option<f64>,
+    /// `exact` (default) or `approximate`.
+    #[serde(default)]
+    pub method: Option<InverseMethod>,
+    /// `α ∈ [0, 1]` of `Z0 = (N + α|J|)/2` in (InverseJH), and of the exact
+    /// solve's starting point; default 0.458.
+    #[serde(default)]
+    pub alpha: Option<f64>,
+    /// Also return the bob's initial position and velocity for this spring
+    /// (ModSolA–C inverted). The amplitude scale is `√N/κ`: choose `n` small
+    /// for motion the three-wave equations describe well.
+    #[serde(default)]
+    pub pendulum: Option<SpringDto>,
+}
+
+/// An envelope: `P` and `Δφ`.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct EnvelopeTarget {
+    /// Pulsation amplitude.
+    pub p: f64,
+    /// Precession per pulsation, radians.
+    pub precession_rad: f64,
+    /// The same in degrees.
+    pub precession_deg: f64,
+}
+
+/// Invariants.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct InverseInvariants {
+    /// `N`.
+    pub n: f64,
+    /// `J`.
+    pub j: f64,
+    /// `H`.
+    pub h: f64,
+}
+
+/// The three-wave amplitudes.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct AmplitudesOut {
+    /// `A`.
+    pub a: ComplexDto,
+    /// `B`.
+    pub b: ComplexDto,
+    /// `C`.
+    pub c: ComplexDto,
+}
+
+/// The bob's initial state.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct BobOut {
+    /// Gravity.
+    pub g: f64,
+    /// Equilibrium length.
+    pub length: f64,
+    /// Position (pivot at (0, 0, length), z up, origin at equilibrium).
+    pub x: f64,
+    /// See `x`.
+    pub y: f64,
+    /// See `x`.
+    pub z: f64,
+    /// Velocity.
+    pub vx: f64,
+    /// See `vx`.
+    pub vy: f64,
+    /// See `vx`.
+    pub vz: f64,
+}
+
+/// Initial conditions: the paper's choice `|C(0)|² = C2²`, Manley–Rowe `|A|²`,
+/// `|B|²`, all phases zero (`C` signed by `H`).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct InitialConditions {
+    /// The amplitudes.
+    pub amplitudes: AmplitudesOut,
+    /// The bob, when a spring was given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pendulum: Option<BobOut>,
+}
+
+/// An inverse.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct InverseResponse {
+    /// Method used.
+    pub method: InverseMethod,
+    /// The invariants found.
+    pub invariants: InverseInvariants,
+    /// Initial conditions with these invariants.
+    pub initial_conditions: InitialConditions,
+    /// `P`, `Δφ` of the exact forward solve from `initial_conditions` (end to end).
+    pub achieved: EnvelopeTarget,
+    /// The target as requested.
+    pub target: EnvelopeTarget,
+    /// Iterations of the exact solve (0 for closed forms).
+    pub iterations: u32,
+}
+
+fn angle(p: f64, rad: f64) -> EnvelopeTarget {
+    EnvelopeTarget {
+        p,
+        precession_rad: rad,
+        precession_deg: rad.to_degrees(),
+    }
+}
+
+fn inverse_error(e: InverseError) -> ApiError {
+    match e {
+        InverseError::OutsideDomain { j, h, h_max } => ApiError::new(
+            StatusCode::UNPROCESSABLE_ENTITY,
+            "outside_accessible_domain",
+            InverseError::OutsideDomain { j, h, h_max }.to_string(),
+        )
+        .with_field("p")
+        .with_details(serde_json::json!({"j": j, "h": h, "h_max": h_max, "hint": "method \"exact\" reaches this target"})),
+        InverseError::Unreachable(m) => {
+            ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "unreachable_target", m).with_field("p")
+        }
+        InverseError::NotConverged(it) => ApiError::new(
+            StatusCode::UNPROCESSABLE_ENTITY,
+            "not_converged",
+            InverseError::NotConverged(it).to_string(),
+        ),
+        InverseError::Solver(e) => e.into(),
+    }
+}
+
+/// Invariants and initial conditions for a target envelope.
+#[utoipa::path(
+    post,
+    path = "/inverse",
+    tag = "inverse",
+    request_body(content = InverseRequest, examples(
+        ("exact" = (value = json!({"n": 1.0, "p": 0.9, "precession_deg": 30.0}))),
+        ("approximate, with the bob" = (value = json!({"n": 0.001, "p": 0.9, "precession_deg": 45.0, "method": "approximate", "pendulum": {"g": 9.81, "length": 1.0}}))),
+    )),
+    responses(
+        (status = 200, description = "Invariants, initial conditions, and the envelope they achieve", body = InverseResponse),
+        (status = 400, description = "Malformed JSON", body = ErrorBody),
+        (status = 415, description = "Not JSON", body = ErrorBody),
+        (status = 422, description = "Invalid or unreachable target; approximate inverse outside the domain (with `details.h`, `details.h_max`)", body = ErrorBody),
+    )
+)]
+pub async fn inverse_post(
+    State(state): State<AppState>,
+    ApiJson(request): ApiJson<InverseRequest>,
+) -> Result<Json<InverseResponse>, ApiError> {
+    let rad = match (request.precession_deg, request.precession_rad) {
+        (Some(d), None) => InvalidInput::finite("precession_deg", d)
+            .map_err(|e| ApiError::invalid("", e))?
+            .to_radians(),
+        (None, Some(r)) => r,
+        _ => {
+            return Err(ApiError::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "invalid_body",
+                "give exactly one of `precession_deg` and `precession_rad`",
+            ))
+        }
+    };
+    let target = Target::new(request.p, rad).map_err(|mut e| {
+        if e.field == "precession" {
+            e.field = if request.precession_deg.is_some() {
+                "precession_deg"
+            } else {
+                "precession_rad"
+            };
+        }
+        ApiError::invalid("", e)
+    })?;
+    let alpha = request
+        .alpha
+        .map(Alpha::new)
+        .transpose()
+        .map_err(|e| ApiError::invalid("", e))?
+        .unwrap_or_default();
+    let n = request.n;
+    crate::solver::Invariants::new(n, 0.0, 0.0).map_err(|e| ApiError::invalid("", e))?;
+    let spring = request
+        .pendulum
+        .map(|s| PendulumParams::new(s.g, s.length, None))
+        .transpose()
+        .map_err(|e| ApiError::invalid("pendulum", e))?;
+    let method = request.method.unwrap_or(InverseMethod::Exact);
+    // The target as requested (degrees echoed exactly when given in degrees).
+    let target_out = EnvelopeTarget {
+        p: target.p,
+        precession_rad: target.precession_rad,
+        precession_deg: request
+            .precession_deg
+            .unwrap_or(target.precession_rad.to_degrees()),
+    };
+    state
+        .solver
+        .run(move || {
+            let Inverse {
+                invariants,
+                iterations,
+            } = match method {
+                InverseMethod::Exact => inverse_exact(n, target, alpha),
+                InverseMethod::Approximate => inverse_approximate(n, target, alpha),
+            }
+            .map_err(inverse_error)?;
+            let amps = amplitudes_at_turning_point(&invariants)?;
+            let achieved = amps
+                .invariants()
+                .map_err(crate::solver::SolverError::from)?;
+            let env = Envelope::new(&achieved, Alpha::default())?;
+            let c = |z: num_complex::Complex64| ComplexDto { re: z.re, im: z.im };
+            let pendulum = spring.map(|params| {
+                let y = params.reconstruct(amps.a, amps.b, amps.c, 0.0);
+                BobOut {
+                    g: params.g,
+                    length: params.length,
+                    x: y[0],
+                    y: y[1],
+                    z: y[2],
+                    vx: y[3],
+                    vy: y[4],
+                    vz: y[5],
+                }
+            });
+            Ok(Json(InverseResponse {
+                method,
+                invariants: InverseInvariants {
+                    n: invariants.n(),
+                    j: invariants.j(),
+                    h: invariants.h(),
+                },
+                initial_conditions: InitialConditions {
+                    amplitudes: AmplitudesOut {
+                        a: c(amps.a),
+                        b: c(amps.b),
+                        c: c(amps.c),
+                    },
+                    pendulum,
+                },
+                achieved: angle(env.p, env.precession_rad),
+                target: target_out,
+                iterations,
+            }))
+        })
+        .await
+}

@@ -1,0 +1,289 @@
+//! The inverse problem, the paper's Question 2: invariants `(J, H)` for a
+//! prescribed pulsation amplitude `P` and precession angle `Δφ`.
+//!
+//! - Approximate: eq. (InverseJH), `J = N(1−P) sin Δφ`,
+//!   `H = (√Z0/2) N(1−P) cos Δφ`, `Z0 = (N + α|J|)/2`; often outside the
+//!   accessible domain for weak pulsation.
+//! - Exact: the exact map `(J, H) → (P(J,H), Δφ(J,H))` (eqs. Pana, dphi) solved
+//!   by a damped 2-D Newton iteration in `(j, θ)` with `J = N j`,
+//!   `H = h_max(N, J) cos θ`, which keeps every iterate inside the domain and
+//!   is smooth at its edge (`P ∝ √(h_max² − H²) ∝ sin θ` there).
+//!
+//! # Reachable targets
+//! `P ∈ [0, 1]`, `|Δφ| ≤ 90°`; the sign of `Δφ` is given to `J` (`H ≥ 0`), so
+//! that `Δφ = ±90°` (`H = 0`) needs no special sign rule. Edges:
+//! `Δφ = ±90°` is `H = 0`, `J = ±N(1−P)` exactly; `P = 0` is the
+//! elliptic-parabolic edge `H = h_max(N, J)` with `Δφ` the EP limit, a 1-D
+//! solve for `J`; `Δφ = 0` is `J = 0`, a 1-D solve for `H`; `P = 1` is only the
+//! homoclinic orbit `J = H = 0` (no precession), so `P = 1` with `Δφ ≠ 0` is
+//! refused (every such `Δφ` is approached as `P → 1`).
+
+use super::error::{InvalidInput, InvalidKind, SolverError};
+use super::state::{h_max, Invariants};
+use super::tol::H_MAX_ACCEPT_REL;
+use super::{Alpha, Envelope};
+use std::f64::consts::FRAC_PI_2;
+
+/// Residual reached by the exact inverse in both `P` and `Δφ` (radians).
+pub const INVERSE_TOL: f64 = 1e-13;
+/// Iteration cap of the Newton and bracketing solves.
+pub const INVERSE_MAX_ITER: u32 = 80;
+
+/// A validated target envelope.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Target {
+    /// Pulsation amplitude `P ∈ [0, 1]`.
+    pub p: f64,
+    /// Precession per pulsation, `|Δφ| ≤ π/2`.
+    pub precession_rad: f64,
+}
+
+impl Target {
+    /// Validate `p` and `Δφ` (radians).
+    pub fn new(p: f64, precession_rad: f64) -> Result<Target, InvalidInput> {
+        let p = InvalidInput::finite("p", p)?;
+        let d = InvalidInput::finite("precession", precession_rad)?;
+        if !(0.0..=1.0).contains(&p) {
+            return Err(InvalidInput::new(
+                "p",
+                InvalidKind::OutOfRange,
+                format!("p = {p} is outside [0, 1]"),
+            ));
+        }
+        if d.abs() > FRAC_PI_2 {
+            return Err(InvalidInput::new(
+                "precession",
+                InvalidKind::OutOfRange,
+                format!(
+                    "|Δφ| = {}° exceeds 90°: the precession per pulsation lies in [−90°, 90°]",
+                    d.abs().to_degrees()
+                ),
+            ));
+        }
+        Ok(Target {
+            p,
+            precession_rad: d,
+        })
+    }
+}
+
+/// Why an inverse has no answer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum InverseError {
+    /// The approximate formulas land outside the accessible domain.
+    #[error("the approximate inverse (InverseJH) gives h = {h}, beyond h_max(n, j = {j}) = {h_max}: outside the accessible domain; method \"exact\" reaches this target")]
+    OutsideDomain {
+        /// `J` of the approximate formula.
+        j: f64,
+        /// `H` of the approximate formula.
+        h: f64,
+        /// `h_max(N, J)`.
+        h_max: f64,
+    },
+    /// The target is not the envelope of any motion.
+    #[error("{0}")]
+    Unreachable(String),
+    /// The iteration did not reach the tolerance (should not happen).
+    #[error("the exact inverse did not converge in {0} iterations")]
+    NotConverged(u32),
+    /// A solver failure.
+    #[error(transparent)]
+    Solver(#[from] SolverError),
+}
+
+impl From<InvalidInput> for InverseError {
+    fn from(e: InvalidInput) -> Self {
+        InverseError::Solver(SolverError::Invalid(e))
+    }
+}
+
+/// An inverse: the invariants and the iterations it took.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inverse {
+    /// The invariants found.
+    pub invariants: Invariants,
+    /// Newton or bracketing iterations (0 for closed forms).
+    pub iterations: u32,
+}
+
+/// eq. (InverseJH).
+pub fn inverse_approximate(n: f64, target: Target, alpha: Alpha) -> Result<Inverse, InverseError> {
+    let (p, d) = (target.p, target.precession_rad);
+    let j = n * (1.0 - p) * d.sin();
+    let z0 = 0.5 * (n + alpha.value() * j.abs());
+    let h = 0.5 * z0.sqrt() * n * (1.0 - p) * d.cos();
+    let edge = h_max(n, j);
+    if h > edge * (1.0 + H_MAX_ACCEPT_REL) {
+        return Err(InverseError::OutsideDomain { j, h, h_max: edge });
+    }
+    Ok(Inverse {
+        invariants: Invariants::new(n, j, h)?,
+        iterations: 0,
+    })
+}
+
+/// `(P, |Δφ|)` of the normalised state `N = 1`, `j ≥ 0`, `h = h_max(1, j) cos θ`.
+fn forward(j: f64, theta: f64) -> Result<(f64, f64), InverseError> {
+    let h = theta.cos() * h_max(1.0, j);
+    let env = Envelope::new(&Invariants::new(1.0, j, h)?, Alpha::default())?;
+    Ok((env.p, env.precession_rad.abs()))
+}
+
+/// The exact inverse.
+pub fn inverse_exact(n: f64, target: Target, alpha: Alpha) -> Result<Inverse, InverseError> {
+    let sign = if target.precession_rad < 0.0 {
+        -1.0
+    } else {
+        1.0
+    };
+    let (p, t) = (target.p, target.precession_rad.abs());
+    let (j, h, iterations) = if p == 1.0 {
+        if t != 0.0 {
+            return Err(InverseError::Unreachable(
+                "P = 1 is only the homoclinic orbit j = h = 0, which has no precession (and an infinite period); every Δφ in (0°, 90°] is approached as P → 1: ask for P < 1".to_string(),
+            ));
+        }
+        (0.0, 0.0, 0)
+    } else if t == FRAC_PI_2 {
+        (1.0 - p, 0.0, 0)
+    } else if p == 0.0 {
+        // The elliptic-parabolic edge, accepted just beyond the rounded h_max so
+        // that P = 0 exactly; Δφ rises from 0 (j = 0) to π/2 (j = 1).
+        let on_edge = |j: f64| h_max(1.0, j) * (1.0 + 2.0 * f64::EPSILON);
+        let f = |j: f64| -> Result<f64, InverseError> {
+            let env = Envelope::new(&Invariants::new(1.0, j, on_edge(j))?, Alpha::default())?;
+            Ok(env.precession_rad - t)
+        };
+        let (j, it) = bracket(f, 0.0, 1.0)?;
+        (j, on_edge(j), it)
+    } else if t == 0.0 {
+        // Planar: P falls from 1 (h = 0) to 0 (h = h00).
+        let h00 = h_max(1.0, 0.0);
+        let f = |h: f64| -> Result<f64, InverseError> {
+            let env = Envelope::new(&Invariants::new(1.0, 0.0, h)?, Alpha::default())?;
+            Ok(p - env.p)
+        };
+        let (h, it) = bracket(f, 0.0, h00)?;
+        (0.0, h, it)
+    } else {
+        newton(p, t, alpha)?
+    };
+    let invariants = Invariants::new(n, sign * n * j, n * n.sqrt() * h)?;
+    Ok(Inverse {
+        invariants,
+        iterations,
+    })
+}
+
+/// A root of an increasing `f` on `[lo, hi]` with `f(lo) ≤ 0 ≤ f(hi)`, by
+/// bisection safeguarding the secant (Illinois) step.
+fn bracket<F>(f: F, lo: f64, hi: f64) -> Result<(f64, u32), InverseError>
+where
+    F: Fn(f64) -> Result<f64, InverseError>,
+{
+    let (mut a, mut b) = (lo, hi);
+    let (mut fa, mut fb) = (f(a)?, f(b)?);
+    for it in 1..=INVERSE_MAX_ITER {
+        if fa.abs() <= INVERSE_TOL {
+            return Ok((a, it));
+        }
+        if fb.abs() <= INVERSE_TOL {
+            return Ok((b, it));
+        }
+        let secant = b - fb * (b - a) / (fb - fa);
+        let mid = 0.5 * (a + b);
+        let x = if secant > a && secant < b && it % 3 != 0 {
+            secant
+        } else {
+            mid
+        };
+        let fx = f(x)?;
+        if fx <= 0.0 {
+            a = x;
+            fa = fx;
+        } else {
+            b = x;
+            fb = fx;
+        }
+        if b - a <= 4.0 * f64::EPSILON * b.abs().max(f64::MIN_POSITIVE) {
+            return Ok((if fa.abs() < fb.abs() { a } else { b }, it));
+        }
+    }
+    Err(InverseError::NotConverged(INVERSE_MAX_ITER))
+}
+
+/// Damped Newton in `(j, θ)` on `(0, 1) × (0, π/2)`, from the approximate
+/// inverse projected into the domain; central-difference Jacobian.
+fn newton(p: f64, t: f64, alpha: Alpha) -> Result<(f64, f64, u32), InverseError> {
+    let j_in = |x: f64| x.clamp(1e-12, 1.0 - 1e-12);
+    let theta_in = |x: f64| x.clamp(1e-9, FRAC_PI_2 - 1e-12);
+    let j0 = j_in((1.0 - p) * t.sin());
+    let z0 = 0.5 * (1.0 + alpha.value() * j0);
+    let h0 = 0.5 * z0.sqrt() * (1.0 - p) * t.cos();
+    let edge = h_max(1.0, j0);
+    let mut j = j0;
+    let mut theta = if h0 < edge {
+        theta_in((h0 / edge).acos())
+    } else {
+        // Beyond the edge: start at the θ where the linearised P ≈ 4 h_max θ /√(s/2) is the target.
+        let s = (1.0 + 3.0 * j0 * j0).sqrt();
+        theta_in(p * (0.5 * s).sqrt() / (4.0 * edge))
+    };
+    let residual = |j: f64, theta: f64| -> Result<[f64; 2], InverseError> {
+        let (pp, tt) = forward(j, theta)?;
+        Ok([pp - p, tt - t])
+    };
+    let norm = |r: [f64; 2]| r[0].abs().max(r[1].abs());
+    let mut r = residual(j, theta)?;
+    for it in 1..=INVERSE_MAX_ITER {
+        if norm(r) <= INVERSE_TOL {
+            return Ok((j, theta.cos() * h_max(1.0, j), it - 1));
+        }
+        // Jacobian by central differences, steps kept inside the domain.
+        let dj = 1e-7 * j.min(1.0 - j);
+        let dt = 1e-7 * theta.min(FRAC_PI_2 - theta);
+        let (rj1, rj0) = (residual(j + dj, theta)?, residual(j - dj, theta)?);
+        let (rt1, rt0) = (residual(j, theta + dt)?, residual(j, theta - dt)?);
+        let jac = [
+            [
+                (rj1[0] - rj0[0]) / (2.0 * dj),
+                (rt1[0] - rt0[0]) / (2.0 * dt),
+            ],
+            [
+                (rj1[1] - rj0[1]) / (2.0 * dj),
+                (rt1[1] - rt0[1]) / (2.0 * dt),
+            ],
+        ];
+        let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+        if !(det.is_finite() && det != 0.0) {
+            return Err(InverseError::NotConverged(it));
+        }
+        let step_j = (jac[1][1] * r[0] - jac[0][1] * r[1]) / det;
+        let step_t = (jac[0][0] * r[1] - jac[1][0] * r[0]) / det;
+        // Damping: stay strictly inside, and reduce the residual.
+        let mut scale = 1.0;
+        let mut accepted = false;
+        for _ in 0..60 {
+            let (nj, nt) = (j - scale * step_j, theta - scale * step_t);
+            if nj > 0.0 && nj < 1.0 && nt > 0.0 && nt < FRAC_PI_2 {
+                let nr = residual(nj, nt)?;
+                if norm(nr) < norm(r) {
+                    j = nj;
+                    theta = nt;
+                    r = nr;
+                    accepted = true;
+                    break;
+                }
+            }
+            scale *= 0.5;
+        }
+        if !accepted {
+            // No descent left: the residual is at the level of rounding.
+            if norm(r) <= 100.0 * INVERSE_TOL {
+                return Ok((j, theta.cos() * h_max(1.0, j), it));
+            }
+            return Err(InverseError::NotConverged(it));
+        }
+    }
+    Err(InverseError::NotConverged(INVERSE_MAX_ITER))
+}
