@@ -20,6 +20,9 @@ import os
 import sys
 
 import mpmath
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from table_io import write_or_check  # noqa: E402
 from mpmath import mp, mpf, mpc
 
 WORKING_DPS = 120     # working precision for all tabulated values
@@ -548,39 +551,12 @@ def render():
 def main(argv):
     check = "--check" in argv[1:]
     text = render()
-    rows = text.count("\n") - 1
     print("worst relative |quad-closed|/|closed|: dphi %s (%s), period %s (%s)" % (
         mpmath.nstr(STATS["dphi"][0], 3), STATS["dphi"][1],
         mpmath.nstr(STATS["period"][0], 3), STATS["period"][1]))
     print("max |appendix_c - exact dphi| = %s rad (%s)" % (
         mpmath.nstr(STATS["appc_vs_exact"][0], 3), STATS["appc_vs_exact"][1]))
-    if not check:
-        with open(CSV_PATH, "w", newline="\n") as fh:
-            fh.write(text)
-        print("wrote %d rows to %s" % (rows, CSV_PATH))
-        return 0
-    try:
-        with open(CSV_PATH, newline="") as fh:
-            old = fh.read()
-    except FileNotFoundError:
-        print("CHECK FAILED: %s does not exist" % CSV_PATH)
-        return 1
-    if old == text:
-        print("OK: %s is up to date (%d rows)" % (CSV_PATH, rows))
-        return 0
-    old_l, new_l = old.splitlines(), text.splitlines()
-    print("CHECK FAILED: %s differs from regenerated table" % CSV_PATH)
-    print("  committed rows: %d, regenerated rows: %d" % (len(old_l) - 1, len(new_l) - 1))
-    shown = 0
-    for i in range(max(len(old_l), len(new_l))):
-        a = old_l[i] if i < len(old_l) else "<missing>"
-        b = new_l[i] if i < len(new_l) else "<missing>"
-        if a != b:
-            shown += 1
-            if shown <= 5:
-                print("  line %d:\n    committed:   %s\n    regenerated: %s" % (i + 1, a, b))
-    print("  %d differing line(s)" % shown)
-    return 1
+    return write_or_check(CSV_PATH, text, check)
 
 
 if __name__ == "__main__":

@@ -41,6 +41,9 @@ import sys
 import time
 
 import mpmath
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from table_io import write_or_check  # noqa: E402
 from mpmath import mp, mpf, mpc
 
 WORKING_DPS = 30          # mp.odefun precision for the tabulated values
@@ -280,32 +283,6 @@ def render():
     return "\n".join(traj) + "\n", "\n".join(cs) + "\n"
 
 
-def compare(path, text):
-    """True if the file at path equals text; prints a short diff otherwise."""
-    try:
-        with open(path, newline="") as fh:
-            old = fh.read()
-    except FileNotFoundError:
-        print("CHECK FAILED: %s does not exist" % path)
-        return False
-    if old == text:
-        print("OK: %s is up to date (%d rows)" % (path, text.count("\n") - 1))
-        return True
-    old_l, new_l = old.splitlines(), text.splitlines()
-    print("CHECK FAILED: %s differs from regenerated table" % path)
-    print("  committed rows: %d, regenerated rows: %d" % (len(old_l) - 1, len(new_l) - 1))
-    shown = 0
-    for i in range(max(len(old_l), len(new_l))):
-        a = old_l[i] if i < len(old_l) else "<missing>"
-        b = new_l[i] if i < len(new_l) else "<missing>"
-        if a != b:
-            shown += 1
-            if shown <= 5:
-                print("  line %d:\n    committed:   %s\n    regenerated: %s" % (i + 1, a, b))
-    print("  %d differing line(s)" % shown)
-    return False
-
-
 def main(argv):
     check = "--check" in argv[1:]
     t0 = time.time()
@@ -319,15 +296,8 @@ def main(argv):
     print("precision check %s: max |odefun dps %d - dps %d| = %s; %d/%d written strings identical"
           % (label, WORKING_DPS, CHECK_DPS, mpmath.nstr(d, 3), same, total))
     print("elapsed %.1f s" % (time.time() - t0))
-    if not check:
-        for path, text in ((TRAJ_PATH, traj_text), (CASES_PATH, cases_text)):
-            with open(path, "w", newline="\n") as fh:
-                fh.write(text)
-            print("wrote %d rows to %s" % (text.count("\n") - 1, path))
-        return 0
-    ok = compare(TRAJ_PATH, traj_text)
-    ok = compare(CASES_PATH, cases_text) and ok
-    return 0 if ok else 1
+    status = write_or_check(TRAJ_PATH, traj_text, check)
+    return write_or_check(CASES_PATH, cases_text, check) or status
 
 
 if __name__ == "__main__":

@@ -90,7 +90,7 @@ impl Side {
     }
 }
 
-/// The `+` and `−` sides of a reduced state with `0 < J < N`.
+/// The `+` and `−` sides of a reduced state with `0 ≤ J < N`.
 pub(crate) fn sides(state: &Reduced, roots: &Roots) -> [Side; 2] {
     let (j, h) = (state.j, state.h);
     let half_j = 0.5 * j;
