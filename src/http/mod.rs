@@ -8,6 +8,7 @@ pub mod error;
 pub mod extract;
 pub mod health;
 pub mod inverse;
+pub mod map;
 pub mod precession;
 pub mod trajectory;
 
@@ -72,6 +73,7 @@ impl AppState {
         (name = "envelope", description = "Envelope of a state: roots, pulsation, period, precession, regime"),
         (name = "precession", description = "Exact precession angle and the paper's approximations"),
         (name = "inverse", description = "Initial conditions for a prescribed pulsation and precession"),
+        (name = "map", description = "Grids over the accessible domain: the data of the paper's contour figures"),
         (name = "trajectory", description = "Time series of the amplitudes and of the bob: analytic, numerical, cubic and full models"),
         (name = "health", description = "Liveness and readiness probes"),
     )
@@ -87,6 +89,7 @@ fn routes() -> OpenApiRouter<AppState> {
         ))
         .routes(routes!(trajectory::trajectory_post))
         .routes(routes!(inverse::inverse_post))
+        .routes(routes!(map::map_get))
         .routes(routes!(health::healthz))
         .routes(routes!(health::readyz))
 }

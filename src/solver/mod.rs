@@ -7,6 +7,7 @@ pub mod cubic;
 pub mod envelope;
 pub mod error;
 pub mod inverse;
+pub mod map;
 pub mod precession;
 pub mod regime;
 pub mod state;

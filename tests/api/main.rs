@@ -5,6 +5,7 @@ mod envelope;
 mod errors;
 mod helpers;
 mod inverse;
+mod map;
 mod openapi;
 mod precession;
 mod socket;

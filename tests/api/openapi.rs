@@ -41,6 +41,7 @@ async fn document_lists_every_operation_and_error_schema() {
         ("/precession", "post"),
         ("/trajectory", "post"),
         ("/inverse", "post"),
+        ("/map", "get"),
         ("/healthz", "get"),
         ("/readyz", "get"),
     ] {

@@ -3,6 +3,7 @@
 mod dop853;
 mod exact_forms;
 mod inverse;
+mod map;
 mod pendulum;
 mod properties;
 mod reference;
