@@ -78,6 +78,19 @@ fn bench(c: &mut Criterion) {
             black_box(precession_theta(&prepared[i].3))
         })
     });
+    c.bench_function(
+        "map 200 x 200 (envelopes in parallel, errors, best alpha)",
+        |b| {
+            b.iter(|| {
+                black_box(swinging_spring::solver::map::map(
+                    1.0,
+                    200,
+                    200,
+                    Alpha::default(),
+                ))
+            })
+        },
+    );
     c.bench_function("all three exact forms from invariants", |b| {
         let mut i = 0;
         b.iter(|| {

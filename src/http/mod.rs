@@ -129,7 +129,9 @@ pub fn app(state: AppState) -> Router {
         .layer(CatchPanicLayer::custom(panic_response))
         .layer(axum::middleware::map_response(error::json_error_bodies))
         .layer(cors(&state))
-        .layer(CompressionLayer::new())
+        // Fastest gzip: large bodies (maps, trajectories) would otherwise spend
+        // far longer in compression than in the solver.
+        .layer(CompressionLayer::new().quality(tower_http::CompressionLevel::Fastest))
         .layer(TimeoutLayer::with_status_code(
             StatusCode::SERVICE_UNAVAILABLE,
             state.request_timeout,

@@ -13,8 +13,11 @@ use std::f64::consts::SQRT_2;
 /// Most grid points of one map.
 pub const MAX_MAP_POINTS: usize = 250_000;
 
-/// Golden-section iterations of the search for the best `α` (bracket shrinks
-/// by 0.618 each: 60 iterations reach the resolution of a double).
+/// Resolution of the search for the best `α` (the paper quotes 3 digits; the
+/// golden section needs about 24 evaluations for 1e-5).
+const ALPHA_RESOLUTION: f64 = 1e-5;
+
+/// Iteration cap of that search.
 const ALPHA_SEARCH_ITER: usize = 60;
 
 /// One grid point.
@@ -180,25 +183,52 @@ fn point(n: f64, j: f64, h: f64, alpha: Alpha) -> Result<MapPoint, SolverError> 
 }
 
 /// Golden-section search on `α ∈ [0, 1]` of the largest |error| of (Optform)
-/// over the grid (the optimal formula moves monotonically from DGC, α = 0, to
-/// the alternative, α = 1, at every point, so this maximum is unimodal in α
-/// wherever the two have errors of opposite sign, as the paper observed).
+/// over the grid (the maximum is unimodal in α wherever DGC, α = 0, and the
+/// alternative, α = 1, err on opposite sides, as the paper observed).
+///
+/// At every point the optimal formula's value moves monotonically in α from
+/// the DGC value to the alternative one, so its |error| is at most
+/// `max(|e_DGC|, |e_alt|)`. With the points sorted by that bound, each
+/// evaluation stops as soon as the bound falls below the running maximum:
+/// exact, and only a few hundred points are visited.
 fn best_alpha(n: f64, j: &[f64], edges: &[f64], u: &[f64], points: &[Vec<MapPoint>]) -> (f64, f64) {
+    let mut candidates: Vec<(f64, f64, f64, f64)> = Vec::with_capacity(j.len() * u.len());
+    for (i, row) in points.iter().enumerate() {
+        for (k, pt) in row.iter().enumerate() {
+            let bound = pt
+                .error_deg_dgc
+                .abs()
+                .max(pt.error_deg_alternative.abs())
+                .to_radians();
+            candidates.push((
+                bound * (1.0 + 1e-12),
+                j[i],
+                u[k] * edges[i],
+                pt.precession_rad,
+            ));
+        }
+    }
+    candidates.sort_by(|x, y| y.0.total_cmp(&x.0));
+    // The largest bounds first, then the rest in parallel chunks, each starting
+    // from that maximum and stopping at its first bound below its running one.
+    let scan = |chunk: &[(f64, f64, f64, f64)], alpha: f64, mut worst: f64| -> f64 {
+        for &(bound, ji, h, exact) in chunk {
+            if bound <= worst {
+                break;
+            }
+            // (Optform), as in `Approximations::new`, for j > 0, h ≥ 0.
+            let v = (ji * (n + alpha * ji).sqrt()).atan2(2.0 * SQRT_2 * h);
+            worst = worst.max((v - exact).abs());
+        }
+        worst
+    };
+    let head = candidates.len().min(1024);
     let max_error = |alpha: f64| -> f64 {
-        j.par_iter()
-            .zip(edges)
-            .zip(points)
-            .map(|((&ji, &edge), row)| {
-                row.iter()
-                    .zip(u)
-                    .map(|(pt, &uk)| {
-                        let h = uk * edge;
-                        let v = (ji * (n + alpha * ji).sqrt()).atan2(2.0 * SQRT_2 * h);
-                        (v - pt.precession_rad).abs()
-                    })
-                    .fold(0.0, f64::max)
-            })
-            .reduce(|| 0.0, f64::max)
+        let first = scan(&candidates[..head], alpha, 0.0);
+        candidates[head..]
+            .par_chunks(4096)
+            .map(|chunk| scan(chunk, alpha, first))
+            .reduce(|| first, f64::max)
     };
     let ratio = 0.5 * (5f64.sqrt() - 1.0);
     let (mut a, mut b) = (0.0f64, 1.0f64);
@@ -219,7 +249,7 @@ fn best_alpha(n: f64, j: &[f64], edges: &[f64], u: &[f64], points: &[Vec<MapPoin
             d = a + ratio * (b - a);
             fd = max_error(d);
         }
-        if b - a < 1e-12 {
+        if b - a < ALPHA_RESOLUTION {
             break;
         }
     }
