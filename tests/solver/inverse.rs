@@ -38,9 +38,12 @@ fn exact_inverse_round_trips_over_a_grid() {
     let mut most_iterations = 0;
     let (mut approx_outside, mut approx_total) = (0, 0);
     let (mut approx_dp, mut approx_dphi): (f64, f64) = (0.0, 0.0);
+    println!("approximate inverse by P: P | max |ΔP| | max |Δ(Δφ)| (deg) | outside the domain");
     for &p in &[
         0.01, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 0.99, 0.999,
     ] {
+        let (mut row_dp, mut row_dphi, mut row_out, mut row_n): (f64, f64, u32, u32) =
+            (0.0, 0.0, 0, 0);
         for &deg in &[
             0.5, 1.0, 5.0, 10.0, 20.0, 30.0, 45.0, 60.0, 75.0, 85.0, 89.0, 89.9, -30.0,
         ] {
@@ -71,11 +74,21 @@ fn exact_inverse_round_trips_over_a_grid() {
                     let (ap, ad) = achieved(&a.invariants);
                     approx_dp = approx_dp.max((ap - p).abs());
                     approx_dphi = approx_dphi.max((ad - target.precession_rad).abs());
+                    row_dp = row_dp.max((ap - p).abs());
+                    row_dphi = row_dphi.max((ad - target.precession_rad).abs());
                 }
-                Err(InverseError::OutsideDomain { .. }) => approx_outside += 1,
+                Err(InverseError::OutsideDomain { .. }) => {
+                    approx_outside += 1;
+                    row_out += 1;
+                }
                 Err(e) => panic!("{e}"),
             }
+            row_n += 1;
         }
+        println!(
+            "  {p} | {row_dp:.4} | {:.3} | {row_out}/{row_n}",
+            row_dphi.to_degrees()
+        );
     }
     println!("exact inverse: worst residual {worst_direct:.2e}; worst round trip through the amplitudes {worst:.2e} at {worst_at}; at most {most_iterations} iterations");
     println!(
