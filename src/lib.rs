@@ -12,6 +12,7 @@
 pub mod config;
 pub mod elliptic;
 pub mod http;
+pub mod plot;
 pub mod solver;
 pub mod startup;
 pub mod telemetry;

@@ -9,6 +9,7 @@ pub mod extract;
 pub mod health;
 pub mod inverse;
 pub mod map;
+pub mod plot;
 pub mod precession;
 pub mod trajectory;
 
@@ -74,6 +75,7 @@ impl AppState {
         (name = "precession", description = "Exact precession angle and the paper's approximations"),
         (name = "inverse", description = "Initial conditions for a prescribed pulsation and precession"),
         (name = "map", description = "Grids over the accessible domain: the data of the paper's contour figures"),
+        (name = "plot", description = "The paper's pictures as SVG"),
         (name = "trajectory", description = "Time series of the amplitudes and of the bob: analytic, numerical, cubic and full models"),
         (name = "health", description = "Liveness and readiness probes"),
     )
@@ -90,6 +92,9 @@ fn routes() -> OpenApiRouter<AppState> {
         .routes(routes!(trajectory::trajectory_post))
         .routes(routes!(inverse::inverse_post))
         .routes(routes!(map::map_get))
+        .routes(routes!(plot::bloom_get))
+        .routes(routes!(plot::map_get))
+        .routes(routes!(plot::trajectory_get))
         .routes(routes!(health::healthz))
         .routes(routes!(health::readyz))
 }

@@ -7,6 +7,7 @@ mod helpers;
 mod inverse;
 mod map;
 mod openapi;
+mod plot;
 mod precession;
 mod socket;
 mod trajectory;

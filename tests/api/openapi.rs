@@ -42,6 +42,9 @@ async fn document_lists_every_operation_and_error_schema() {
         ("/trajectory", "post"),
         ("/inverse", "post"),
         ("/map", "get"),
+        ("/plot/bloom.svg", "get"),
+        ("/plot/map.svg", "get"),
+        ("/plot/trajectory.svg", "get"),
         ("/healthz", "get"),
         ("/readyz", "get"),
     ] {

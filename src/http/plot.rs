@@ -1,0 +1,306 @@
+//! `/plot/*.svg`: the paper's pictures, recomputed on demand.
+
+use super::error::{ApiError, ErrorBody};
+use super::extract::ApiQuery;
+use super::AppState;
+use crate::plot::{bloom::bloom_svg, map::map_svg, trajectory::trajectory_svg};
+use crate::solver::inverse::{inverse_exact, Target};
+use crate::solver::map::map;
+use crate::solver::trajectory::amplitudes_at_turning_point;
+use crate::solver::trajectory::analytic::AnalyticThreeWave;
+use crate::solver::{Alpha, Envelope, InvalidInput, InvalidKind, Invariants, SolverError};
+use axum::extract::State;
+use axum::http::{header, StatusCode};
+use axum::response::{IntoResponse, Response};
+use serde::Deserialize;
+use std::f64::consts::PI;
+use utoipa::{IntoParams, ToSchema};
+
+/// A state for a picture: invariants `n, j, h`, or a target `p` + `precession_deg`
+/// (reached with the exact inverse).
+#[derive(Debug, Clone, Copy, Deserialize, IntoParams)]
+#[serde(deny_unknown_fields)]
+#[into_params(parameter_in = Query)]
+pub struct PlotStateQuery {
+    /// `N` (default 1).
+    pub n: Option<f64>,
+    /// `J` (with `h`).
+    pub j: Option<f64>,
+    /// `H` (with `j`).
+    pub h: Option<f64>,
+    /// Target pulsation amplitude (with `precession_deg`).
+    pub p: Option<f64>,
+    /// Target precession per pulsation, degrees (with `p`).
+    pub precession_deg: Option<f64>,
+    /// Pulsation periods to draw (trajectory only; default 3, at most 50).
+    pub periods: Option<f64>,
+}
+
+impl PlotStateQuery {
+    fn invariants(&self) -> Result<Invariants, ApiError> {
+        let n = self.n.unwrap_or(1.0);
+        match (self.j, self.h, self.p, self.precession_deg) {
+            (Some(j), Some(h), None, None) => {
+                Invariants::new(n, j, h).map_err(|e| ApiError::invalid("", e))
+            }
+            (None, None, Some(p), Some(deg)) => {
+                let target = Target::new(
+                    p,
+                    InvalidInput::finite("precession_deg", deg)
+                        .map_err(|e| ApiError::invalid("", e))?
+                        .to_radians(),
+                )
+                .map_err(|e| ApiError::invalid("", e))?;
+                let inverse = inverse_exact(n, target, Alpha::default()).map_err(|e| {
+                    ApiError::new(
+                        StatusCode::UNPROCESSABLE_ENTITY,
+                        "unreachable_target",
+                        e.to_string(),
+                    )
+                    .with_field("p")
+                })?;
+                Ok(inverse.invariants)
+            }
+            _ => Err(ApiError::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "invalid_state",
+                "give either `j` and `h` (with optional `n`) or `p` and `precession_deg`",
+            )),
+        }
+    }
+}
+
+/// Which quantity a map shows.
+#[derive(Debug, Clone, Copy, Deserialize, ToSchema, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Quantity {
+    /// Exact Δφ in degrees (Fig. NumAna).
+    Precession,
+    /// Exact P (Fig. Pamp).
+    Pulsation,
+    /// Error of (DulCush), degrees (Fig. DgcAna A).
+    ErrorDgc,
+    /// Error of (Altform), degrees (Fig. DgcAna B).
+    ErrorAlternative,
+    /// Error of (Optform), degrees (Fig. DgcAna C).
+    ErrorOptimal,
+    /// Error of Appendix C, degrees.
+    ErrorAppendixC,
+    /// `p_approx − p` (Fig. Pamp C).
+    ErrorPApprox,
+}
+
+/// Query of `/plot/map.svg`.
+#[derive(Debug, Clone, Copy, Deserialize, IntoParams)]
+#[serde(deny_unknown_fields)]
+#[into_params(parameter_in = Query)]
+pub struct PlotMapQuery {
+    /// What to show.
+    pub quantity: Quantity,
+    /// `N` (default 1).
+    pub n: Option<f64>,
+    /// Grid points in `j` (default 60, 2…400).
+    pub nj: Option<u64>,
+    /// Grid points in `h` (default 60, 2…400).
+    pub nh: Option<u64>,
+    /// `α` (default 0.458).
+    pub alpha: Option<f64>,
+}
+
+/// Sampled `t`, `|A|, |B|, |C|` and `φ`.
+type Samples = (Vec<f64>, [Vec<f64>; 3], Vec<f64>);
+
+/// What a map shows: title, unit, and the value of a grid point.
+type MapQuantity = (
+    &'static str,
+    &'static str,
+    fn(&crate::solver::map::MapPoint) -> Option<f64>,
+);
+
+fn svg(body: String) -> Response {
+    ([(header::CONTENT_TYPE, "image/svg+xml")], body).into_response()
+}
+
+fn plot_failed(e: crate::plot::PlotError) -> ApiError {
+    ApiError::internal(e)
+}
+
+/// Samples of the analytic solution from the paper's initial condition.
+fn series(inv: &Invariants, t_end: f64, samples: usize) -> Result<Samples, SolverError> {
+    let solution = AnalyticThreeWave::new(&amplitudes_at_turning_point(inv)?)?;
+    let mut t = Vec::with_capacity(samples);
+    let mut abs: [Vec<f64>; 3] = Default::default();
+    let mut phi = Vec::with_capacity(samples);
+    for i in 0..samples {
+        let ti = t_end * i as f64 / (samples - 1) as f64;
+        let p = solution.at(ti)?;
+        t.push(ti);
+        abs[0].push(p.a.norm());
+        abs[1].push(p.b.norm());
+        abs[2].push(p.c.norm());
+        phi.push(p.phi);
+    }
+    Ok((t, abs, phi))
+}
+
+/// The bloom: `A_maj` against `φ` over about 180° of precession (Fig. Blooms).
+#[utoipa::path(get, path = "/plot/bloom.svg", tag = "plot", params(PlotStateQuery),
+    responses(
+        (status = 200, description = "SVG picture", content_type = "image/svg+xml", body = String),
+        (status = 400, description = "Bad query", body = ErrorBody),
+        (status = 422, description = "Invalid state or target", body = ErrorBody),
+    ))]
+pub async fn bloom_get(
+    State(state): State<AppState>,
+    ApiQuery(q): ApiQuery<PlotStateQuery>,
+) -> Result<Response, ApiError> {
+    let inv = q.invariants()?;
+    let body = state
+        .solver
+        .run(move || {
+            let env = Envelope::new(&inv, Alpha::default())?;
+            let Some(period) = env.period else {
+                return Err(ApiError::invalid(
+                    "",
+                    InvalidInput::new(
+                        "j",
+                        InvalidKind::OutOfRange,
+                        "the homoclinic orbit has no pulsation to draw".to_string(),
+                    ),
+                ));
+            };
+            let turn = env.precession_rad.abs();
+            let periods = if turn > 0.0 {
+                (PI / turn).ceil().min(200.0)
+            } else {
+                2.0
+            };
+            let samples = ((periods * 200.0) as usize).clamp(200, 40_000);
+            let (_, abs, phi) = series(&inv, periods * period, samples)?;
+            let a_major: Vec<f64> = abs[0].iter().zip(&abs[1]).map(|(a, b)| a + b).collect();
+            let title = format!(
+                "Bloom: P = {:.3}, Δφ = {:.2}° ({} pulsations)",
+                env.p,
+                env.precession_rad.to_degrees(),
+                periods
+            );
+            bloom_svg(&a_major, &phi, &title).map_err(plot_failed)
+        })
+        .await?;
+    Ok(svg(body))
+}
+
+/// `|A|, |B|, |C|` and `φ` against time.
+#[utoipa::path(get, path = "/plot/trajectory.svg", tag = "plot", params(PlotStateQuery),
+    responses(
+        (status = 200, description = "SVG picture", content_type = "image/svg+xml", body = String),
+        (status = 400, description = "Bad query", body = ErrorBody),
+        (status = 422, description = "Invalid state", body = ErrorBody),
+    ))]
+pub async fn trajectory_get(
+    State(state): State<AppState>,
+    ApiQuery(q): ApiQuery<PlotStateQuery>,
+) -> Result<Response, ApiError> {
+    let inv = q.invariants()?;
+    let periods = q.periods.unwrap_or(3.0);
+    if !(periods.is_finite() && periods > 0.0 && periods <= 50.0) {
+        return Err(ApiError::invalid(
+            "",
+            InvalidInput::new(
+                "periods",
+                InvalidKind::OutOfRange,
+                format!("periods = {periods} must lie in (0, 50]"),
+            ),
+        ));
+    }
+    let body = state
+        .solver
+        .run(move || {
+            let env = Envelope::new(&inv, Alpha::default())?;
+            let span = periods * env.period.unwrap_or(2.0 * PI / env.ep_frequency);
+            let (t, abs, phi) = series(&inv, span, 2000)?;
+            let title = format!(
+                "n = {}, j = {}, h = {:.4}: P = {:.3}, Δφ = {:.2}°",
+                inv.n(),
+                inv.j(),
+                inv.h(),
+                env.p,
+                env.precession_rad.to_degrees()
+            );
+            trajectory_svg(&t, [&abs[0], &abs[1], &abs[2]], &phi, &title).map_err(plot_failed)
+        })
+        .await?;
+    Ok(svg(body))
+}
+
+/// A heat map over the accessible domain with the `h_max` curve and a colour bar.
+#[utoipa::path(get, path = "/plot/map.svg", tag = "plot", params(PlotMapQuery),
+    responses(
+        (status = 200, description = "SVG picture", content_type = "image/svg+xml", body = String),
+        (status = 400, description = "Bad query", body = ErrorBody),
+        (status = 422, description = "Out-of-range parameter", body = ErrorBody),
+    ))]
+pub async fn map_get(
+    State(state): State<AppState>,
+    ApiQuery(q): ApiQuery<PlotMapQuery>,
+) -> Result<Response, ApiError> {
+    let (nj, nh) = (q.nj.unwrap_or(60), q.nh.unwrap_or(60));
+    for (field, v) in [("nj", nj), ("nh", nh)] {
+        if !(2..=400).contains(&v) {
+            return Err(ApiError::invalid(
+                "",
+                InvalidInput::new(
+                    field,
+                    InvalidKind::OutOfRange,
+                    format!("{field} = {v} must lie in [2, 400]"),
+                ),
+            ));
+        }
+    }
+    let alpha = q
+        .alpha
+        .map(Alpha::new)
+        .transpose()
+        .map_err(|e| ApiError::invalid("", e))?
+        .unwrap_or_default();
+    let n = q.n.unwrap_or(1.0);
+    let quantity = q.quantity;
+    let body = state
+        .solver
+        .run(move || {
+            let m = map(n, nj, nh, alpha)?;
+            let (title, unit, pick): MapQuantity = match quantity {
+                Quantity::Precession => ("Exact precession Δφ, eq. (dphi)", "degrees", |p| {
+                    Some(p.precession_rad.to_degrees())
+                }),
+                Quantity::Pulsation => ("Pulsation amplitude P, eq. (Pana)", "P", |p| Some(p.p)),
+                Quantity::ErrorDgc => ("Error of the DGC formula (DulCush)", "degrees", |p| {
+                    Some(p.error_deg_dgc)
+                }),
+                Quantity::ErrorAlternative => (
+                    "Error of the alternative formula (Altform)",
+                    "degrees",
+                    |p| Some(p.error_deg_alternative),
+                ),
+                Quantity::ErrorOptimal => {
+                    ("Error of the optimal formula (Optform)", "degrees", |p| {
+                        Some(p.error_deg_optimal)
+                    })
+                }
+                Quantity::ErrorAppendixC => ("Error of Appendix C", "degrees", |p| {
+                    Some(p.error_deg_appendix_c)
+                }),
+                Quantity::ErrorPApprox => ("Error of P_approx (Papprox)", "P", |p| {
+                    Some(p.error_p_approx)
+                }),
+            };
+            let values: Vec<Vec<Option<f64>>> = m
+                .points
+                .iter()
+                .map(|row| row.iter().map(pick).collect())
+                .collect();
+            map_svg(n, &m.j, &m.h_max, &m.u, &values, title, unit).map_err(plot_failed)
+        })
+        .await?;
+    Ok(svg(body))
+}
