@@ -32,7 +32,10 @@ pub struct PlotStateQuery {
     pub p: Option<f64>,
     /// Target precession per pulsation, degrees (with `p`).
     pub precession_deg: Option<f64>,
-    /// Pulsation periods to draw (trajectory only; default 3, at most 50).
+    /// Pulsation periods to draw: trajectory default 3; bloom default enough
+    /// for about 180° of total precession (the paper's choice); at most 50 and
+    /// 200 respectively. A commensurate Δφ closes into a star after the right
+    /// number (80° → 9 pulsations, nine points).
     pub periods: Option<f64>,
 }
 
@@ -155,6 +158,19 @@ pub async fn bloom_get(
     ApiQuery(q): ApiQuery<PlotStateQuery>,
 ) -> Result<Response, ApiError> {
     let inv = q.invariants()?;
+    if let Some(p) = q.periods {
+        if !(p.is_finite() && p > 0.0 && p <= 200.0) {
+            return Err(ApiError::invalid(
+                "",
+                InvalidInput::new(
+                    "periods",
+                    InvalidKind::OutOfRange,
+                    format!("periods = {p} must lie in (0, 200]"),
+                ),
+            ));
+        }
+    }
+    let requested = q.periods;
     let body = state
         .solver
         .run(move || {
@@ -170,11 +186,11 @@ pub async fn bloom_get(
                 ));
             };
             let turn = env.precession_rad.abs();
-            let periods = if turn > 0.0 {
+            let periods = requested.unwrap_or(if turn > 0.0 {
                 (PI / turn).ceil().min(200.0)
             } else {
                 2.0
-            };
+            });
             let samples = ((periods * 200.0) as usize).clamp(200, 40_000);
             let (_, abs, phi) = series(&inv, periods * period, samples)?;
             let a_major: Vec<f64> = abs[0].iter().zip(&abs[1]).map(|(a, b)| a + b).collect();

@@ -53,6 +53,12 @@ async fn bloom_has_two_series_axes_and_title() {
     assert!(texts.iter().any(|t| t.contains("A_maj cos φ")));
     let (polylines, _) = parts(&svg("/plot/bloom.svg?n=1&j=0.3&h=0.05").await);
     assert!(polylines >= 2);
+    // 80°: nine pulsations close the nine-pointed star.
+    let (_, texts) = parts(&svg("/plot/bloom.svg?p=0.9&precession_deg=80&periods=9").await);
+    assert!(
+        texts.iter().any(|t| t.contains("(9 pulsations)")),
+        "{texts:?}"
+    );
 }
 
 #[tokio::test]
