@@ -91,6 +91,8 @@ pub enum Quantity {
     ErrorAppendixC,
     /// `p_approx − p` (Fig. Pamp C).
     ErrorPApprox,
+    /// The schematic of Fig. QED with the special solutions marked (no grid).
+    Regimes,
 }
 
 /// Query of `/plot/map.svg`.
@@ -273,6 +275,11 @@ pub async fn map_get(
             ));
         }
     }
+    if q.quantity == Quantity::Regimes {
+        return Ok(svg(
+            crate::plot::regimes::regimes_svg().map_err(plot_failed)?
+        ));
+    }
     let alpha = q
         .alpha
         .map(Alpha::new)
@@ -309,6 +316,7 @@ pub async fn map_get(
                 Quantity::ErrorPApprox => ("Error of P_approx (Papprox)", "P", |p| {
                     Some(p.error_p_approx)
                 }),
+                Quantity::Regimes => ("", "", |_| None),
             };
             let values: Vec<Vec<Option<f64>>> = m
                 .points

@@ -2,6 +2,7 @@
 
 pub mod bloom;
 pub mod map;
+pub mod regimes;
 pub mod trajectory;
 
 /// Picture size: readable at 800 × 600.

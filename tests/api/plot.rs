@@ -96,6 +96,18 @@ async fn maps_have_the_edge_curve_and_a_colour_bar() {
 }
 
 #[tokio::test]
+async fn regimes_schematic_marks_the_special_solutions() {
+    let (polylines, texts) = parts(&svg("/plot/map.svg?quantity=regimes").await);
+    assert!(polylines >= 1, "the h_max curve");
+    for label in ["conical", "homoclinic", "cup / cap", "planar"] {
+        assert!(
+            texts.iter().any(|t| t.contains(label)),
+            "{label} missing in {texts:?}"
+        );
+    }
+}
+
+#[tokio::test]
 async fn plot_errors() {
     let get = |uri: &'static str| send(Request::get(uri).body(Body::empty()).expect("request"));
     assert_error(
