@@ -122,6 +122,22 @@ type MapQuantity = (
     fn(&crate::solver::map::MapPoint) -> Option<f64>,
 );
 
+/// `periods` validated to lie in `(0, max]`.
+fn periods_within(periods: f64, max: f64) -> Result<f64, ApiError> {
+    if periods.is_finite() && periods > 0.0 && periods <= max {
+        Ok(periods)
+    } else {
+        Err(ApiError::invalid(
+            "",
+            InvalidInput::new(
+                "periods",
+                InvalidKind::OutOfRange,
+                format!("periods = {periods} must lie in (0, {max}]"),
+            ),
+        ))
+    }
+}
+
 fn svg(body: String) -> Response {
     ([(header::CONTENT_TYPE, "image/svg+xml")], body).into_response()
 }
@@ -160,19 +176,7 @@ pub async fn bloom_get(
     ApiQuery(q): ApiQuery<PlotStateQuery>,
 ) -> Result<Response, ApiError> {
     let inv = q.invariants()?;
-    if let Some(p) = q.periods {
-        if !(p.is_finite() && p > 0.0 && p <= 200.0) {
-            return Err(ApiError::invalid(
-                "",
-                InvalidInput::new(
-                    "periods",
-                    InvalidKind::OutOfRange,
-                    format!("periods = {p} must lie in (0, 200]"),
-                ),
-            ));
-        }
-    }
-    let requested = q.periods;
+    let requested = q.periods.map(|p| periods_within(p, 200.0)).transpose()?;
     let body = state
         .solver
         .run(move || {
@@ -220,17 +224,7 @@ pub async fn trajectory_get(
     ApiQuery(q): ApiQuery<PlotStateQuery>,
 ) -> Result<Response, ApiError> {
     let inv = q.invariants()?;
-    let periods = q.periods.unwrap_or(3.0);
-    if !(periods.is_finite() && periods > 0.0 && periods <= 50.0) {
-        return Err(ApiError::invalid(
-            "",
-            InvalidInput::new(
-                "periods",
-                InvalidKind::OutOfRange,
-                format!("periods = {periods} must lie in (0, 50]"),
-            ),
-        ));
-    }
+    let periods = periods_within(q.periods.unwrap_or(3.0), 50.0)?;
     let body = state
         .solver
         .run(move || {
