@@ -128,7 +128,7 @@ fn distance_to_half_n(half_j: f64, h: f64, z: f64) -> f64 {
     if h == 0.0 {
         half_j
     } else {
-        half_j.hypot(h / z.sqrt())
+        super::hypot::hypot(half_j, h / z.sqrt())
     }
 }
 

@@ -104,5 +104,5 @@ fn appendix_c(n: f64, j: f64, h: f64) -> f64 {
 /// negative where the quadratic fit fails (large `H`), which is information.
 pub fn pulsation_approx(n: f64, j: f64, h: f64, alpha: Alpha) -> f64 {
     let z0 = 0.5 * (n + alpha.value() * j.abs());
-    1.0 - (j.abs() / n).hypot(2.0 * h.abs() / (n * z0.sqrt()))
+    1.0 - crate::solver::hypot::hypot(j.abs() / n, 2.0 * h.abs() / (n * z0.sqrt()))
 }
