@@ -1,9 +1,13 @@
 //! `λ · Π(n, m)`: a complete elliptic integral of the third kind times the
 //! coefficient that multiplies it in the precession angle, eq. (dphi).
 //!
-//! Two representations of the same quantity, for the *circular case*
+//! Three representations of the same quantity, for the *circular case*
 //! `m < n < 1` (the only one the swinging spring meets):
 //!
+//! * [`lambda_pi_bulirsch`]: Bulirsch's general complete integral
+//!   `λ Π(n, m) = cel(kc, p, λ, λ)` with `kc = √mc`, `p = 1 − n` (DLMF 19.2.11),
+//!   `ellip::cel`: its inputs are exactly the accurate complements, and its
+//!   Gauss transformation needs about half the time of `R_J`. The production form.
 //! * [`lambda_pi_carlson`]: `Π(n, m) = K + (n/3) R_J(0, mc, 1, 1 − n)`
 //!   (DLMF 19.25.2), the form `ellip::ellippi` uses, but fed with accurate
 //!   complements `mc = 1 − m` and `nc = 1 − n`.
@@ -16,10 +20,45 @@
 //!   `Π → ∞`: it is used there and gives the limit `π/2` without a special case.
 
 use super::EllipticError;
-use ellip::{elliprd, elliprf, elliprj};
+use ellip::{cel, elliprd, elliprf, elliprj};
 use std::f64::consts::FRAC_PI_2;
 
-/// `λ · Π(n, m)` by Carlson's `R_J`.
+/// `λ · Π(n, m)` by Bulirsch's `cel`.
+///
+/// # Parameters
+/// - `lambda`: the coefficient λ± of eq. (dphi).
+/// - `nc`: the complement `1 − n` of the characteristic `n = γ²`.
+/// - `mc`: complementary parameter `1 − m`.
+///
+/// # Domain
+/// `nc > 0`, `0 < mc ≤ 1`.
+///
+/// # Formula
+/// `cel(kc, p, a, b) = ∫₀^{π/2} (a cos²θ + b sin²θ) / ((cos²θ + p sin²θ) √(cos²θ + kc² sin²θ)) dθ`,
+/// so `cel(√mc, 1 − n, λ, λ) = λ Π(n, m)`.
+///
+/// # Examples
+/// ```
+/// use swinging_spring::elliptic::lambda_pi_bulirsch;
+/// // Π(n, 0) = π / (2 √(1 − n))
+/// let v = lambda_pi_bulirsch(1.0, 0.25, 1.0).unwrap();
+/// assert!((v - std::f64::consts::PI).abs() < 1e-14);
+/// ```
+///
+/// # References
+/// R. Bulirsch, *Numerical calculation of elliptic integrals and elliptic
+/// functions III*, Numer. Math. 13 (1969) 305–315; DLMF 19.2.11.
+pub fn lambda_pi_bulirsch(lambda: f64, nc: f64, mc: f64) -> Result<f64, EllipticError> {
+    if !(nc > 0.0 && mc > 0.0) {
+        return Err(EllipticError(
+            "lambda_pi_bulirsch: nc and mc must be positive",
+        ));
+    }
+    Ok(cel(mc.sqrt(), nc, lambda, lambda)?)
+}
+
+/// `λ · Π(n, m)` by Carlson's `R_J` (the form of `ellip::ellippi`); kept as an
+/// independent check of [`lambda_pi_bulirsch`].
 ///
 /// # Parameters
 /// - `lambda`: the coefficient λ± of eq. (dphi).

@@ -1,7 +1,9 @@
 //! Exact precession angle per pulsation, Jacobi form, eq. (dphi):
 //! `Δφ = −(λ+ Π(γ+², k) − λ− Π(γ−², k))`.
 
-use crate::elliptic::{complete_e, complete_k, lambda_pi_carlson, lambda_pi_heuman, EllipticError};
+use crate::elliptic::{
+    complete_e, complete_k, lambda_pi_bulirsch, lambda_pi_heuman, EllipticError,
+};
 use crate::solver::cubic::{Reduced, Roots};
 use crate::solver::tol::HEUMAN_SWITCH_NC;
 use std::f64::consts::FRAC_PI_2;
@@ -69,10 +71,10 @@ impl Side {
         }
     }
 
-    /// `λ Π(γ², m)`, in Carlson's form, or Heuman's near `γ² → 1`.
+    /// `λ Π(γ², m)`, in Bulirsch's form, or Heuman's near `γ² → 1`.
     fn lambda_pi(&self, modulus: &Modulus, k: f64) -> Result<f64, EllipticError> {
         if self.nc >= HEUMAN_SWITCH_NC {
-            lambda_pi_carlson(self.lambda, self.gamma_sq, self.nc, modulus.mc, k)
+            lambda_pi_bulirsch(self.lambda, self.nc, modulus.mc)
         } else {
             let e = complete_e(modulus.mc)?;
             let sin_eps = self.sqrt_nc / modulus.mc.sqrt();
@@ -147,6 +149,7 @@ pub fn precession_reduced(
 mod tests {
     use super::*;
     use crate::elliptic::complete_e;
+    use crate::elliptic::lambda_pi_carlson;
     use crate::solver::cubic::roots;
     use crate::solver::h_max;
 
@@ -158,17 +161,22 @@ mod tests {
         (r, modulus, plus, minus)
     }
 
-    /// Heuman's and Carlson's forms of `λ Π` are the same function: they
-    /// agree to a few ε on both sides, over the domain.
+    /// Bulirsch's, Carlson's and Heuman's forms of `λ Π` are the same
+    /// function: they agree to a few ε on both sides, over the domain, down
+    /// to `1 − γ²` far below anything a physical state reaches.
     #[test]
-    fn carlson_and_heuman_forms_agree() {
+    fn bulirsch_carlson_and_heuman_forms_agree() {
         let mut worst: f64 = 0.0;
+        let mut smallest_nc = f64::INFINITY;
         for &j in &[0.05, 0.2, 0.5, 0.8, 0.97] {
-            for &f in &[1e-4, 0.01, 0.1, 0.4, 0.8, 0.99] {
+            for &f in &[1e-150, 1e-60, 1e-20, 1e-4, 0.01, 0.1, 0.4, 0.8, 0.99] {
                 let (_, modulus, plus, minus) = state_sides(j, f * h_max(1.0, j));
                 let k = modulus.k.expect("K");
                 let e = complete_e(modulus.mc).expect("E");
                 for side in [&plus, &minus] {
+                    smallest_nc = smallest_nc.min(side.nc);
+                    let bulirsch =
+                        lambda_pi_bulirsch(side.lambda, side.nc, modulus.mc).expect("bulirsch");
                     let carlson =
                         lambda_pi_carlson(side.lambda, side.gamma_sq, side.nc, modulus.mc, k)
                             .expect("carlson");
@@ -182,10 +190,17 @@ mod tests {
                         e,
                     )
                     .expect("heuman");
-                    worst = worst.max((carlson - heuman).abs());
+                    worst = worst
+                        .max((bulirsch - heuman).abs())
+                        .max((carlson - heuman).abs())
+                        .max((bulirsch - carlson).abs());
                 }
             }
         }
+        assert!(
+            smallest_nc < 1e-200_f64.sqrt(),
+            "reached nc = {smallest_nc:e}"
+        );
         assert!(worst < 1e-14, "forms differ by {worst:e}");
     }
 
