@@ -4,7 +4,6 @@
 //! best (the paper found 0.458 by experiment).
 
 use super::error::{InvalidInput, InvalidKind, SolverError};
-use super::precession::approximations::pulsation_approx;
 use super::state::{h_max, Invariants};
 use super::{Alpha, Envelope};
 use rayon::prelude::*;
@@ -171,7 +170,7 @@ fn point(n: f64, j: f64, h: f64, alpha: Alpha) -> Result<MapPoint, SolverError> 
     Ok(MapPoint {
         precession_rad: exact,
         p: env.p,
-        p_approx: pulsation_approx(n, j, h, alpha),
+        p_approx: env.p_approx,
         period: env.period,
         error_deg_dgc: err(a.dgc),
         error_deg_alternative: err(a.alternative),
@@ -186,73 +185,137 @@ fn point(n: f64, j: f64, h: f64, alpha: Alpha) -> Result<MapPoint, SolverError> 
 /// over the grid (the maximum is unimodal in α wherever DGC, α = 0, and the
 /// alternative, α = 1, err on opposite sides, as the paper observed).
 ///
-/// At every point the optimal formula's value moves monotonically in α from
-/// the DGC value to the alternative one, so its |error| is at most
-/// `max(|e_DGC|, |e_alt|)`. With the points sorted by that bound, each
-/// evaluation stops as soon as the bound falls below the running maximum:
-/// exact, and only a few hundred points are visited.
+/// At every point the value of (Optform) increases monotonically with α, so on
+/// a bracket `[a, b]` its error lies between the errors at `a` and `b`: at most
+/// the larger of their magnitudes, and at least the smaller one unless they
+/// differ in sign. The largest of those lower bounds bounds the maximum from
+/// below anywhere in the bracket, so a point whose upper bound falls below it
+/// can never be the maximum there and is dropped. The search stays exact and,
+/// as the bracket shrinks, visits only the few points that decide the optimum.
 fn best_alpha(n: f64, j: &[f64], edges: &[f64], u: &[f64], points: &[Vec<MapPoint>]) -> (f64, f64) {
-    let mut candidates: Vec<(f64, f64, f64, f64)> = Vec::with_capacity(j.len() * u.len());
-    for (i, row) in points.iter().enumerate() {
-        for (k, pt) in row.iter().enumerate() {
-            let bound = pt
-                .error_deg_dgc
-                .abs()
-                .max(pt.error_deg_alternative.abs())
-                .to_radians();
-            candidates.push((
-                bound * (1.0 + 1e-12),
-                j[i],
-                u[k] * edges[i],
-                pt.precession_rad,
-            ));
-        }
-    }
-    candidates.sort_by(|x, y| y.0.total_cmp(&x.0));
-    // The largest bounds first, then the rest in parallel chunks, each starting
-    // from that maximum and stopping at its first bound below its running one.
-    let scan = |chunk: &[(f64, f64, f64, f64)], alpha: f64, mut worst: f64| -> f64 {
-        for &(bound, ji, h, exact) in chunk {
-            if bound <= worst {
-                break;
-            }
-            // (Optform), as in `Approximations::new`, for j > 0, h ≥ 0.
-            let v = (ji * (n + alpha * ji).sqrt()).atan2(2.0 * SQRT_2 * h);
-            worst = worst.max((v - exact).abs());
-        }
-        worst
-    };
-    let head = candidates.len().min(1024);
-    let max_error = |alpha: f64| -> f64 {
-        let first = scan(&candidates[..head], alpha, 0.0);
-        candidates[head..]
-            .par_chunks(4096)
-            .map(|chunk| scan(chunk, alpha, first))
-            .reduce(|| first, f64::max)
-    };
     let ratio = 0.5 * (5f64.sqrt() - 1.0);
     let (mut a, mut b) = (0.0f64, 1.0f64);
     let mut c = b - ratio * (b - a);
     let mut d = a + ratio * (b - a);
-    let (mut fc, mut fd) = (max_error(c), max_error(d));
+    let mut active: Vec<Candidate> = points
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(i, row)| {
+            row.iter().enumerate().map(move |(k, pt)| {
+                let mut p = Candidate {
+                    j: j[i],
+                    h: u[k] * edges[i],
+                    exact: pt.precession_rad,
+                    errors: [0.0; 4],
+                };
+                for (slot, alpha) in [a, b, c, d].into_iter().enumerate() {
+                    p.errors[slot] = p.error(n, alpha);
+                }
+                p
+            })
+        })
+        .collect();
+    let max_at = |active: &[Candidate], slot: usize| -> f64 {
+        active
+            .iter()
+            .fold(0.0, |worst, p| worst.max(p.errors[slot].abs()))
+    };
+    prune(&mut active);
+    let (mut fc, mut fd) = (max_at(&active, C), max_at(&active, D));
     for _ in 0..ALPHA_SEARCH_ITER {
-        if fc <= fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - ratio * (b - a);
-            fc = max_error(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + ratio * (b - a);
-            fd = max_error(d);
-        }
         if b - a < ALPHA_RESOLUTION {
             break;
         }
+        if fc <= fd {
+            // The minimum lies in [a, d]: d becomes the end, c the upper golden point.
+            b = d;
+            d = c;
+            c = b - ratio * (b - a);
+            fd = fc;
+            fc = step(&mut active, |p| {
+                p.errors[B] = p.errors[D];
+                p.errors[D] = p.errors[C];
+                p.errors[C] = p.error(n, c);
+                p.errors[C].abs()
+            });
+        } else {
+            // The minimum lies in [c, b].
+            a = c;
+            c = d;
+            d = a + ratio * (b - a);
+            fc = fd;
+            fd = step(&mut active, |p| {
+                p.errors[A] = p.errors[C];
+                p.errors[C] = p.errors[D];
+                p.errors[D] = p.error(n, d);
+                p.errors[D].abs()
+            });
+        }
+        prune(&mut active);
     }
     let best = 0.5 * (a + b);
-    (best, max_error(best).to_degrees())
+    let max_error = active
+        .iter()
+        .fold(0.0f64, |worst, p| worst.max(p.error(n, best).abs()));
+    (best, max_error.to_degrees())
+}
+
+/// Slots of [`Candidate::errors`]: the bracket's ends and its golden points.
+const A: usize = 0;
+const B: usize = 1;
+const C: usize = 2;
+const D: usize = 3;
+
+/// Relative margin of the pruning test, for rounding of the monotone errors.
+const PRUNE_MARGIN: f64 = 1e-9;
+
+/// One grid point in the search for the best `α`.
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    j: f64,
+    h: f64,
+    /// Exact `Δφ` there.
+    exact: f64,
+    /// Errors of (Optform) at `α = a, b, c, d` (radians).
+    errors: [f64; 4],
+}
+
+impl Candidate {
+    /// Error of (Optform), as in `Approximations::new` for `j > 0, h ≥ 0`.
+    fn error(&self, n: f64, alpha: f64) -> f64 {
+        (self.j * (n + alpha * self.j).sqrt()).atan2(2.0 * SQRT_2 * self.h) - self.exact
+    }
+
+    /// The largest |error| anywhere in the bracket.
+    fn upper(&self) -> f64 {
+        self.errors[A].abs().max(self.errors[B].abs())
+    }
+
+    /// The smallest |error| anywhere in the bracket.
+    fn lower(&self) -> f64 {
+        if self.errors[A].signum() == self.errors[B].signum() {
+            self.errors[A].abs().min(self.errors[B].abs())
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Apply one golden step to every point (in parallel for many); the largest
+/// |error| at the new golden point.
+fn step(active: &mut [Candidate], update: impl Fn(&mut Candidate) -> f64 + Sync + Send) -> f64 {
+    if active.len() > PARALLEL_CANDIDATES {
+        active.par_iter_mut().map(update).reduce(|| 0.0, f64::max)
+    } else {
+        active.iter_mut().map(update).fold(0.0, f64::max)
+    }
+}
+
+/// Above this many points a golden step runs in parallel.
+const PARALLEL_CANDIDATES: usize = 4096;
+
+/// Drop the points that cannot be the maximum anywhere in the bracket.
+fn prune(active: &mut Vec<Candidate>) {
+    let lower = active.iter().fold(0.0f64, |l, p| l.max(p.lower()));
+    active.retain(|p| p.upper() * (1.0 + PRUNE_MARGIN) >= lower);
 }

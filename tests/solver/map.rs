@@ -60,3 +60,25 @@ fn grid_limits() {
     assert!(check_grid(1, 10).is_err());
     assert!(check_grid(u64::MAX, u64::MAX).is_err());
 }
+
+/// The pruned golden-section search is exact: the maximum error it reports at
+/// its α is the one the full map finds with that α, and moving α either way
+/// only makes the worst point worse.
+#[test]
+fn best_alpha_is_a_true_minimax() {
+    let m = map(1.0, 120, 90, Alpha::default()).expect("map");
+    let (best, best_error_deg) = m.best_alpha;
+    let worst_optimal_at = |alpha: f64| {
+        let at = map(1.0, 120, 90, Alpha::new(alpha).expect("alpha")).expect("map");
+        at.worst[2].error.abs()
+    };
+    let at_best = worst_optimal_at(best);
+    assert!(
+        (at_best - best_error_deg).abs() <= 1e-12,
+        "search {best_error_deg} vs full map {at_best}"
+    );
+    for delta in [1e-3, 1e-2, 0.1] {
+        assert!(worst_optimal_at(best - delta) > at_best, "α − {delta}");
+        assert!(worst_optimal_at(best + delta) > at_best, "α + {delta}");
+    }
+}
