@@ -181,93 +181,110 @@ fn point(n: f64, j: f64, h: f64, alpha: Alpha) -> Result<MapPoint, SolverError> 
     })
 }
 
-/// Golden-section search on `α ∈ [0, 1]` of the largest |error| of (Optform)
-/// over the grid (the maximum is unimodal in α wherever DGC, α = 0, and the
-/// alternative, α = 1, err on opposite sides, as the paper observed).
+/// The `α ∈ [0, 1]` that minimises the largest |error| of (Optform) over the
+/// grid, and that error (degrees).
 ///
-/// At every point the value of (Optform) increases monotonically with α, so on
-/// a bracket `[a, b]` its error lies between the errors at `a` and `b`: at most
-/// the larger of their magnitudes, and at least the smaller one unless they
-/// differ in sign. The largest of those lower bounds bounds the maximum from
-/// below anywhere in the bracket, so a point whose upper bound falls below it
-/// can never be the maximum there and is dropped. The search stays exact and,
-/// as the bracket shrinks, visits only the few points that decide the optimum.
+/// Golden-section search (the maximum is unimodal in α wherever DGC, α = 0,
+/// and the alternative, α = 1, err on opposite sides, as the paper observed),
+/// run on a working subset of the points and certified on all of them: the
+/// maximum over all points is at least the maximum over the subset for every
+/// α, so if at the subset's optimum `α*` no point of the grid exceeds the
+/// subset's maximum, `α*` is the optimum of the whole grid too. Points that
+/// do exceed it join the subset and the search runs again. The subset starts
+/// as the `h = h_max` edge, where the paper found the extreme errors; in
+/// practice one certification pass over the grid suffices.
 fn best_alpha(n: f64, j: &[f64], edges: &[f64], u: &[f64], points: &[Vec<MapPoint>]) -> (f64, f64) {
+    let all: Vec<Candidate> = points
+        .iter()
+        .enumerate()
+        .flat_map(|(i, row)| {
+            row.iter().enumerate().map(move |(k, pt)| Candidate {
+                j: j[i],
+                h: u[k] * edges[i],
+                exact: pt.precession_rad,
+            })
+        })
+        .collect();
+    let edge_column = u.len() - 1;
+    let mut subset: Vec<Candidate> = all
+        .iter()
+        .skip(edge_column)
+        .step_by(u.len())
+        .copied()
+        .collect();
+    for _ in 0..MAX_CERTIFICATION_ROUNDS {
+        let (alpha, subset_max) = golden_section(|alpha| max_error(n, &subset, alpha));
+        let bar = subset_max * (1.0 + CERTIFICATION_MARGIN);
+        let mut exceeding: Vec<(f64, Candidate)> = all
+            .par_iter()
+            .filter_map(|p| {
+                let e = p.error(n, alpha).abs();
+                (e > bar).then_some((e, *p))
+            })
+            .collect();
+        exceeding.sort_unstable_by(|x, y| y.0.total_cmp(&x.0));
+        exceeding.truncate(MAX_ADDED_PER_ROUND);
+        if exceeding.is_empty() {
+            return (alpha, max_error(n, &all, alpha).to_degrees());
+        }
+        subset.extend(exceeding.into_iter().map(|(_, p)| p));
+    }
+    let (alpha, grid_max) = golden_section(|alpha| max_error(n, &all, alpha));
+    (alpha, grid_max.to_degrees())
+}
+
+/// Rounds of the certification in [`best_alpha`] before it falls back to the
+/// search over every point (never reached on the grids tested).
+const MAX_CERTIFICATION_ROUNDS: usize = 8;
+
+/// The worst this many exceeding points join the subset in each round.
+const MAX_ADDED_PER_ROUND: usize = 64;
+
+/// Relative slack of the certification, for rounding of the errors.
+const CERTIFICATION_MARGIN: f64 = 1e-12;
+
+/// The largest |error| of (Optform) over `points` at `alpha` (radians).
+fn max_error(n: f64, points: &[Candidate], alpha: f64) -> f64 {
+    let at = |p: &Candidate| p.error(n, alpha).abs();
+    if points.len() > PARALLEL_CANDIDATES {
+        points.par_iter().map(at).reduce(|| 0.0, f64::max)
+    } else {
+        points.iter().map(at).fold(0.0, f64::max)
+    }
+}
+
+/// Above this many points an evaluation runs in parallel.
+const PARALLEL_CANDIDATES: usize = 4096;
+
+/// Golden-section search of `f` on `[0, 1]` to [`ALPHA_RESOLUTION`]: the
+/// midpoint of the final bracket and `f` there.
+fn golden_section(f: impl Fn(f64) -> f64) -> (f64, f64) {
     let ratio = 0.5 * (5f64.sqrt() - 1.0);
     let (mut a, mut b) = (0.0f64, 1.0f64);
     let mut c = b - ratio * (b - a);
     let mut d = a + ratio * (b - a);
-    let mut active: Vec<Candidate> = points
-        .par_iter()
-        .enumerate()
-        .flat_map_iter(|(i, row)| {
-            row.iter().enumerate().map(move |(k, pt)| {
-                let mut p = Candidate {
-                    j: j[i],
-                    h: u[k] * edges[i],
-                    exact: pt.precession_rad,
-                    errors: [0.0; 4],
-                };
-                for (slot, alpha) in [a, b, c, d].into_iter().enumerate() {
-                    p.errors[slot] = p.error(n, alpha);
-                }
-                p
-            })
-        })
-        .collect();
-    let max_at = |active: &[Candidate], slot: usize| -> f64 {
-        active
-            .iter()
-            .fold(0.0, |worst, p| worst.max(p.errors[slot].abs()))
-    };
-    prune(&mut active);
-    let (mut fc, mut fd) = (max_at(&active, C), max_at(&active, D));
+    let (mut fc, mut fd) = (f(c), f(d));
     for _ in 0..ALPHA_SEARCH_ITER {
         if b - a < ALPHA_RESOLUTION {
             break;
         }
         if fc <= fd {
-            // The minimum lies in [a, d]: d becomes the end, c the upper golden point.
             b = d;
             d = c;
-            c = b - ratio * (b - a);
             fd = fc;
-            fc = step(&mut active, |p| {
-                p.errors[B] = p.errors[D];
-                p.errors[D] = p.errors[C];
-                p.errors[C] = p.error(n, c);
-                p.errors[C].abs()
-            });
+            c = b - ratio * (b - a);
+            fc = f(c);
         } else {
-            // The minimum lies in [c, b].
             a = c;
             c = d;
-            d = a + ratio * (b - a);
             fc = fd;
-            fd = step(&mut active, |p| {
-                p.errors[A] = p.errors[C];
-                p.errors[C] = p.errors[D];
-                p.errors[D] = p.error(n, d);
-                p.errors[D].abs()
-            });
+            d = a + ratio * (b - a);
+            fd = f(d);
         }
-        prune(&mut active);
     }
     let best = 0.5 * (a + b);
-    let max_error = active
-        .iter()
-        .fold(0.0f64, |worst, p| worst.max(p.error(n, best).abs()));
-    (best, max_error.to_degrees())
+    (best, f(best))
 }
-
-/// Slots of [`Candidate::errors`]: the bracket's ends and its golden points.
-const A: usize = 0;
-const B: usize = 1;
-const C: usize = 2;
-const D: usize = 3;
-
-/// Relative margin of the pruning test, for rounding of the monotone errors.
-const PRUNE_MARGIN: f64 = 1e-9;
 
 /// One grid point in the search for the best `α`.
 #[derive(Debug, Clone, Copy)]
@@ -276,8 +293,6 @@ struct Candidate {
     h: f64,
     /// Exact `Δφ` there.
     exact: f64,
-    /// Errors of (Optform) at `α = a, b, c, d` (radians).
-    errors: [f64; 4],
 }
 
 impl Candidate {
@@ -285,37 +300,42 @@ impl Candidate {
     fn error(&self, n: f64, alpha: f64) -> f64 {
         (self.j * (n + alpha * self.j).sqrt()).atan2(2.0 * SQRT_2 * self.h) - self.exact
     }
+}
 
-    /// The largest |error| anywhere in the bracket.
-    fn upper(&self) -> f64 {
-        self.errors[A].abs().max(self.errors[B].abs())
-    }
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-    /// The smallest |error| anywhere in the bracket.
-    fn lower(&self) -> f64 {
-        if self.errors[A].signum() == self.errors[B].signum() {
-            self.errors[A].abs().min(self.errors[B].abs())
-        } else {
-            0.0
+    /// The certified search finds what the search over every point finds.
+    #[test]
+    fn certified_search_matches_the_full_search() {
+        for (nj, nh) in [(2, 2), (3, 50), (50, 3), (40, 40), (97, 61)] {
+            let m = map(1.0, nj, nh, Alpha::default()).expect("map");
+            let all: Vec<Candidate> = m
+                .points
+                .iter()
+                .enumerate()
+                .flat_map(|(i, row)| {
+                    let (ji, edge, u) = (m.j[i], m.h_max[i], &m.u);
+                    row.iter().enumerate().map(move |(k, pt)| Candidate {
+                        j: ji,
+                        h: u[k] * edge,
+                        exact: pt.precession_rad,
+                    })
+                })
+                .collect();
+            let (alpha, max_rad) = golden_section(|a| max_error(1.0, &all, a));
+            let (found, found_deg) = m.best_alpha;
+            assert!(
+                (found_deg - max_rad.to_degrees()).abs() <= 1e-9 * found_deg.max(1e-300)
+                    || found_deg <= max_rad.to_degrees(),
+                "{nj}×{nh}: {found_deg} vs {}",
+                max_rad.to_degrees()
+            );
+            assert!(
+                (found - alpha).abs() < 1e-3,
+                "{nj}×{nh}: α {found} vs {alpha}"
+            );
         }
     }
-}
-
-/// Apply one golden step to every point (in parallel for many); the largest
-/// |error| at the new golden point.
-fn step(active: &mut [Candidate], update: impl Fn(&mut Candidate) -> f64 + Sync + Send) -> f64 {
-    if active.len() > PARALLEL_CANDIDATES {
-        active.par_iter_mut().map(update).reduce(|| 0.0, f64::max)
-    } else {
-        active.iter_mut().map(update).fold(0.0, f64::max)
-    }
-}
-
-/// Above this many points a golden step runs in parallel.
-const PARALLEL_CANDIDATES: usize = 4096;
-
-/// Drop the points that cannot be the maximum anywhere in the bracket.
-fn prune(active: &mut Vec<Candidate>) {
-    let lower = active.iter().fold(0.0f64, |l, p| l.max(p.lower()));
-    active.retain(|p| p.upper() * (1.0 + PRUNE_MARGIN) >= lower);
 }
