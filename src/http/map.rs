@@ -8,6 +8,7 @@ use crate::solver::Alpha;
 use axum::extract::State;
 use axum::Json;
 use serde::{Deserialize, Serialize};
+use serde_json::value::RawValue;
 use utoipa::{IntoParams, ToSchema};
 
 /// Query of `GET /map`.
@@ -89,34 +90,54 @@ pub struct MapResponse {
     /// `u_k = h/h_max` (length nh), from 0 to 1: `h_{ik} = u_k h_max_i`.
     pub u: Vec<f64>,
     /// Exact `Δφ`, eq. (dphi), radians.
-    pub precession_rad: Vec<Vec<f64>>,
+    #[schema(value_type = Vec<Vec<f64>>)]
+    pub precession_rad: Box<RawValue>,
     /// Exact `P`, eq. (Pana).
-    pub p: Vec<Vec<f64>>,
+    #[schema(value_type = Vec<Vec<f64>>)]
+    pub p: Box<RawValue>,
     /// (Papprox).
-    pub p_approx: Vec<Vec<f64>>,
+    #[schema(value_type = Vec<Vec<f64>>)]
+    pub p_approx: Box<RawValue>,
     /// Period, eq. (Period-T).
-    pub period: Vec<Vec<Option<f64>>>,
+    #[schema(value_type = Vec<Vec<Option<f64>>>)]
+    pub period: Box<RawValue>,
     /// Errors (approximation − exact) in degrees.
-    pub error_deg_dgc: Vec<Vec<f64>>,
+    #[schema(value_type = Vec<Vec<f64>>)]
+    pub error_deg_dgc: Box<RawValue>,
     /// See `error_deg_dgc`.
-    pub error_deg_alternative: Vec<Vec<f64>>,
+    #[schema(value_type = Vec<Vec<f64>>)]
+    pub error_deg_alternative: Box<RawValue>,
     /// See `error_deg_dgc`.
-    pub error_deg_optimal: Vec<Vec<f64>>,
+    #[schema(value_type = Vec<Vec<f64>>)]
+    pub error_deg_optimal: Box<RawValue>,
     /// See `error_deg_dgc`; `null` at `h = 0`, where (delphiEP) diverges.
-    pub error_deg_elliptic_parabolic: Vec<Vec<Option<f64>>>,
+    #[schema(value_type = Vec<Vec<Option<f64>>>)]
+    pub error_deg_elliptic_parabolic: Box<RawValue>,
     /// See `error_deg_dgc`.
-    pub error_deg_appendix_c: Vec<Vec<f64>>,
+    #[schema(value_type = Vec<Vec<f64>>)]
+    pub error_deg_appendix_c: Box<RawValue>,
     /// `p_approx − p`.
-    pub error_p_approx: Vec<Vec<f64>>,
+    #[schema(value_type = Vec<Vec<f64>>)]
+    pub error_p_approx: Box<RawValue>,
     /// Summary.
     pub summary: MapSummary,
 }
 
-fn grid<T>(m: &Map, f: impl Fn(&MapPoint) -> T) -> Vec<Vec<T>> {
-    m.points
+/// `[]`, as raw JSON.
+fn empty_array() -> Box<RawValue> {
+    serde_json::value::to_raw_value(&[0u8; 0]).unwrap_or_default()
+}
+
+/// One `[nj][nh]` array of the map, rendered as JSON.
+fn grid<T: Serialize>(m: &Map, f: impl Fn(&MapPoint) -> T) -> Box<RawValue> {
+    let rows: Vec<Vec<T>> = m
+        .points
         .iter()
         .map(|row| row.iter().map(&f).collect())
-        .collect()
+        .collect();
+    // Serializing floats and `None` cannot fail (serde_json writes a
+    // non-finite float as `null`); the fallback keeps the handler panic-free.
+    serde_json::value::to_raw_value(&rows).unwrap_or_else(|_| empty_array())
 }
 
 fn worst(w: Worst) -> WorstOut {
@@ -128,24 +149,65 @@ fn worst(w: Worst) -> WorstOut {
 }
 
 impl MapResponse {
-    fn new(m: &Map) -> MapResponse {
-        let [dgc, alternative, optimal, ep, appendix_c, p_approx] = m.worst;
+    pub fn new(m: &Map) -> MapResponse {
+        let [dgc, alternative, optimal, ep, appendix_c, worst_p_approx] = m.worst;
+        // The ten arrays are most of the work of a large response (about 40 %
+        // of a 200 × 200 request): render them side by side.
+        let ((precession_rad, p, p_approx), (period, error_deg_dgc, error_deg_alternative)) =
+            rayon::join(
+                || {
+                    let (a, (b, c)) = rayon::join(
+                        || grid(m, |p| p.precession_rad),
+                        || rayon::join(|| grid(m, |p| p.p), || grid(m, |p| p.p_approx)),
+                    );
+                    (a, b, c)
+                },
+                || {
+                    let (a, (b, c)) = rayon::join(
+                        || grid(m, |p| p.period),
+                        || {
+                            rayon::join(
+                                || grid(m, |p| p.error_deg_dgc),
+                                || grid(m, |p| p.error_deg_alternative),
+                            )
+                        },
+                    );
+                    (a, b, c)
+                },
+            );
+        let (
+            (error_deg_optimal, error_deg_elliptic_parabolic),
+            (error_deg_appendix_c, error_p_approx),
+        ) = rayon::join(
+            || {
+                rayon::join(
+                    || grid(m, |p| p.error_deg_optimal),
+                    || grid(m, |p| p.error_deg_elliptic_parabolic),
+                )
+            },
+            || {
+                rayon::join(
+                    || grid(m, |p| p.error_deg_appendix_c),
+                    || grid(m, |p| p.error_p_approx),
+                )
+            },
+        );
         MapResponse {
             n: m.n,
             alpha: m.alpha,
             j: m.j.clone(),
             h_max: m.h_max.clone(),
             u: m.u.clone(),
-            precession_rad: grid(m, |p| p.precession_rad),
-            p: grid(m, |p| p.p),
-            p_approx: grid(m, |p| p.p_approx),
-            period: grid(m, |p| p.period),
-            error_deg_dgc: grid(m, |p| p.error_deg_dgc),
-            error_deg_alternative: grid(m, |p| p.error_deg_alternative),
-            error_deg_optimal: grid(m, |p| p.error_deg_optimal),
-            error_deg_elliptic_parabolic: grid(m, |p| p.error_deg_elliptic_parabolic),
-            error_deg_appendix_c: grid(m, |p| p.error_deg_appendix_c),
-            error_p_approx: grid(m, |p| p.error_p_approx),
+            precession_rad,
+            p,
+            p_approx,
+            period,
+            error_deg_dgc,
+            error_deg_alternative,
+            error_deg_optimal,
+            error_deg_elliptic_parabolic,
+            error_deg_appendix_c,
+            error_p_approx,
             summary: MapSummary {
                 max_abs_error_deg: MaxErrors {
                     dgc: worst(dgc),
@@ -153,7 +215,7 @@ impl MapResponse {
                     optimal: worst(optimal),
                     elliptic_parabolic: worst(ep),
                     appendix_c: worst(appendix_c),
-                    p_approx: worst(p_approx),
+                    p_approx: worst(worst_p_approx),
                 },
                 best_alpha: BestAlpha {
                     alpha: m.best_alpha.0,
