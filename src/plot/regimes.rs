@@ -54,7 +54,7 @@ pub fn regimes_svg() -> Result<String, PlotError> {
             ((0.4, 0.15), "H → 0: Δφ → 90°, P → 1 − J/N"),
             ((0.02, 0.55), "J = 0: planar, Δφ = 0"),
             ((0.1, 0.32), "strong pulsation, P → 1"),
-            ((0.2, 0.8), "weak pulsation near the edge"),
+            ((0.12, 0.75), "weak pulsation near the edge"),
         ];
         chart
             .draw_series(

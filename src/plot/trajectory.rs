@@ -16,7 +16,8 @@ pub fn trajectory_svg(
         .flat_map(|c| c.iter())
         .fold(0.0f64, |m, v| m.max(*v))
         .max(1e-300)
-        * 1.1;
+        // Headroom above the curves for the legend in the upper right.
+        * 1.45;
     let (p_lo, p_hi) = phi
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
@@ -52,6 +53,7 @@ pub fn trajectory_svg(
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
         }
         top.configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
             .border_style(BLACK)
             .background_style(WHITE.mix(0.8))
             .draw()
