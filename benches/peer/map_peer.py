@@ -3,8 +3,9 @@
 
 Same grid and formulas: roots of Phi by the trigonometric form of the cubic,
 Delta phi by eq. (dphi) with scipy.special.elliprf/elliprj, the approximations
-(DulCush, Altform, Optform, delphiEP, Papprox) and their errors, and the best
-alpha by a golden-section search of the optimal formula's largest error.
+(DulCush, Altform, Optform, delphiEP, Appendix C, Papprox), their errors and
+where each is worst, and the best alpha by a golden-section search of the
+optimal formula's largest error.
 
     python3 -m venv .venv && .venv/bin/pip install -r benches/peer/requirements.txt
     .venv/bin/python benches/peer/map_peer.py [--url http://127.0.0.1:8080]
@@ -65,10 +66,23 @@ def grid_map(n=1.0):
     s = np.sqrt(n * n + 3 * J * J)
     with np.errstate(divide="ignore", invalid="ignore"):
         ep = np.where(H > 0, np.pi / 3 * J / s8h * 3 * (n - J) * (n + J) / (2 * n + s) / np.sqrt(s), np.nan)
+    # Appendix C in the service's closed real form.
+    root_n3j = np.sqrt(n + 3 * J)
+    first = 0.25 * (2 * np.arctan2(J * (n + J), s8h * root_n3j) + np.pi)
+    cc = J * (5 * J + n) / (2 * math.sqrt(2) * root_n3j)
+    uu = J ** 3 - H * H
+    rr = np.sqrt(np.abs(uu))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        second = np.where(uu > 0, H * np.arctanh(rr / cc) / (2 * rr),
+                          np.where(uu < 0, H * np.arctan2(rr, cc) / (2 * rr), H / (2 * cc)))
+    appendix_c = first - np.where(H > 0, second, 0.0)
     z0 = 0.5 * (n + ALPHA * J)
     p_approx = 1 - np.hypot(J / n, 2 * H / (n * np.sqrt(z0)))
-    errors = {k: np.degrees(v - dphi) for k, v in (("dgc", dgc), ("alternative", alt), ("optimal", opt), ("ep", ep))}
+    errors = {k: np.degrees(v - dphi) for k, v in (("dgc", dgc), ("alternative", alt), ("optimal", opt),
+                                                    ("ep", ep), ("appendix_c", appendix_c))}
     errors["p_approx"] = p_approx - P
+    # Where each approximation is worst (the service's summary).
+    worst = {k: np.unravel_index(np.nanargmax(np.abs(v)), v.shape) for k, v in errors.items()}
 
     def max_err(alpha):
         return np.max(np.abs(np.arctan2(J * np.sqrt(n + alpha * J), s8h) - dphi))
@@ -87,7 +101,7 @@ def grid_map(n=1.0):
             x2 = lo + g * (hi - lo)
             f2 = max_err(x2)
     best = 0.5 * (lo + hi)
-    return dphi, P, period, errors, best
+    return dphi, P, period, errors, worst, best
 
 
 def best_of(f, repeat=7):
@@ -103,9 +117,10 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--url", default=None, help="also time GET /map on a running service")
     args = ap.parse_args()
-    t_np, (dphi, P, period, errors, best) = best_of(grid_map)
-    print("numpy/scipy peer, 200 x 200 map: %.1f ms (best of 7); max |DGC error| %.3f deg, best alpha %.4f"
-          % (t_np * 1e3, np.nanmax(np.abs(errors["dgc"])), best))
+    t_np, (dphi, P, period, errors, worst, best) = best_of(grid_map)
+    print("numpy/scipy peer, 200 x 200 map: %.1f ms (best of 7); max |DGC error| %.3f deg, "
+          "max |Appendix C error| %.3f deg, best alpha %.4f"
+          % (t_np * 1e3, np.nanmax(np.abs(errors["dgc"])), np.nanmax(np.abs(errors["appendix_c"])), best))
     if args.url:
         url = args.url.rstrip("/") + "/map?n=1&nj=200&nh=200"
 
