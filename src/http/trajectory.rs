@@ -7,7 +7,8 @@ use super::extract::ApiJson;
 use super::AppState;
 use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
 use crate::solver::trajectory::{
-    compute, InitialState, Method, Model, TimeSpec, Trajectory, TrajectoryRequest,
+    amplitudes_at_turning_point, compute, InitialState, Method, Model, TimeSpec, Trajectory,
+    TrajectoryRequest,
 };
 use crate::solver::{Amplitudes, InvalidInput, Invariants};
 use axum::extract::{Query, State};
@@ -40,6 +41,22 @@ pub struct PendulumDto {
     pub vz: f64,
     /// Elastic frequency ω_Z, to detune the cubic and full models (default
     /// 2√(g/ℓ), exact resonance).
+    #[serde(default)]
+    pub omega_z: Option<f64>,
+}
+
+/// A spring for a state given as invariants or amplitudes: the bob is then
+/// placed where those amplitudes put it (ModSolA–C), so every model runs and
+/// the series include the bob. Amplitudes are in units of `κ` × length, with
+/// `κ = 3√g / (4 ℓ^{3/2})` at resonance, and times in the units of `g`.
+#[derive(Debug, Clone, Copy, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SpringDto {
+    /// Gravity (> 0), e.g. 9.81 m/s².
+    pub g: f64,
+    /// Length ℓ of the stretched spring at rest (> 0), e.g. 1 m.
+    pub length: f64,
+    /// Elastic frequency ω_Z (default 2√(g/ℓ), exact resonance).
     #[serde(default)]
     pub omega_z: Option<f64>,
 }
@@ -107,6 +124,11 @@ pub struct TrajectoryRequestDto {
     /// Number of uniform samples, both ends included (1 to the sample limit, 100 000 by default).
     #[serde(default)]
     pub samples: Option<u64>,
+    /// A spring for an `invariants` or `amplitudes` state: the state becomes
+    /// that spring's bob, so the `cubic` and `full` models run too and the
+    /// series include `x … vz`, `energy`, `lz`.
+    #[serde(default)]
+    pub spring: Option<SpringDto>,
 }
 
 /// Output format.
@@ -317,6 +339,15 @@ fn method_of(m: Method) -> MethodDto {
     }
 }
 
+/// The bob of `spring` with the three-wave `amplitudes`.
+fn with_spring(spring: SpringDto, amplitudes: &Amplitudes) -> Result<InitialState, ApiError> {
+    let bad = |e: InvalidInput| ApiError::invalid("spring", e);
+    let params = PendulumParams::new(spring.g, spring.length, spring.omega_z).map_err(bad)?;
+    Ok(InitialState::Pendulum(
+        PendulumState::from_amplitudes(params, amplitudes).map_err(bad)?,
+    ))
+}
+
 impl TrajectoryRequestDto {
     /// Validate into the solver's request.
     pub fn parse(&self) -> Result<TrajectoryRequest, ApiError> {
@@ -346,6 +377,21 @@ impl TrajectoryRequestDto {
                 )
                 .with_field("state"))
             }
+        };
+        let state = match (self.spring, state) {
+            (None, state) => state,
+            (Some(_), InitialState::Pendulum(_)) => {
+                return Err(ApiError::new(
+                    StatusCode::UNPROCESSABLE_ENTITY,
+                    "invalid_state",
+                    "`spring` is for an `invariants` or `amplitudes` state; a `pendulum` state has its own `g` and `length`",
+                )
+                .with_field("spring"))
+            }
+            (Some(spring), InitialState::Invariants(inv)) => {
+                with_spring(spring, &amplitudes_at_turning_point(&inv)?)?
+            }
+            (Some(spring), InitialState::Amplitudes(a)) => with_spring(spring, &a)?,
         };
         let times = match (&self.times, self.t_end, self.periods, self.samples) {
             (Some(t), None, None, None) => TimeSpec::Times(t.clone()),

@@ -82,6 +82,76 @@ async fn pendulum_models_add_the_bob() {
     }
 }
 
+/// Invariants or amplitudes with a `spring` become that spring's bob: every
+/// model runs, the invariants are those given, and the three-wave series of the
+/// state with and without the spring agree.
+#[tokio::test]
+async fn a_spring_turns_invariants_into_a_bob() {
+    let spring = r#""spring": {"g": 9.81, "length": 1.0}"#;
+    let plain = post_json(
+        "/trajectory",
+        r#"{"state": {"invariants": {"n": 0.01, "j": 0.003, "h": 0.00005}}, "periods": 1, "samples": 40}"#,
+    )
+    .await;
+    assert_eq!(plain.status, StatusCode::OK, "{}", plain.json);
+    for model in ["three_wave", "cubic", "full"] {
+        let reply = post_json(
+            "/trajectory",
+            &format!(
+                r#"{{"state": {{"invariants": {{"n": 0.01, "j": 0.003, "h": 0.00005}}}}, {spring}, "model": "{model}", "periods": 1, "samples": 40}}"#
+            ),
+        )
+        .await;
+        assert_eq!(reply.status, StatusCode::OK, "{model}: {}", reply.json);
+        for (name, given) in [("n", 0.01), ("j", 0.003), ("h", 0.00005)] {
+            let got = reply.json["invariants"][name].as_f64().expect(name);
+            assert!(
+                (got - given).abs() <= 1e-13 * given,
+                "{model} {name}: {got}"
+            );
+        }
+        for name in ["x", "y", "z", "vx", "vy", "vz", "energy", "lz"] {
+            assert_eq!(column(&reply.json, name).len(), 40, "{model} {name}");
+        }
+        if model == "three_wave" {
+            for name in ["abs_a", "abs_b", "abs_c", "phi"] {
+                for (x, y) in column(&reply.json, name)
+                    .iter()
+                    .zip(column(&plain.json, name))
+                {
+                    let (x, y) = (x.as_f64().expect("x"), y.as_f64().expect("y"));
+                    assert!((x - y).abs() < 1e-12, "{name}: {x} vs {y}");
+                }
+            }
+        }
+    }
+    let both = post_json(
+        "/trajectory",
+        &format!(r#"{{"state": {PENDULUM}, {spring}, "periods": 1, "samples": 4}}"#),
+    )
+    .await;
+    assert_error(
+        &both,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "invalid_state",
+        Some("spring"),
+    );
+    let bad = post_json(
+        "/trajectory",
+        r#"{"state": {"invariants": {"n": 1, "j": 0.3, "h": 0.05}}, "spring": {"g": -1, "length": 1}, "periods": 1, "samples": 4}"#,
+    )
+    .await;
+    assert_eq!(bad.status, StatusCode::UNPROCESSABLE_ENTITY, "{}", bad.json);
+    assert!(
+        bad.json["error"]["field"]
+            .as_str()
+            .unwrap_or("")
+            .starts_with("spring"),
+        "{}",
+        bad.json
+    );
+}
+
 #[tokio::test]
 async fn csv_by_accept_header_or_query() {
     let body = format!(r#"{{"state": {AMPLITUDES}, "times": [0, 1, 2.5]}}"#);

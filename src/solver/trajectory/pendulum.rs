@@ -200,6 +200,17 @@ impl PendulumState {
         })
     }
 
+    /// The bob whose three-wave amplitudes are `amplitudes` (ModSolA–C at
+    /// `t = 0`, the inverse of [`PendulumState::amplitudes`]): amplitudes in
+    /// units of `κ` × length, time in the spring's units.
+    pub fn from_amplitudes(
+        params: PendulumParams,
+        amplitudes: &Amplitudes,
+    ) -> Result<Self, InvalidInput> {
+        let y = params.reconstruct(amplitudes.a, amplitudes.b, amplitudes.c, 0.0);
+        PendulumState::new(params, [y[0], y[1], y[2], y[3], y[4], y[5]])
+    }
+
     /// Its three-wave amplitudes (validated: some motion, `N` in range).
     pub fn amplitudes(&self) -> Result<Amplitudes, InvalidInput> {
         let (a, b, c) = self.params.amplitudes(&self.y0);
