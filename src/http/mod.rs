@@ -9,6 +9,7 @@ pub mod extract;
 pub mod health;
 pub mod inverse;
 pub mod map;
+pub mod page;
 pub mod plot;
 pub mod precession;
 pub mod trajectory;
@@ -143,6 +144,7 @@ pub fn app(state: AppState) -> Router {
         ))
         .layer(RequestBodyLimitLayer::new(state.body_limit));
     router
+        .merge(page::routes())
         .merge(SwaggerUi::new("/docs").url("/openapi.json", api))
         .fallback(error::not_found)
         .with_state(state)

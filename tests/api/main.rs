@@ -7,6 +7,7 @@ mod helpers;
 mod inverse;
 mod map;
 mod openapi;
+mod page;
 mod plot;
 mod precession;
 mod socket;
