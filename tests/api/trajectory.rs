@@ -265,3 +265,19 @@ async fn work_predicted_past_the_time_limit_is_refused_up_front() {
     let message = reply.json["error"]["message"].as_str().expect("message");
     assert!(message.contains("predicted"), "{message}");
 }
+
+/// Sample grids whose segments end an ulp away from the sample time (most
+/// grids of this full-model request did) are served, not refused.
+#[tokio::test]
+async fn full_model_grids_of_any_length_are_served() {
+    for samples in [821, 826, 838, 852] {
+        let reply = post_json(
+            "/trajectory",
+            &format!(
+                r#"{{"state": {{"pendulum": {{"g": 9.81, "length": 1, "x": 0.0903807, "y": 0, "z": 0.0757306, "vx": 0, "vy": 0.224444, "vz": 0}}}}, "model": "full", "periods": 3, "samples": {samples}}}"#
+            ),
+        )
+        .await;
+        assert_eq!(reply.status, StatusCode::OK, "{samples}: {}", reply.json);
+    }
+}

@@ -5,7 +5,7 @@
 //! that lies on its grid, and hangs for `t0 < 0`. Instead each interval between
 //! consecutive sample times is integrated on its own in `Sparse` mode, starting
 //! from the state at the end of the previous one, and the end time of every
-//! interval is checked to be the requested time.
+//! interval is checked to be the requested time (to rounding).
 
 use nalgebra::SVector;
 use ode_solvers::dop_shared::{IntegrationError, OutputType};
@@ -13,6 +13,10 @@ use ode_solvers::{Dop853, System};
 
 /// Relative and absolute tolerance of the numerical method.
 pub const DOP853_TOL: f64 = 1e-12;
+
+/// How far (in units of `ε |t1|`) the integrator's last step may end from the
+/// requested time: the rounding of `x + (t1 − x)`, with room to spare.
+const SEGMENT_END_ULPS: f64 = 4.0;
 
 /// Why a numerical integration failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -71,7 +75,14 @@ where
         detail: describe(&e),
     })?;
     match (stepper.x_out().last(), stepper.y_out().last()) {
-        (Some(&t_end), Some(y)) if t_end == t1 => Ok(*y),
+        // The last step is `t1 − x`, and `x + (t1 − x)` can round an ulp away
+        // from `t1`; the state there is the state at `t1` to far below the
+        // method's tolerance.
+        (Some(&t_end), Some(y))
+            if (t_end - t1).abs() <= SEGMENT_END_ULPS * f64::EPSILON * t1.abs() =>
+        {
+            Ok(*y)
+        }
         (t_end, _) => Err(NumericalError::Failed {
             t: t0,
             detail: format!("the integrator stopped at {t_end:?} instead of {t1}"),
@@ -81,4 +92,42 @@ where
 
 fn describe(e: &IntegrationError) -> String {
     e.to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::trajectory::pendulum::{FullModel, PendulumParams};
+
+    /// `ode_solvers` may end a segment an ulp away from the requested time
+    /// (`x + (x_end − x)` need not round to `x_end` when the last step starts
+    /// before the midpoint): seen in full-model requests, the first segment
+    /// ending at 0.0501930629905047 for 0.050193062990504696. That must not
+    /// fail a request.
+    #[test]
+    fn segments_ending_within_rounding_of_the_sample_time_are_accepted() {
+        let model = FullModel(PendulumParams::new(9.81, 1.0, None).expect("spring"));
+        let y0 = SVector::from([0.0903807, 0.0, 0.0757306, 0.0, 0.224444, 0.0]);
+        let mut ended_off_grid = 0;
+        for k in 0..200u32 {
+            let t1 = 0.050193062990504696 * (1.0 + f64::from(k) * 1e-3);
+            let mut stepper = Dop853::new(model, 0.0, t1, t1, y0, DOP853_TOL, DOP853_TOL);
+            stepper.set_output(OutputType::Sparse);
+            stepper.integrate().expect("integrates");
+            let reached = *stepper.x_out().last().expect("a step");
+            if reached != t1 {
+                ended_off_grid += 1;
+            }
+            let y = integrate(&model, y0, 0.0, t1).unwrap_or_else(|e| panic!("t1 = {t1}: {e}"));
+            let last = stepper.y_out().last().expect("a state");
+            assert!(
+                (y - last).amax() == 0.0,
+                "t1 = {t1}: not the integrator's state"
+            );
+        }
+        assert!(
+            ended_off_grid > 0,
+            "no segment ended off the grid: the test tests nothing"
+        );
+    }
 }
