@@ -22,7 +22,7 @@ const view = {
   lastFrame: null,
   token: 0, // the latest request; older answers are dropped
   pending: null,
-  plots: null, // cached time-plot images
+  plots: null, // the time plots without their cursor, drawn once per trajectory and size
 };
 
 // ---------------------------------------------------------------- the API
@@ -275,7 +275,7 @@ function interpolate(column, t) {
 /** Perspective projection of world points (z up), camera on a circle around the spring. */
 function camera(width, height, length) {
   const yaw = (-35 * Math.PI) / 180;
-  const pitch = (16 * Math.PI) / 180;
+  const pitch = (24 * Math.PI) / 180;
   const distance = 3.6 * length;
   const target = [0, 0, 0.36 * length];
   const focal = 2.3 * height;
@@ -480,9 +480,16 @@ function timePlot(canvasId, columns, yLabel) {
       data.forEach((v, i) => (i === 0 ? ctx.moveTo(xOf(s.t[i]), yOf(v)) : ctx.lineTo(xOf(s.t[i]), yOf(v))));
       ctx.stroke();
     }
-    view.plots[canvasId] = ctx.getImageData(0, 0, canvas.width, canvas.height);
+    const copy = document.createElement("canvas");
+    copy.width = canvas.width;
+    copy.height = canvas.height;
+    copy.getContext("2d").drawImage(canvas, 0, 0);
+    view.plots[canvasId] = copy;
   } else {
-    ctx.putImageData(view.plots[canvasId], 0, 0);
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.drawImage(view.plots[canvasId], 0, 0);
+    const ratio = window.devicePixelRatio || 1;
+    ctx.setTransform(ratio, 0, 0, ratio, 0, 0);
   }
   const x = margin.left + (view.t / tEnd) * plotW;
   ctx.strokeStyle = COLOURS.ink;
