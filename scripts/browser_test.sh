@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# Browser test of the teaching page at GET /, against a release build of the service:
+# headless Chromium (Debian's) driven by playwright-core (tests/browser/teaching_page.mjs),
+# then the README's curl examples (scripts/readme_examples.py) against the same service.
+#
+#     bash scripts/browser_test.sh
+#
+# Installs Chromium with apt-get when /usr/bin/chromium is absent (needs root), the npm
+# packages from tests/browser/package-lock.json, builds `cargo build --release`, starts the
+# service on a free loopback port and always stops it on exit.
+# Env: SCREENSHOT (where the full-page PNG goes), CHROMIUM (the browser binary).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+say() { printf '%s\n' "-- $*"; }
+
+# ---- Chromium
+export CHROMIUM="${CHROMIUM:-/usr/bin/chromium}"
+if [ ! -x "$CHROMIUM" ]; then
+  if [ "$CHROMIUM" != /usr/bin/chromium ]; then
+    echo "CHROMIUM=$CHROMIUM is not an executable" >&2
+    exit 1
+  fi
+  if [ "$(id -u)" != 0 ]; then
+    echo "/usr/bin/chromium is missing and this is not root: apt-get install chromium first" >&2
+    exit 1
+  fi
+  say "installing chromium (apt-get)"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq chromium >/dev/null
+fi
+say "$("$CHROMIUM" --version 2>/dev/null || echo "$CHROMIUM")"
+
+# ---- curl (the README examples and the health check use it)
+if ! command -v curl >/dev/null; then
+  say "installing curl (apt-get)"
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq curl >/dev/null
+fi
+
+# ---- Node and playwright-core
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  echo "node and npm are required (Node >= 20)" >&2
+  exit 1
+fi
+node_major="$(node -p 'process.versions.node.split(".")[0]')"
+if [ "$node_major" -lt 20 ]; then
+  echo "Node >= 20 is required (playwright-core), found $(node --version)" >&2
+  exit 1
+fi
+say "npm ci (tests/browser)"
+(cd tests/browser && npm ci --no-audit --no-fund --loglevel=error)
+
+# ---- the service
+say "cargo build --release"
+cargo build --release
+bin=target/release/swinging-spring
+
+port="$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')"
+export BASE_URL="http://127.0.0.1:${port}"
+log="$(mktemp -t swinging-spring-browser.XXXXXX.log)"
+"$bin" --bind "127.0.0.1:${port}" >"$log" 2>&1 &
+service_pid=$!
+stop_service() {
+  if kill -0 "$service_pid" 2>/dev/null; then
+    kill "$service_pid" 2>/dev/null || true
+    wait "$service_pid" 2>/dev/null || true
+  fi
+}
+trap stop_service EXIT
+
+say "waiting for ${BASE_URL}/healthz"
+up=0
+for _ in $(seq 1 60); do
+  if ! kill -0 "$service_pid" 2>/dev/null; then
+    echo "the service exited before it was up; its log:" >&2
+    cat "$log" >&2
+    exit 1
+  fi
+  if curl -fsS --max-time 2 "${BASE_URL}/healthz" >/dev/null 2>&1; then
+    up=1
+    break
+  fi
+  sleep 0.5
+done
+if [ "$up" != 1 ]; then
+  echo "the service did not answer ${BASE_URL}/healthz within 30 s; its log:" >&2
+  tail -n 50 "$log" >&2
+  exit 1
+fi
+
+# ---- the tests (both run; the script fails if either does)
+export SCREENSHOT="${SCREENSHOT:-$(mktemp -d)/screenshot.png}"
+status=0
+say "teaching page in headless Chromium (screenshot: ${SCREENSHOT})"
+node tests/browser/teaching_page.mjs || status=1
+say "README examples against ${BASE_URL}"
+python3 scripts/readme_examples.py --base "$BASE_URL" || status=1
+
+if [ "$status" != 0 ]; then
+  echo "browser test failed; last lines of the service log ($log):" >&2
+  tail -n 30 "$log" >&2
+fi
+exit "$status"
