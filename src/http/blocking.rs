@@ -1,4 +1,5 @@
-//! Running solver work on tokio's blocking pool, bounded by a semaphore.
+//! Running solver work: on tokio's blocking pool, bounded by a semaphore, or,
+//! for work of a few microseconds, right on the async worker.
 
 use super::error::ApiError;
 use std::sync::Arc;
@@ -37,5 +38,16 @@ impl SolverPool {
         })
         .await
         .map_err(ApiError::internal)?
+    }
+
+    /// Run `work` of bounded, microsecond cost (one state's envelope or
+    /// precession) on the calling async worker. Handing such work to the
+    /// blocking pool costs more than the work itself (BENCHMARKS.md, "Blocking
+    /// pool or inline"); a panic inside still becomes a 500 (the panic layer).
+    pub fn run_small<T, F>(&self, work: F) -> Result<T, ApiError>
+    where
+        F: FnOnce() -> Result<T, ApiError>,
+    {
+        work()
     }
 }

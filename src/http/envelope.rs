@@ -160,13 +160,10 @@ async fn respond(
     invariants: Invariants,
     alpha: Alpha,
 ) -> Result<Json<EnvelopeResponse>, ApiError> {
-    state
-        .solver
-        .run(move || {
-            let env = Envelope::new(&invariants, alpha)?;
-            Ok(Json(EnvelopeResponse::new(&env, alpha)))
-        })
-        .await
+    state.solver.run_small(move || {
+        let env = Envelope::new(&invariants, alpha)?;
+        Ok(Json(EnvelopeResponse::new(&env, alpha)))
+    })
 }
 
 /// Envelope of a state given in the body.

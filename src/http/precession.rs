@@ -143,14 +143,11 @@ async fn respond(
     invariants: Invariants,
     alpha: Alpha,
 ) -> Result<Json<PrecessionResponse>, ApiError> {
-    state
-        .solver
-        .run(move || {
-            let env = Envelope::new(&invariants, alpha)?;
-            let forms = ExactForms::new(&invariants)?;
-            Ok(Json(PrecessionResponse::new(&env, &forms, alpha)))
-        })
-        .await
+    state.solver.run_small(move || {
+        let env = Envelope::new(&invariants, alpha)?;
+        let forms = ExactForms::new(&invariants)?;
+        Ok(Json(PrecessionResponse::new(&env, &forms, alpha)))
+    })
 }
 
 /// Precession of a state given in the body.
