@@ -25,6 +25,26 @@ fn bench(c: &mut Criterion) {
             })
         },
     );
+    // The 200 × 200 grid of the NumPy/SciPy peer (`benches/peer/envelope_peer.py`),
+    // one core: j = (i+1)/201, h = k/199 · h_max(j).
+    let grid: Vec<Invariants> = (0..200)
+        .flat_map(|i| {
+            let j = f64::from(i + 1) / 201.0;
+            let edge = h_max(1.0, j);
+            (0..200)
+                .map(move |k| Invariants::new(1.0, j, f64::from(k) / 199.0 * edge).expect("valid"))
+        })
+        .collect();
+    c.bench_function("envelope grid 200 x 200, one core", |b| {
+        b.iter(|| {
+            let mut sum = 0.0;
+            for state in &grid {
+                let envelope = Envelope::new(black_box(state), Alpha::default()).expect("envelope");
+                sum += envelope.precession_rad;
+            }
+            black_box(sum)
+        })
+    });
     let reduced: Vec<Reduced> = states
         .iter()
         .map(|s| Reduced::new(s.n(), s.j(), s.h()))

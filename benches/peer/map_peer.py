@@ -28,7 +28,8 @@ def h_max(n, j):
     return 0.25 * (n - j) * (n + j) * np.sqrt(2 * (n + j + s) * (n - j + s) / (2 * n + s) ** 3)
 
 
-def grid_map(n=1.0):
+def envelope_grid(n=1.0):
+    """The 200 x 200 grid's envelopes: roots, P, T, exact Delta phi, the approximations."""
     j = n * (np.arange(NJ) + 1) / (NJ + 1)
     u = np.arange(NH) / (NH - 1)
     J = np.repeat(j[:, None], NH, axis=1)
@@ -78,6 +79,13 @@ def grid_map(n=1.0):
     appendix_c = first - np.where(H > 0, second, 0.0)
     z0 = 0.5 * (n + ALPHA * J)
     p_approx = 1 - np.hypot(J / n, 2 * H / (n * np.sqrt(z0)))
+    return J, H, s8h, dphi, P, period, p_approx, {"dgc": dgc, "alternative": alt, "optimal": opt,
+                                                   "ep": ep, "appendix_c": appendix_c}
+
+
+def grid_map(n=1.0):
+    J, H, s8h, dphi, P, period, p_approx, approx = envelope_grid(n)
+    dgc, alt, opt, ep, appendix_c = (approx[k] for k in ("dgc", "alternative", "optimal", "ep", "appendix_c"))
     errors = {k: np.degrees(v - dphi) for k, v in (("dgc", dgc), ("alternative", alt), ("optimal", opt),
                                                     ("ep", ep), ("appendix_c", appendix_c))}
     errors["p_approx"] = p_approx - P
