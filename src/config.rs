@@ -48,6 +48,10 @@ pub struct Config {
     /// Maximum number of solver computations running at once on the blocking pool.
     #[arg(long, env = "SPRING_MAX_CONCURRENT_SOLVES", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=4096))]
     pub max_concurrent_solves: u32,
+    /// Requests that may wait for a solver slot when all are busy; more are
+    /// refused at once (503 `overloaded`, `Retry-After: 1`).
+    #[arg(long, env = "SPRING_MAX_QUEUED_SOLVES", default_value_t = 64, value_parser = clap::value_parser!(u32).range(0..=100_000))]
+    pub max_queued_solves: u32,
     /// Threads of tokio's blocking pool.
     #[arg(long, env = "SPRING_MAX_BLOCKING_THREADS", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=4096))]
     pub max_blocking_threads: u32,
@@ -72,6 +76,15 @@ pub struct Config {
     /// Longest cubic or full-model trajectory, in pendular periods 2π/ω_R.
     #[arg(long, env = "SPRING_MAX_PENDULAR_PERIODS", default_value_t = 100_000.0)]
     pub max_pendular_periods: f64,
+    /// Mount the fault-injection routes `/_fault/panic` and `/_fault/sleep`
+    /// (for the robustness tests only; never enable in production).
+    #[arg(
+        long,
+        env = "SPRING_ENABLE_FAULT_ROUTES",
+        default_value_t = false,
+        hide = true
+    )]
+    pub enable_fault_routes: bool,
     /// Grace period for in-flight requests after SIGTERM / Ctrl-C, in milliseconds.
     #[arg(long, env = "SPRING_SHUTDOWN_GRACE_MS", default_value_t = 20_000)]
     pub shutdown_grace_ms: u64,
@@ -85,6 +98,7 @@ impl Default for Config {
             log_format: LogFormat::Text,
             log: "info".to_string(),
             max_concurrent_solves: 16,
+            max_queued_solves: 64,
             max_blocking_threads: 16,
             body_limit: 64 * 1024,
             request_timeout_ms: 10_000,
@@ -93,6 +107,7 @@ impl Default for Config {
             max_samples: 100_000,
             max_pulsation_periods: 10_000.0,
             max_pendular_periods: 100_000.0,
+            enable_fault_routes: false,
             shutdown_grace_ms: 20_000,
         }
     }

@@ -49,6 +49,8 @@ pub struct ApiError {
     pub message: String,
     /// See [`ErrorDetail::details`].
     pub details: Option<serde_json::Value>,
+    /// Seconds for a `Retry-After` header (load shedding).
+    pub retry_after_s: Option<u32>,
 }
 
 impl ApiError {
@@ -60,7 +62,14 @@ impl ApiError {
             field: None,
             message: message.into(),
             details: None,
+            retry_after_s: None,
         }
+    }
+
+    /// Ask the client to retry after `seconds` (a `Retry-After` header).
+    pub fn with_retry_after(mut self, seconds: u32) -> Self {
+        self.retry_after_s = Some(seconds);
+        self
     }
 
     /// Attach machine-readable particulars.
@@ -147,7 +156,13 @@ impl IntoResponse for ApiError {
                 details: self.details,
             },
         };
-        (self.status, axum::Json(body)).into_response()
+        let mut response = (self.status, axum::Json(body)).into_response();
+        if let Some(seconds) = self.retry_after_s {
+            response
+                .headers_mut()
+                .insert(header::RETRY_AFTER, HeaderValue::from(seconds));
+        }
+        response
     }
 }
 

@@ -189,6 +189,7 @@ fn inverse_error(e: InverseError) -> ApiError {
         (status = 400, description = "Malformed JSON", body = ErrorBody),
         (status = 415, description = "Not JSON", body = ErrorBody),
         (status = 422, description = "Invalid or unreachable target; approximate inverse outside the domain (with `details.h`, `details.h_max`)", body = ErrorBody),
+        (status = 503, description = "Overloaded (`overloaded`, with `Retry-After`) or over the request time limit (`timeout`)", body = ErrorBody),
     )
 )]
 pub async fn inverse_post(

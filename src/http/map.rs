@@ -237,6 +237,7 @@ impl MapResponse {
         (status = 200, description = "The grid", body = MapResponse),
         (status = 400, description = "Missing, unknown or non-numeric parameter", body = ErrorBody),
         (status = 422, description = "Grid too large or parameters out of range", body = ErrorBody),
+        (status = 503, description = "Overloaded (`overloaded`, with `Retry-After`) or over the request time limit (`timeout`)", body = ErrorBody),
     )
 )]
 pub async fn map_get(

@@ -6,6 +6,7 @@ pub mod dto;
 pub mod envelope;
 pub mod error;
 pub mod extract;
+pub mod fault;
 pub mod health;
 pub mod inverse;
 pub mod map;
@@ -43,13 +44,17 @@ pub struct AppState {
     request_timeout: Duration,
     cors_origins: String,
     cors_allow_post: bool,
+    fault_routes: bool,
 }
 
 impl AppState {
     /// State for the given settings.
     pub fn new(config: &Config) -> Self {
         AppState {
-            solver: SolverPool::new(config.max_concurrent_solves as usize),
+            solver: SolverPool::new(
+                config.max_concurrent_solves as usize,
+                config.max_queued_solves as usize,
+            ),
             limits: crate::solver::trajectory::Limits {
                 max_samples: config.max_samples,
                 max_pulsation_periods: config.max_pulsation_periods,
@@ -60,6 +65,7 @@ impl AppState {
             request_timeout: Duration::from_millis(config.request_timeout_ms),
             cors_origins: config.cors_origins.clone(),
             cors_allow_post: config.cors_allow_post,
+            fault_routes: config.enable_fault_routes,
         }
     }
 }
@@ -143,6 +149,11 @@ pub fn app(state: AppState) -> Router {
             state.request_timeout,
         ))
         .layer(RequestBodyLimitLayer::new(state.body_limit));
+    let router = if state.fault_routes {
+        router.merge(fault::routes())
+    } else {
+        router
+    };
     router
         .merge(page::routes())
         .merge(SwaggerUi::new("/docs").url("/openapi.json", api))

@@ -170,6 +170,7 @@ fn series(inv: &Invariants, t_end: f64, samples: usize) -> Result<Samples, Solve
         (status = 200, description = "SVG picture", content_type = "image/svg+xml", body = String),
         (status = 400, description = "Bad query", body = ErrorBody),
         (status = 422, description = "Invalid state or target", body = ErrorBody),
+        (status = 503, description = "Overloaded (`overloaded`, with `Retry-After`) or over the request time limit (`timeout`)", body = ErrorBody),
     ))]
 pub async fn bloom_get(
     State(state): State<AppState>,
@@ -218,6 +219,7 @@ pub async fn bloom_get(
         (status = 200, description = "SVG picture", content_type = "image/svg+xml", body = String),
         (status = 400, description = "Bad query", body = ErrorBody),
         (status = 422, description = "Invalid state", body = ErrorBody),
+        (status = 503, description = "Overloaded (`overloaded`, with `Retry-After`) or over the request time limit (`timeout`)", body = ErrorBody),
     ))]
 pub async fn trajectory_get(
     State(state): State<AppState>,
@@ -251,6 +253,7 @@ pub async fn trajectory_get(
         (status = 200, description = "SVG picture", content_type = "image/svg+xml", body = String),
         (status = 400, description = "Bad query", body = ErrorBody),
         (status = 422, description = "Out-of-range parameter", body = ErrorBody),
+        (status = 503, description = "Overloaded (`overloaded`, with `Retry-After`) or over the request time limit (`timeout`)", body = ErrorBody),
     ))]
 pub async fn map_get(
     State(state): State<AppState>,

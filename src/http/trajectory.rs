@@ -440,7 +440,7 @@ impl TrajectoryRequestDto {
         (status = 413, description = "Body too large", body = ErrorBody),
         (status = 415, description = "Not JSON", body = ErrorBody),
         (status = 422, description = "Invalid state, times or limits", body = ErrorBody),
-        (status = 503, description = "Over the request time limit", body = ErrorBody),
+        (status = 503, description = "Overloaded (`overloaded`, with `Retry-After`) or over the request time limit (`timeout`)", body = ErrorBody),
     )
 )]
 pub async fn trajectory_post(
