@@ -93,9 +93,14 @@ pub fn assert_error(reply: &Reply, status: StatusCode, code: &str, field: Option
 
 /// A server on a free port of 127.0.0.1; returns its base URL.
 pub async fn spawn_app() -> String {
+    spawn_app_with(Config::default()).await
+}
+
+/// A server with `config` (its `bind` replaced by a free port of 127.0.0.1).
+pub async fn spawn_app_with(config: Config) -> String {
     let config = Config {
         bind: "127.0.0.1:0".parse().expect("address"),
-        ..Config::default()
+        ..config
     };
     let application = Application::bind(config).await.expect("bind");
     let addr = application.local_addr().expect("address");

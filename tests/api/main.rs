@@ -10,5 +10,6 @@ mod openapi;
 mod page;
 mod plot;
 mod precession;
+mod robustness;
 mod socket;
 mod trajectory;

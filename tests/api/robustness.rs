@@ -1,0 +1,279 @@
+//! Faults and floods: a panic is a 500 JSON error and the server goes on; a
+//! flood of heavy requests gets 200 or a fast 503, never a hang; SIGTERM lets
+//! a slow request finish and the process exits 0.
+
+use crate::helpers::{get, spawn_app_with};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+use swinging_spring::config::Config;
+
+fn with_faults() -> Config {
+    Config {
+        enable_fault_routes: true,
+        ..Config::default()
+    }
+}
+
+#[tokio::test]
+async fn fault_routes_are_absent_by_default() {
+    assert_eq!(get("/_fault/panic").await.status, 404);
+}
+
+#[tokio::test]
+async fn a_panic_is_a_500_json_error_and_the_server_goes_on() {
+    let base = spawn_app_with(with_faults()).await;
+    let client = reqwest::Client::new();
+    for _ in 0..3 {
+        let reply = client
+            .get(format!("{base}/_fault/panic"))
+            .send()
+            .await
+            .expect("reply");
+        assert_eq!(reply.status(), 500);
+        let body: serde_json::Value = reply.json().await.expect("JSON body");
+        assert_eq!(body["error"]["code"], "internal", "{body}");
+        let health = client
+            .get(format!("{base}/healthz"))
+            .send()
+            .await
+            .expect("reply");
+        assert_eq!(health.status(), 200);
+    }
+}
+
+/// A heavy request: the full pendulum over 2 000 pendular periods (DOP853).
+const HEAVY: &str = r#"{"state": {"pendulum": {"g": 9.81, "length": 1, "x": 0.05, "y": 0, "z": 0.03, "vx": 0, "vy": 0.1, "vz": 0}}, "model": "full", "t_end": 4000, "samples": 200}"#;
+
+/// 256 heavy requests, 64 at a time, against 2 solver slots and a queue of
+/// 8: each gets a 200 or a 503 (`overloaded`, quickly, or `timeout`, at the
+/// configured limit), never anything else nor a wait past the limit, while
+/// `/healthz` keeps answering.
+#[tokio::test(flavor = "multi_thread", worker_threads = 4)]
+async fn a_flood_gets_200_or_a_fast_503_and_health_answers_throughout() {
+    let timeout = Duration::from_millis(4_000);
+    let base = spawn_app_with(Config {
+        max_concurrent_solves: 2,
+        max_queued_solves: 8,
+        request_timeout_ms: timeout.as_millis() as u64,
+        ..Config::default()
+    })
+    .await;
+    let client = reqwest::Client::new();
+    let gate = std::sync::Arc::new(tokio::sync::Semaphore::new(64));
+    let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let health = {
+        let (client, base, done) = (client.clone(), base.clone(), done.clone());
+        tokio::spawn(async move {
+            let mut slowest = Duration::ZERO;
+            let mut answered = 0;
+            while !done.load(std::sync::atomic::Ordering::Acquire) {
+                let started = Instant::now();
+                let reply = client
+                    .get(format!("{base}/healthz"))
+                    .send()
+                    .await
+                    .expect("healthz");
+                assert_eq!(reply.status(), 200, "healthz during the flood");
+                slowest = slowest.max(started.elapsed());
+                answered += 1;
+                tokio::time::sleep(Duration::from_millis(20)).await;
+            }
+            (answered, slowest)
+        })
+    };
+    let mut tasks = tokio::task::JoinSet::new();
+    for _ in 0..256 {
+        let (client, base, gate) = (client.clone(), base.clone(), gate.clone());
+        tasks.spawn(async move {
+            let _slot = gate.acquire_owned().await.expect("gate");
+            let started = Instant::now();
+            let reply = client
+                .post(format!("{base}/trajectory"))
+                .header("content-type", "application/json")
+                .body(HEAVY)
+                .send()
+                .await
+                .expect("reply");
+            let status = reply.status().as_u16();
+            let body: serde_json::Value = reply.json().await.unwrap_or_default();
+            (
+                status,
+                body["error"]["code"].as_str().unwrap_or("").to_string(),
+                started.elapsed(),
+            )
+        });
+    }
+    let (mut ok, mut shed, mut timed_out) = (0, 0, 0);
+    while let Some(result) = tasks.join_next().await {
+        let (status, code, elapsed) = result.expect("task");
+        match (status, code.as_str()) {
+            (200, _) => ok += 1,
+            (503, "overloaded") => {
+                shed += 1;
+                assert!(
+                    elapsed < Duration::from_millis(1_000),
+                    "a refusal took {elapsed:?}"
+                );
+            }
+            (503, "timeout") => timed_out += 1,
+            other => panic!("unexpected answer {other:?}"),
+        }
+        assert!(
+            elapsed < timeout + Duration::from_millis(1_500),
+            "waited {elapsed:?}"
+        );
+    }
+    done.store(true, std::sync::atomic::Ordering::Release);
+    let (answered, slowest) = health.await.expect("health task");
+    println!("flood: {ok} × 200, {shed} × 503 overloaded, {timed_out} × 503 timeout; healthz {answered} answers, slowest {slowest:?}");
+    assert!(ok > 0, "nothing was served");
+    assert!(
+        shed > 0,
+        "nothing was shed: the flood did not reach the limit"
+    );
+    assert!(answered > 0);
+    assert!(
+        slowest < Duration::from_millis(1_000),
+        "healthz took {slowest:?}"
+    );
+}
+
+/// The service binary on a free port, with extra flags.
+fn spawn_binary(extra: &[&str]) -> (Child, String) {
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .expect("free port")
+        .port();
+    let child = Command::new(env!("CARGO_BIN_EXE_swinging-spring"))
+        .args(["--bind", &format!("127.0.0.1:{port}"), "--log", "warn"])
+        .args(extra)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start the service");
+    (child, format!("http://127.0.0.1:{port}"))
+}
+
+async fn wait_until_up(client: &reqwest::Client, base: &str) {
+    for _ in 0..100 {
+        if let Ok(reply) = client.get(format!("{base}/healthz")).send().await {
+            if reply.status() == 200 {
+                return;
+            }
+        }
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    panic!("the service did not come up");
+}
+
+fn rss_kib(pid: u32) -> u64 {
+    std::fs::read_to_string(format!("/proc/{pid}/status"))
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmRSS:"))
+                .and_then(|l| l.split_whitespace().nth(1).map(str::to_owned))
+        })
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0)
+}
+
+/// SIGTERM during a slow request: the request finishes, then the process
+/// exits 0 (graceful shutdown within the grace period).
+#[tokio::test]
+async fn sigterm_lets_a_slow_request_finish_and_exits_zero() {
+    let (mut child, base) =
+        spawn_binary(&["--enable-fault-routes", "--shutdown-grace-ms", "10000"]);
+    let client = reqwest::Client::new();
+    wait_until_up(&client, &base).await;
+    let slow = {
+        let (client, base) = (client.clone(), base.clone());
+        tokio::spawn(async move {
+            let reply = client
+                .get(format!("{base}/_fault/sleep?ms=1500"))
+                .send()
+                .await
+                .expect("reply");
+            (
+                reply.status().as_u16(),
+                reply.text().await.unwrap_or_default(),
+            )
+        })
+    };
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    let started = Instant::now();
+    let killed = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(killed.success());
+    let (status, text) = slow.await.expect("slow request");
+    assert_eq!(status, 200, "the in-flight request was cut: {text}");
+    assert_eq!(text.trim(), "slept 1500 ms");
+    let exit = loop {
+        if let Some(status) = child.try_wait().expect("wait") {
+            break status;
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(10),
+            "the process did not exit"
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    };
+    assert!(exit.success(), "exit status {exit:?}");
+    assert!(
+        started.elapsed() >= Duration::from_millis(1_000),
+        "exited before the request finished"
+    );
+}
+
+/// Memory after floods: bounded above the baseline by what the allocator keeps
+/// of the floods' peaks (glibc holds freed arenas for reuse, one per thread that
+/// allocated, so the level wanders by tens of MB), and no growth beyond that
+/// from flood to flood (nothing leaks).
+#[tokio::test(flavor = "multi_thread", worker_threads = 4)]
+async fn memory_returns_to_its_level_after_each_flood() {
+    let (mut child, base) =
+        spawn_binary(&["--max-concurrent-solves", "2", "--max-queued-solves", "8"]);
+    let client = reqwest::Client::new();
+    wait_until_up(&client, &base).await;
+    let pid = child.id();
+    let baseline = rss_kib(pid);
+    let mut after = Vec::new();
+    for _ in 0..4 {
+        let mut tasks = tokio::task::JoinSet::new();
+        for _ in 0..256 {
+            let (client, base) = (client.clone(), base.clone());
+            tasks.spawn(async move {
+                client
+                    .post(format!("{base}/trajectory"))
+                    .header("content-type", "application/json")
+                    .body(r#"{"state": {"invariants": {"n": 1, "j": 0.3, "h": 0.05}}, "periods": 20, "samples": 20000}"#)
+                    .send()
+                    .await
+                    .map(|r| r.status().as_u16())
+                    .unwrap_or(0)
+            });
+        }
+        while let Some(status) = tasks.join_next().await {
+            let status = status.expect("task");
+            assert!(status == 200 || status == 503, "status {status}");
+        }
+        tokio::time::sleep(Duration::from_millis(300)).await;
+        after.push(rss_kib(pid));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+    println!("RSS: baseline {baseline} KiB, after each flood {after:?} KiB");
+    assert!(baseline > 0);
+    assert!(
+        after.iter().all(|&a| a <= baseline + 96 * 1024),
+        "RSS {after:?} KiB after floods, baseline {baseline} KiB"
+    );
+    // No leak: four floods leave no more than the first one's level plus one
+    // flood's worth of arena slack (each flood moves ~1 GB of bodies).
+    assert!(
+        after.iter().all(|&a| a <= after[0] + 48 * 1024),
+        "RSS grows flood after flood: {after:?} KiB"
+    );
+}
