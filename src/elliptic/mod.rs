@@ -28,7 +28,9 @@ pub use incomplete::incomplete_f;
 pub use jacobi::{JacobiElliptic, JacobiValues};
 pub use jacobi_zeta::jacobi_zeta;
 pub use theta::Theta;
-pub use third_kind::{lambda_pi_bulirsch, lambda_pi_carlson, lambda_pi_heuman};
+pub use third_kind::{
+    lambda_pi, lambda_pi_bulirsch, lambda_pi_carlson, lambda_pi_heuman, BULIRSCH_MIN_MC,
+};
 pub use weierstrass::Weierstrass;
 
 /// A Carlson integral was called outside its domain.

@@ -23,6 +23,28 @@ use super::EllipticError;
 use ellip::{cel, elliprd, elliprf, elliprj};
 use std::f64::consts::FRAC_PI_2;
 
+/// Below this `mc = 1 − m` (`kc < 1e-30`) `ellip::cel` stops converging
+/// (measured: it fails from `kc ≈ 1e-60`); [`lambda_pi`] then uses Carlson's form.
+pub const BULIRSCH_MIN_MC: f64 = 1e-60;
+
+/// `λ · Π(n, m)` for `nc > 0`: Bulirsch's form, or Carlson's where `m` is
+/// within [`BULIRSCH_MIN_MC`] of 1 (states next to the homoclinic orbit).
+///
+/// # Examples
+/// ```
+/// use swinging_spring::elliptic::{complete_k, lambda_pi};
+/// let k = complete_k(1.0).unwrap();
+/// let v = lambda_pi(1.0, 0.75, 0.25, 1.0, k).unwrap();
+/// assert!((v - std::f64::consts::PI).abs() < 1e-14);
+/// ```
+pub fn lambda_pi(lambda: f64, n: f64, nc: f64, mc: f64, k: f64) -> Result<f64, EllipticError> {
+    if mc >= BULIRSCH_MIN_MC {
+        lambda_pi_bulirsch(lambda, nc, mc)
+    } else {
+        lambda_pi_carlson(lambda, n, nc, mc, k)
+    }
+}
+
 /// `λ · Π(n, m)` by Bulirsch's `cel`.
 ///
 /// # Parameters

@@ -26,7 +26,7 @@
 //! - `P = 0`: `|C|` constant, phases rotate uniformly (the same formula, `m = 0`).
 //! - `|J| = N` (conical): `B = C = 0` (or `A = C = 0`), `A` constant.
 
-use crate::elliptic::{lambda_pi_bulirsch, EllipticError, JacobiElliptic, JacobiValues};
+use crate::elliptic::{lambda_pi, EllipticError, JacobiElliptic, JacobiValues};
 use crate::solver::cubic::{pow2, roots, Reduced};
 use crate::solver::precession::jacobi::{sides, Modulus, Side};
 use crate::solver::state::Amplitudes;
@@ -136,6 +136,7 @@ impl AnalyticThreeWave {
         let kind = if regular {
             let modulus = Modulus::new(&r)?;
             let jacobi = JacobiElliptic::with_complement(modulus.m, modulus.mc)?;
+            let k = jacobi.quarter_period();
             let s_init = initial_argument(&jacobi, c_sq0 - r.c3_sq, r.d21, q0, omega, modulus.mc)?;
             let (side_a, side_b) = if a_is_big {
                 (plus, minus)
@@ -143,7 +144,7 @@ impl AnalyticThreeWave {
                 (minus, plus)
             };
             let wave = |side: Side, phase0: f64| -> Result<Wave, EllipticError> {
-                let pi_period = 2.0 * lambda_pi_bulirsch(1.0, side.nc, modulus.mc)?;
+                let pi_period = 2.0 * lambda_pi(1.0, side.gamma_sq, side.nc, modulus.mc, k)?;
                 let mut w = Wave {
                     side,
                     pi_period,
