@@ -6,7 +6,7 @@
 
 use super::sign_factor;
 use crate::solver::alpha::Alpha;
-use std::f64::consts::{FRAC_PI_2, PI, SQRT_2};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, SQRT_2};
 
 /// The approximate precession angles (radians) of one state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -84,15 +84,29 @@ fn appendix_c(n: f64, j: f64, h: f64) -> f64 {
         return first; // = π/2
     }
     let c = j * (5.0 * j + n) / (2.0 * SQRT_2 * root_n3j);
-    let u = j * j * j - h * h;
-    let second = if u > 0.0 {
-        let r = u.sqrt();
-        h * (r / c).atanh() / (2.0 * r)
-    } else if u < 0.0 {
-        let r = (-u).sqrt();
-        h * r.atan2(c) / (2.0 * r)
+    // g = H/c and w = u/c² = J³/c² − g², with J³/c² = 8J(N+3J)/(5J+N)²: no
+    // cube or square of a small J or H is formed, so nothing underflows.
+    let g = h / c;
+    if !g.is_finite() {
+        // c underflowed (J next to 0): w → −∞ and (g/2) S(w) → π/4.
+        return first - FRAC_PI_4;
+    }
+    let g_sq = g * g;
+    let second = if !g_sq.is_finite() {
+        // w ≈ −g²: (g/2) atan(g)/g.
+        0.5 * g.atan()
     } else {
-        h / (2.0 * c)
+        let w = 8.0 * j * (n + 3.0 * j) / ((5.0 * j + n) * (5.0 * j + n)) - g_sq;
+        let s = if w > 0.0 {
+            let r = w.sqrt();
+            r.atanh() / r
+        } else if w < 0.0 {
+            let r = (-w).sqrt();
+            r.atan() / r
+        } else {
+            1.0
+        };
+        0.5 * g * s
     };
     let value = first - second;
     debug_assert!(value.is_finite() && value.abs() <= FRAC_PI_2 + 1e-12);
