@@ -1,9 +1,7 @@
 //! Exact precession angle per pulsation, Jacobi form, eq. (dphi):
 //! `Δφ = −(λ+ Π(γ+², k) − λ− Π(γ−², k))`.
 
-use crate::elliptic::{
-    complete_e, complete_k, lambda_pi_bulirsch, lambda_pi_heuman, EllipticError,
-};
+use crate::elliptic::{complete_e, complete_k, lambda_pi, lambda_pi_heuman, EllipticError};
 use crate::solver::cubic::{Reduced, Roots};
 use crate::solver::tol::HEUMAN_SWITCH_NC;
 use std::f64::consts::FRAC_PI_2;
@@ -52,6 +50,13 @@ pub(crate) struct Side {
     pub sqrt_gap: f64,
     /// `N± − C3²`, the largest value of `|A|²` (`+`) or `|B|²` (`−`).
     pub to_c3: f64,
+    /// Heuman's `sin ε = √((1 − γ²)/mc)` and `cos²ε = (γ² − m)/mc`, formed as
+    /// ratios of root differences of like size (`J/N` may be subnormal, and
+    /// `1 − γ²`, `mc` then carry only a few bits each while their ratio is
+    /// exact); only where Heuman's form is used (`1 − γ²` below the switch).
+    pub sin_eps: f64,
+    /// See `sin_eps`.
+    pub cos2_eps: f64,
 }
 
 impl Side {
@@ -59,6 +64,7 @@ impl Side {
     fn new(h: f64, roots: &Roots, sqrt_gap: f64, gap1: f64) -> Side {
         let gap = sqrt_gap * sqrt_gap;
         let to_c3 = gap + roots.d21; // N± − C3²
+        let heuman = gap / to_c3 < HEUMAN_SWITCH_NC && roots.d12 > 0.0;
         Side {
             lambda: h / (roots.d13.sqrt() * to_c3),
             gamma_sq: roots.d21 / to_c3,
@@ -68,22 +74,31 @@ impl Side {
             gap1,
             sqrt_gap,
             to_c3,
+            sin_eps: if heuman {
+                (sqrt_gap / roots.d12.sqrt()) * (roots.d13 / to_c3).sqrt()
+            } else {
+                0.0
+            },
+            cos2_eps: if heuman {
+                roots.d21 * gap1 / (to_c3 * roots.d12)
+            } else {
+                0.0
+            },
         }
     }
 
-    /// `λ Π(γ², m)`, in Bulirsch's form, or Heuman's near `γ² → 1`.
+    /// `λ Π(γ², m)`, in Bulirsch's (or, next to `m = 1`, Carlson's) form, or
+    /// Heuman's near `γ² → 1`.
     fn lambda_pi(&self, modulus: &Modulus, k: f64) -> Result<f64, EllipticError> {
         if self.nc >= HEUMAN_SWITCH_NC {
-            lambda_pi_bulirsch(self.lambda, self.nc, modulus.mc)
+            lambda_pi(self.lambda, self.gamma_sq, self.nc, modulus.mc, k)
         } else {
             let e = complete_e(modulus.mc)?;
-            let sin_eps = self.sqrt_nc / modulus.mc.sqrt();
-            let cos2_eps = self.gamma_sq_minus_m / modulus.mc;
             lambda_pi_heuman(
                 self.lambda,
                 self.gamma_sq,
-                sin_eps,
-                cos2_eps,
+                self.sin_eps,
+                self.cos2_eps,
                 modulus.mc,
                 k,
                 e,
@@ -149,7 +164,7 @@ pub fn precession_reduced(
 mod tests {
     use super::*;
     use crate::elliptic::complete_e;
-    use crate::elliptic::lambda_pi_carlson;
+    use crate::elliptic::{lambda_pi_bulirsch, lambda_pi_carlson};
     use crate::solver::cubic::roots;
     use crate::solver::h_max;
 
