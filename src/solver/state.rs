@@ -3,7 +3,7 @@
 //! `Result`, and an [`Invariants`] value always lies in the accessible domain).
 
 use super::error::{InvalidInput, InvalidKind};
-use super::tol::{H_MAX_ACCEPT_REL, N_MAX, N_MIN};
+use super::tol::{H_MAX_ACCEPT_REL, J_MIN_REL, N_MAX, N_MIN};
 use num_complex::Complex64;
 
 /// The invariants of the three-wave equations (TWEa)–(TWEc):
@@ -41,6 +41,17 @@ impl Invariants {
                 "j",
                 InvalidKind::OutOfRange,
                 format!("|j| = {} exceeds n = {n}: |j| ≤ n is required", j.abs()),
+            ));
+        }
+        if j != 0.0 && j.abs() < J_MIN_REL * n {
+            return Err(InvalidInput::new(
+                "j",
+                InvalidKind::OutOfRange,
+                format!(
+                    "|j|/n = {:e} is below {J_MIN_REL:e}, where doubles no longer resolve the \
+                     envelope: give j = 0 (the planar limit) or |j| ≥ {J_MIN_REL:e}·n",
+                    j.abs() / n
+                ),
             ));
         }
         let h_max = h_max(n, j);

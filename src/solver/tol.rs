@@ -25,6 +25,12 @@ pub const H_MAX_ACCEPT_REL: f64 = 4.0 * f64::EPSILON;
 /// (Bulirsch, Carlson, Heuman) agree.
 pub const HEUMAN_SWITCH_NC: f64 = 1e-200;
 
+/// Smallest accepted nonzero `|j|/n`. Below it `j/n` is subnormal once `n`
+/// is reduced to `[1, 4)`: `1 − m` and `1 − γ²` keep only a few bits (Δφ was
+/// off by 5e-4 rad at `h = 0`) or underflow to zero (no `K`). `j = 0` itself
+/// is exact and accepted.
+pub const J_MIN_REL: f64 = 1e-300;
+
 /// Smallest and largest accepted `n`. Every derived quantity (`h_max ∝ n^{3/2}`,
 /// the period `∝ n^{-1/2}`, and the squares used internally) then stays a
 /// normal, finite double. The physics is scale invariant (amplitudes × s,
