@@ -2,7 +2,10 @@
 //! finite outputs, the ranges of `P`, `Δφ` and the roots, the sign convention,
 //! sign and scale invariances, and states built from random amplitudes.
 
-use crate::tolerances::{ABS_PRECESSION_BOUND_RAD, ABS_SIGN_SYMMETRY_RAD, REL_SCALE_INVARIANCE};
+use crate::tolerances::{
+    ABS_PRECESSION_BOUND_CORNER_RAD, ABS_PRECESSION_BOUND_RAD, ABS_SIGN_SYMMETRY_RAD,
+    REL_SCALE_INVARIANCE,
+};
 use num_complex::Complex64;
 use proptest::prelude::*;
 use std::f64::consts::FRAC_PI_2;
@@ -57,6 +60,11 @@ fn close_rel(a: f64, b: f64, tol: f64) -> bool {
 /// The single-state properties: finiteness, ranges, sign convention and sign
 /// invariances.
 fn check_state(n: f64, j: f64, h: f64) -> Result<Envelope, TestCaseError> {
+    check_state_within(n, j, h, ABS_PRECESSION_BOUND_RAD)
+}
+
+/// [`check_state`] with a given bound on `|Δφ| − π/2`.
+fn check_state_within(n: f64, j: f64, h: f64, bound: f64) -> Result<Envelope, TestCaseError> {
     let env = envelope(n, j, h)?;
     let at = format!("(n, j, h) = ({n:e}, {j:e}, {h:e})");
     for (name, value) in outputs(&env) {
@@ -64,7 +72,7 @@ fn check_state(n: f64, j: f64, h: f64) -> Result<Envelope, TestCaseError> {
     }
     prop_assert!((0.0..=1.0).contains(&env.p), "{at}: P = {}", env.p);
     prop_assert!(
-        env.precession_rad.abs() <= FRAC_PI_2 + ABS_PRECESSION_BOUND_RAD,
+        env.precession_rad.abs() <= FRAC_PI_2 + bound,
         "{at}: Δφ = {}",
         env.precession_rad
     );
@@ -178,6 +186,32 @@ fn edge_state() -> impl Strategy<Value = (f64, f64, f64)> {
     })
 }
 
+/// A signed magnitude `±10^{−e}`, `e` uniform in `[0, 330]` (down to
+/// subnormal and zero).
+fn tiny_fraction() -> impl Strategy<Value = f64> {
+    (0.0..=330.0f64, any::<bool>()).prop_map(|(e, neg)| {
+        let x = 10f64.powf(-e);
+        if neg {
+            -x
+        } else {
+            x
+        }
+    })
+}
+
+/// `(n, j, h)` anywhere in the accepted `n` range with `j/n` and `h/h_max`
+/// anywhere from 1 down to zero: the homoclinic corner and the edges at every
+/// scale (where schema fuzzing found `cel` failing to converge).
+fn extreme_state() -> impl Strategy<Value = (f64, f64, f64)> {
+    (-100.0..=100.0f64, tiny_fraction(), tiny_fraction()).prop_map(|(e, u, v)| {
+        let n = 10f64.powf(e);
+        // |j|/n below 1e-300 is refused (tested on its own); 0 is kept.
+        let u = if u.abs() < 1e-300 { 0.0 } else { u };
+        let j = n * u;
+        (n, j, v * h_max(n, j))
+    })
+}
+
 /// A complex amplitude: zero sometimes, otherwise components of magnitude
 /// log-uniform in `[1e-3, 10]` with random signs (or a zero component).
 fn amplitude() -> impl Strategy<Value = Complex64> {
@@ -194,6 +228,48 @@ fn amplitude() -> impl Strategy<Value = Complex64> {
     ]
 }
 
+/// Found by schema fuzzing: `m` within 1e-300 of 1, where `ellip::cel` does not
+/// converge (Carlson's form is used there). The fuzzer's own state has
+/// `|j|/n` below 1e-300 and is refused; the same corner above that bound works.
+#[test]
+fn next_to_the_homoclinic_orbit_at_large_n() {
+    let (n, h) = (3.685812287953834e16, 1.5712215235533799e-87);
+    assert!(Invariants::new(n, 8.635057128249813e-303, h).is_err());
+    for j in [n * 1e-300, n * 1e-250, n * 1e-120] {
+        let inv = Invariants::new(n, j, h).expect("valid");
+        let env = Envelope::new(&inv, Alpha::default()).expect("envelope");
+        assert!(env.precession_rad.is_finite() && env.p.is_finite());
+        swinging_spring::solver::ExactForms::new(&inv).expect("exact forms");
+    }
+}
+
+/// Found by the property test below: `J/N` below 1e-300 (subnormal once `N` is
+/// reduced) gave Δφ 5e-4 rad off at `h = 0`, or no `K` at all; such states are
+/// refused, and the smallest accepted ratio gives the `h = 0` value `±π/2`.
+#[test]
+fn j_over_n_below_the_resolution_of_doubles_is_refused() {
+    for (n, j) in [
+        (2.415331847271884e54, 3.329397644430847e-267),
+        (1.0, 1e-320),
+        (1.0, -5e-324),
+    ] {
+        let err = Invariants::new(n, j, 0.0).expect_err("refused");
+        assert_eq!(err.field, "j", "{err}");
+    }
+    for (n, j) in [(1.0, 1e-300), (3.0e-72, -2e-320), (1e100, 1e-200)] {
+        let env = Envelope::new(
+            &Invariants::new(n, j, 0.0).expect("valid"),
+            Alpha::default(),
+        )
+        .expect("envelope");
+        assert!(
+            (env.precession_rad - j.signum() * FRAC_PI_2).abs() <= ABS_PRECESSION_BOUND_CORNER_RAD,
+            "(n, j) = ({n:e}, {j:e}): Δφ = {}",
+            env.precession_rad
+        );
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig {
         cases: CASES,
@@ -204,6 +280,11 @@ proptest! {
     #[test]
     fn interior_states_are_well_behaved((n, j, h) in interior_state()) {
         check_state(n, j, h)?;
+    }
+
+    #[test]
+    fn extreme_states_are_well_behaved((n, j, h) in extreme_state()) {
+        check_state_within(n, j, h, ABS_PRECESSION_BOUND_CORNER_RAD)?;
     }
 
     #[test]

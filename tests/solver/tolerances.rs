@@ -35,6 +35,10 @@ pub const ABS_SETUP_INVARIANT: f64 = 1e-15;
 /// `|Δφ| ≤ π/2 + this`: `π/2` itself is attained (h → 0, conical) and may be
 /// reported an ulp high.
 pub const ABS_PRECESSION_BOUND_RAD: f64 = 1e-15;
+/// The same next to the homoclinic corner, `m` within 1e-120 of 1 (`J/N` and
+/// `H/h_max` below ~1e-200), where `R_J` at `mc ≈ 0` gives `|Δφ|` a few 1e-14
+/// above the true value (which is below `π/2`).
+pub const ABS_PRECESSION_BOUND_CORNER_RAD: f64 = 1e-13;
 /// `Δφ(−j, h) = Δφ(j, −h) = −Δφ(j, h)`: the solver evaluates every sign at
 /// `(|j|, |h|)`, so the symmetry is exact up to rounding of `Δφ ≤ π/2`.
 pub const ABS_SIGN_SYMMETRY_RAD: f64 = 1e-15;
