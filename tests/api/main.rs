@@ -4,6 +4,7 @@
 mod envelope;
 mod errors;
 mod helpers;
+mod hostile;
 mod inverse;
 mod map;
 mod openapi;
