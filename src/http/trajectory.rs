@@ -147,6 +147,7 @@ pub enum FormatDto {
 #[into_params(parameter_in = Query)]
 pub struct TrajectoryQuery {
     /// `csv` for CSV (as does `Accept: text/csv`); default JSON.
+    #[param(inline)]
     pub format: Option<FormatDto>,
 }
 
