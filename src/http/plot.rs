@@ -101,6 +101,7 @@ pub enum Quantity {
 #[into_params(parameter_in = Query)]
 pub struct PlotMapQuery {
     /// What to show.
+    #[param(inline)]
     pub quantity: Quantity,
     /// `N` (default 1).
     pub n: Option<f64>,

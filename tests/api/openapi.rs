@@ -77,3 +77,28 @@ async fn swagger_ui_is_served_offline() {
     let js = get("/docs/swagger-ui-bundle.js").await;
     assert_eq!(js.status, StatusCode::OK);
 }
+
+/// Every `$ref` of the document points at a schema it defines (an
+/// unresolvable reference hides that part of the API from clients and fuzzers).
+#[test]
+fn every_reference_resolves() {
+    let text = swinging_spring::http::openapi_json();
+    let document: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+    let defined = document["components"]["schemas"]
+        .as_object()
+        .expect("schemas")
+        .keys()
+        .cloned()
+        .collect::<std::collections::BTreeSet<_>>();
+    let mut missing = Vec::new();
+    for (i, _) in text.match_indices("#/components/schemas/") {
+        let name: String = text[i + 21..]
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect();
+        if !defined.contains(&name) {
+            missing.push(name);
+        }
+    }
+    assert!(missing.is_empty(), "unresolvable references: {missing:?}");
+}
