@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Schema fuzzing with schemathesis against a release build: every response,
+# errors included, must be described by the served OpenAPI document, and no
+# input may produce a server error.
+#
+#     bash scripts/schema_fuzz.sh      # about 6 minutes (300 s of fuzzing)
+#
+# Makes a venv under target/schemathesis-venv (schemathesis from PyPI).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+venv=target/schemathesis-venv
+if [ ! -x "$venv/bin/schemathesis" ]; then
+  python3 -m venv "$venv"
+  "$venv/bin/pip" install -q "schemathesis==4.32.5"
+fi
+cargo build -q --release
+port="$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')"
+log="$(mktemp -t swinging-spring-fuzz.XXXXXX.log)"
+target/release/swinging-spring --bind "127.0.0.1:${port}" --log warn >"$log" 2>&1 &
+pid=$!
+trap 'kill "$pid" 2>/dev/null || true' EXIT
+for _ in $(seq 1 60); do curl -fsS "http://127.0.0.1:${port}/healthz" >/dev/null 2>&1 && break; sleep 0.5; done
+"$venv/bin/schemathesis" run "http://127.0.0.1:${port}/openapi.json" \
+  -c not_a_server_error,response_schema_conformance \
+  -n 100 --max-time 300 --seed 20261213
+if grep -q "ERROR" "$log"; then
+  echo "the service logged errors during fuzzing:" >&2
+  grep "ERROR" "$log" | head -20 >&2
+  exit 1
+fi
