@@ -10,6 +10,7 @@ pub mod fault;
 pub mod health;
 pub mod inverse;
 pub mod map;
+pub mod metrics;
 pub mod page;
 pub mod plot;
 pub mod precession;
@@ -149,6 +150,10 @@ pub fn app(state: AppState) -> Router {
             state.request_timeout,
         ))
         .layer(RequestBodyLimitLayer::new(state.body_limit));
+    metrics::init();
+    let router = router
+        .route("/metrics", axum::routing::get(metrics::render))
+        .route_layer(axum::middleware::from_fn(metrics::track));
     let router = if state.fault_routes {
         router.merge(fault::routes())
     } else {

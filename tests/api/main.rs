@@ -7,6 +7,7 @@ mod helpers;
 mod hostile;
 mod inverse;
 mod map;
+mod metrics;
 mod no_garbage;
 mod openapi;
 mod page;

@@ -1,0 +1,61 @@
+//! `/metrics`: Prometheus text with request counts and latency histograms per
+//! endpoint.
+
+use crate::helpers::spawn_app;
+
+#[tokio::test]
+async fn metrics_count_requests_per_route_and_time_them() {
+    let base = spawn_app().await;
+    let client = reqwest::Client::new();
+    for _ in 0..3 {
+        let reply = client
+            .get(format!("{base}/envelope?n=1&j=0.3&h=0.05"))
+            .send()
+            .await
+            .expect("reply");
+        assert_eq!(reply.status(), 200);
+    }
+    let reply = client
+        .get(format!("{base}/envelope?n=1&j=2&h=0"))
+        .send()
+        .await
+        .expect("reply");
+    assert_eq!(reply.status(), 422);
+    let reply = client
+        .get(format!("{base}/metrics"))
+        .send()
+        .await
+        .expect("reply");
+    assert_eq!(reply.status(), 200);
+    assert!(reply.headers()["content-type"]
+        .to_str()
+        .unwrap_or("")
+        .starts_with("text/plain"));
+    let text = reply.text().await.expect("text");
+    let count = |status: &str| -> f64 {
+        text.lines()
+            .find(|l| {
+                l.starts_with("http_requests_total{")
+                    && l.contains(r#"route="/envelope""#)
+                    && l.contains(&format!(r#"status="{status}""#))
+                    && l.contains(r#"method="GET""#)
+            })
+            .and_then(|l| l.rsplit(' ').next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(0.0)
+    };
+    // Other tests of this binary share the process-wide recorder: at least ours.
+    assert!(count("200") >= 3.0, "{text}");
+    assert!(count("422") >= 1.0, "{text}");
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("http_request_duration_seconds_bucket{")
+                && l.contains(r#"route="/envelope""#)
+                && l.contains(r#"le="0.001""#)),
+        "{text}"
+    );
+    assert!(
+        text.contains("http_request_duration_seconds_count{"),
+        "{text}"
+    );
+}
