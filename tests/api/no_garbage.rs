@@ -31,23 +31,19 @@ const NULLABLE: [&str; 13] = [
 
 fn scan(value: &Value, key: &str, path: &str, out: &mut Vec<String>) {
     match value {
-        Value::Null => {
-            if !(NULLABLE.contains(&key) || key == "lz") {
-                out.push(format!("null at {path}"));
-            }
+        Value::Null if !(NULLABLE.contains(&key) || key == "lz") => {
+            out.push(format!("null at {path}"));
         }
-        Value::Number(x) => {
-            if !x.as_f64().is_some_and(f64::is_finite) {
-                out.push(format!("non-finite number at {path}"));
-            }
+        Value::Number(x) if !x.as_f64().is_some_and(f64::is_finite) => {
+            out.push(format!("non-finite number at {path}"));
         }
         Value::Object(map) => {
-            if map.get("rad").is_some_and(Value::is_null)
-                && !map
-                    .get("note")
-                    .and_then(Value::as_str)
-                    .is_some_and(|n| !n.is_empty())
-            {
+            let undefined = map.get("rad").is_some_and(Value::is_null);
+            let explained = map
+                .get("note")
+                .and_then(Value::as_str)
+                .is_some_and(|n| !n.is_empty());
+            if undefined && !explained {
                 out.push(format!("undefined method without a note at {path}"));
             }
             for (k, v) in map {
