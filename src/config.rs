@@ -22,6 +22,10 @@ pub enum Command {
     Serve,
     /// Print the OpenAPI document (regenerates `openapi/openapi.json`).
     Openapi,
+    /// GET `/healthz` of the service at `--bind` (as seen from inside its
+    /// container: `0.0.0.0` means loopback) and exit 0 if it answers 200
+    /// within 2 s, 1 otherwise. For container health checks without a shell.
+    Healthcheck,
 }
 
 /// Log output format.

@@ -11,6 +11,7 @@
 
 pub mod config;
 pub mod elliptic;
+pub mod healthcheck;
 pub mod http;
 pub mod plot;
 pub mod solver;

@@ -11,6 +11,15 @@ fn main() -> std::process::ExitCode {
             println!("{}", swinging_spring::http::openapi_json());
             std::process::ExitCode::SUCCESS
         }
+        Some(Command::Healthcheck) => {
+            match swinging_spring::healthcheck::healthy(cli.config.bind) {
+                Ok(()) => std::process::ExitCode::SUCCESS,
+                Err(reason) => {
+                    eprintln!("unhealthy: {reason}");
+                    std::process::ExitCode::FAILURE
+                }
+            }
+        }
         Some(Command::Serve) | None => serve(cli.config),
     }
 }

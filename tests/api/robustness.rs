@@ -277,3 +277,34 @@ async fn memory_returns_to_its_level_after_each_flood() {
         "RSS grows flood after flood: {after:?} KiB"
     );
 }
+
+/// `swinging-spring healthcheck` (the container's health check): 0 while the
+/// service at `SPRING_BIND` answers, 1 when nothing listens there.
+#[tokio::test]
+async fn the_healthcheck_subcommand_reports_up_and_down() {
+    let (mut child, base) = spawn_binary(&[]);
+    let client = reqwest::Client::new();
+    wait_until_up(&client, &base).await;
+    let bind = base.trim_start_matches("http://").to_string();
+    let check = |bind: String| {
+        Command::new(env!("CARGO_BIN_EXE_swinging-spring"))
+            .env("SPRING_BIND", bind)
+            .arg("healthcheck")
+            .stderr(Stdio::null())
+            .status()
+            .expect("healthcheck")
+    };
+    let up = tokio::task::spawn_blocking({
+        let bind = bind.clone();
+        move || check(bind)
+    })
+    .await
+    .expect("join");
+    assert!(up.success(), "{up:?}");
+    let _ = child.kill();
+    let _ = child.wait();
+    let down = tokio::task::spawn_blocking(move || check(bind))
+        .await
+        .expect("join");
+    assert_eq!(down.code(), Some(1));
+}
