@@ -4,6 +4,8 @@
 # `FROM scratch` image with podman (chroot isolation), run it as the
 # Dockerfile does (non-root, SPRING_BIND=0.0.0.0:PORT), GET /healthz, run the
 # image's `healthcheck`, then stop it with SIGTERM and expect exit code 0.
+# Limits are lowered explicitly (nofile, nproc): this VM may not raise them in a
+# container (runc: "error setting rlimit ... operation not permitted").
 #
 #     bash scripts/container_smoke.sh      # needs root for apt-get (podman, runc)
 set -euo pipefail
@@ -45,7 +47,7 @@ cleanup() {
 trap cleanup EXIT
 echo "-- podman run (host network, port ${port})"
 podman --runtime /usr/sbin/runc run -d --name "$name" --network=host \
-  --ulimit nofile=1024:1024 "$image" >/dev/null
+  --ulimit nofile=1024:1024 --ulimit nproc=1024:1024 "$image" >/dev/null
 up=0
 for _ in $(seq 1 60); do
   if curl -fsS --max-time 2 "http://127.0.0.1:${port}/healthz" >/dev/null 2>&1; then up=1; break; fi
