@@ -35,12 +35,7 @@ pub async fn send_with(config: Config, request: Request<Body>) -> Reply {
         .and_then(|v| v.to_str().ok())
         .unwrap_or("")
         .to_string();
-    let bytes = response
-        .into_body()
-        .collect()
-        .await
-        .expect("body")
-        .to_bytes();
+    let bytes = body_bytes(response).await;
     let json = serde_json::from_slice(&bytes).unwrap_or(Value::Null);
     Reply {
         status,
@@ -53,6 +48,29 @@ pub async fn send_with(config: Config, request: Request<Body>) -> Reply {
 /// `GET uri`.
 pub async fn get(uri: &str) -> Reply {
     send(Request::get(uri).body(Body::empty()).expect("request")).await
+}
+
+/// `GET uri` through a fresh router, expecting 200: the headers and the body
+/// as text (for SVG, HTML, scripts).
+pub async fn get_text(uri: &str) -> (axum::http::HeaderMap, String) {
+    let response = app(AppState::new(&Config::default()))
+        .oneshot(Request::get(uri).body(Body::empty()).expect("request"))
+        .await
+        .expect("infallible");
+    assert_eq!(response.status(), StatusCode::OK, "{uri}");
+    let headers = response.headers().clone();
+    let bytes = body_bytes(response).await;
+    (headers, String::from_utf8(bytes.to_vec()).expect("utf-8"))
+}
+
+/// The whole body of a response.
+async fn body_bytes(response: axum::response::Response) -> bytes::Bytes {
+    response
+        .into_body()
+        .collect()
+        .await
+        .expect("body")
+        .to_bytes()
 }
 
 /// `POST uri` with a JSON body.

@@ -1,31 +1,12 @@
 //! The teaching page at `/`: served from the binary, self-contained, and
 //! calling only endpoints the API document describes.
 
-use axum::body::Body;
-use axum::http::{Request, StatusCode};
-use http_body_util::BodyExt;
+use crate::helpers::get_text;
 
 async fn fetch(uri: &str) -> (String, axum::http::HeaderMap, String) {
-    let response = tower::ServiceExt::oneshot(
-        swinging_spring::http::app(swinging_spring::http::AppState::new(&Default::default())),
-        Request::get(uri).body(Body::empty()).expect("request"),
-    )
-    .await
-    .expect("response");
-    assert_eq!(response.status(), StatusCode::OK, "{uri}");
-    let headers = response.headers().clone();
+    let (headers, text) = get_text(uri).await;
     let content_type = headers["content-type"].to_str().expect("ascii").to_string();
-    let bytes = response
-        .into_body()
-        .collect()
-        .await
-        .expect("body")
-        .to_bytes();
-    (
-        content_type,
-        headers,
-        String::from_utf8(bytes.to_vec()).expect("utf-8"),
-    )
+    (content_type, headers, text)
 }
 
 #[tokio::test]

@@ -1,26 +1,13 @@
 //! `/plot/*.svg`: well-formed SVG with the expected parts.
 
-use crate::helpers::{assert_error, send};
+use crate::helpers::{assert_error, get_text, send};
 use axum::body::Body;
 use axum::http::{Request, StatusCode};
-use http_body_util::BodyExt;
 
 async fn svg(uri: &str) -> String {
-    let response = tower::ServiceExt::oneshot(
-        swinging_spring::http::app(swinging_spring::http::AppState::new(&Default::default())),
-        Request::get(uri).body(Body::empty()).expect("request"),
-    )
-    .await
-    .expect("response");
-    assert_eq!(response.status(), StatusCode::OK, "{uri}");
-    assert_eq!(response.headers()["content-type"], "image/svg+xml");
-    let bytes = response
-        .into_body()
-        .collect()
-        .await
-        .expect("body")
-        .to_bytes();
-    String::from_utf8(bytes.to_vec()).expect("utf-8")
+    let (headers, text) = get_text(uri).await;
+    assert_eq!(headers["content-type"], "image/svg+xml");
+    text
 }
 
 /// Parse as XML; return (polylines, texts).
