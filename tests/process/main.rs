@@ -1,0 +1,7 @@
+//! Tests of the service as a process: the binary with its real stdout and
+//! stderr, signals and sockets. The binary is `$SPRING_BIN` when set (CI
+//! points it at `target/release/swinging-spring`), otherwise the one Cargo
+//! builds for these tests.
+
+mod lifecycle;
+mod support;
