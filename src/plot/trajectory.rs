@@ -10,7 +10,9 @@ pub fn trajectory_svg(
     phi: &[f64],
     title: &str,
 ) -> Result<String, PlotError> {
-    let t_end = t.last().copied().unwrap_or(1.0).max(1e-300);
+    // The window sampled, which need not start at 0.
+    let t_start = t.first().copied().unwrap_or(0.0);
+    let t_end = t.last().copied().unwrap_or(1.0).max(t_start + 1e-300);
     let a_max = abs
         .iter()
         .flat_map(|c| c.iter())
@@ -34,7 +36,7 @@ pub fn trajectory_svg(
             .margin(12)
             .x_label_area_size(30)
             .y_label_area_size(60)
-            .build_cartesian_2d(0.0..t_end, 0.0..a_max)
+            .build_cartesian_2d(t_start..t_end, 0.0..a_max)
             .map_err(err)?;
         top.configure_mesh()
             .y_desc("amplitude")
@@ -62,7 +64,7 @@ pub fn trajectory_svg(
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(60)
-            .build_cartesian_2d(0.0..t_end, (p_lo - pad)..(p_hi + pad))
+            .build_cartesian_2d(t_start..t_end, (p_lo - pad)..(p_hi + pad))
             .map_err(err)?;
         bottom
             .configure_mesh()

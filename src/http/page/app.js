@@ -170,12 +170,13 @@ function load(trajectory, envelope, precession, elapsedMs) {
     envelope,
     precession,
     series: s,
+    tStart: s.t[0],
     tEnd: s.t[s.t.length - 1],
     dt: s.t.length > 1 ? s.t[1] - s.t[0] : 1,
     horizontal,
     length: trajectory.series.z ? Number(value("length")) || 1 : 1,
   };
-  view.t = 0;
+  view.t = view.sim.tStart;
   view.plots = null;
   showNumbers(trajectory, envelope, precession);
   document.body.dataset.trajectories = String(Number(document.body.dataset.trajectories || 0) + 1);
@@ -257,10 +258,10 @@ function context(canvas) {
   return { ctx, width, height };
 }
 
-/** The sample index and fraction at time t (samples are uniform). */
+/** The sample index and fraction at time t (samples are uniform from tStart). */
 function at(t) {
   const s = view.sim.series;
-  const position = Math.min(s.t.length - 1, Math.max(0, t / view.sim.dt));
+  const position = Math.min(s.t.length - 1, Math.max(0, (t - view.sim.tStart) / view.sim.dt));
   const i = Math.min(s.t.length - 2, Math.floor(position));
   return { i: Math.max(0, i), f: s.t.length > 1 ? position - Math.max(0, i) : 0 };
 }
@@ -439,7 +440,8 @@ function timePlot(canvasId, columns, yLabel) {
   const plotW = width - margin.left - margin.right;
   const plotH = height - margin.top - margin.bottom;
   const s = view.sim.series;
-  const tEnd = view.sim.tEnd || 1;
+  const tStart = view.sim.tStart;
+  const tSpan = view.sim.tEnd - tStart || 1;
   if (!view.plots[canvasId]) {
     let lo = Infinity;
     let hi = -Infinity;
@@ -448,7 +450,7 @@ function timePlot(canvasId, columns, yLabel) {
     const pad = 0.06 * (hi - lo);
     lo -= pad;
     hi += pad;
-    const xOf = (t) => margin.left + (t / tEnd) * plotW;
+    const xOf = (t) => margin.left + ((t - tStart) / tSpan) * plotW;
     const yOf = (v) => margin.top + (1 - (v - lo) / (hi - lo)) * plotH;
     ctx.fillStyle = "#fff";
     ctx.fillRect(0, 0, width, height);
@@ -464,7 +466,7 @@ function timePlot(canvasId, columns, yLabel) {
     }
     ctx.textAlign = "center";
     for (let k = 0; k <= 6; k++) {
-      const t = (tEnd * k) / 6;
+      const t = tStart + (tSpan * k) / 6;
       const x = xOf(t);
       line(ctx, [x, margin.top], [x, height - margin.bottom]);
       ctx.fillText(fmt(t, 3), x, height - margin.bottom + 14);
@@ -491,7 +493,7 @@ function timePlot(canvasId, columns, yLabel) {
     const ratio = window.devicePixelRatio || 1;
     ctx.setTransform(ratio, 0, 0, ratio, 0, 0);
   }
-  const x = margin.left + (view.t / tEnd) * plotW;
+  const x = margin.left + ((view.t - tStart) / tSpan) * plotW;
   ctx.strokeStyle = COLOURS.ink;
   ctx.lineWidth = 1;
   line(ctx, [x, margin.top], [x, height - margin.bottom]);
@@ -515,7 +517,7 @@ function frame(now) {
     if (view.playing && view.lastFrame !== null) {
       const speed = Number($("speed").value) || 1;
       view.t += (Math.min(100, now - view.lastFrame) / 1000) * speed;
-      if (view.t > view.sim.tEnd) view.t = 0; // loop, starting a fresh bloom
+      if (view.t > view.sim.tEnd) view.t = view.sim.tStart; // loop, starting a fresh bloom
     }
     drawSpring();
     drawBloom();
@@ -568,7 +570,7 @@ function init() {
   for (const radio of document.querySelectorAll('input[name="mode"]')) radio.addEventListener("change", switchMode);
   $("run").addEventListener("click", () => setPlaying(!view.playing));
   $("reset").addEventListener("click", () => {
-    view.t = 0;
+    view.t = view.sim ? view.sim.tStart : 0;
   });
   document.addEventListener("keydown", (event) => {
     const typing = event.target.closest && event.target.closest("input, select, textarea, button");
@@ -577,7 +579,7 @@ function init() {
       event.preventDefault();
       setPlaying(!view.playing);
     } else if (event.key === "r") {
-      view.t = 0;
+      view.t = view.sim ? view.sim.tStart : 0;
     }
   });
   window.addEventListener("resize", () => {
