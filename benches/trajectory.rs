@@ -19,6 +19,7 @@ fn bench(c: &mut Criterion) {
         model: Model::ThreeWave,
         method: Some(method),
         times: TimeSpec::Periods {
+            t_start: 0.0,
             periods: 10.0,
             samples,
         },
@@ -30,6 +31,7 @@ fn bench(c: &mut Criterion) {
         model: Model::Full,
         method: None,
         times: TimeSpec::Uniform {
+            t_start: 0.0,
             t_end: 100.0 * 2.0 * PI / params.omega_r,
             samples: 1000,
         },

@@ -115,12 +115,18 @@ pub struct TrajectoryRequestDto {
     /// Explicit sample times (≥ 0, strictly ascending; at most the sample limit).
     #[serde(default)]
     pub times: Option<Vec<f64>>,
-    /// End time of uniform sampling from 0.
+    /// End time of uniform sampling on `[t_start, t_end]`.
     #[serde(default)]
     pub t_end: Option<f64>,
-    /// Length in pulsation periods of uniform sampling from 0.
+    /// Length in pulsation periods of uniform sampling from `t_start`.
     #[serde(default)]
     pub periods: Option<f64>,
+    /// Start of the sampled window (≥ 0, default 0) for `t_end` + `samples`
+    /// or `periods` + `samples`: the state given is the state at `t = 0`
+    /// whatever the window, so consecutive windows continue one motion.
+    #[serde(default)]
+    #[schema(minimum = 0.0)]
+    pub t_start: Option<f64>,
     /// Number of uniform samples, both ends included (1 to the sample limit, 100 000 by default).
     #[serde(default)]
     pub samples: Option<u64>,
@@ -394,15 +400,24 @@ impl TrajectoryRequestDto {
             }
             (Some(spring), InitialState::Amplitudes(a)) => with_spring(spring, &a)?,
         };
+        let t_start = self.t_start.unwrap_or(0.0);
         let times = match (&self.times, self.t_end, self.periods, self.samples) {
-            (Some(t), None, None, None) => TimeSpec::Times(t.clone()),
-            (None, Some(t_end), None, Some(samples)) => TimeSpec::Uniform { t_end, samples },
-            (None, None, Some(periods), Some(samples)) => TimeSpec::Periods { periods, samples },
+            (Some(t), None, None, None) if self.t_start.is_none() => TimeSpec::Times(t.clone()),
+            (None, Some(t_end), None, Some(samples)) => TimeSpec::Uniform {
+                t_start,
+                t_end,
+                samples,
+            },
+            (None, None, Some(periods), Some(samples)) => TimeSpec::Periods {
+                t_start,
+                periods,
+                samples,
+            },
             _ => {
                 return Err(ApiError::new(
                     StatusCode::UNPROCESSABLE_ENTITY,
                     "invalid_times",
-                    "give the sample times as exactly one of: `times`, `t_end` + `samples`, `periods` + `samples`",
+                    "give the sample times as exactly one of: `times`, `t_end` + `samples`, `periods` + `samples` (the last two with an optional `t_start`)",
                 ))
             }
         };

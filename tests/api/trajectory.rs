@@ -281,3 +281,82 @@ async fn full_model_grids_of_any_length_are_served() {
         assert_eq!(reply.status, StatusCode::OK, "{samples}: {}", reply.json);
     }
 }
+
+/// The issue's reproduction: the full model from a bob, sampled at
+/// `[0.5, 1.0]`, gives the samples of `[0, 0.5, 1.0]` at those times (it used
+/// to report the initial state as the state at 0.5); `t_start` windows too.
+#[tokio::test]
+async fn windows_that_start_after_zero_continue_the_motion_from_zero() {
+    let full = |times: &str| format!(r#"{{"state": {PENDULUM}, "model": "full", {times}}}"#);
+    let whole = post_json("/trajectory", &full(r#""times": [0, 0.5, 1.0]"#)).await;
+    let window = post_json("/trajectory", &full(r#""times": [0.5, 1.0]"#)).await;
+    let uniform = post_json(
+        "/trajectory",
+        &full(r#""t_start": 0.5, "t_end": 1.0, "samples": 2"#),
+    )
+    .await;
+    for reply in [&whole, &window, &uniform] {
+        assert_eq!(reply.status, StatusCode::OK, "{}", reply.json);
+    }
+    for name in [
+        "t", "x", "y", "z", "vx", "vy", "vz", "a_re", "c_im", "phi", "energy",
+    ] {
+        let all = column(&whole.json, name);
+        for part in [&window.json, &uniform.json] {
+            let part = column(part, name);
+            assert_eq!(part.len(), 2);
+            for (i, v) in part.iter().enumerate() {
+                let (v, w) = (
+                    v.as_f64().expect("number"),
+                    all[i + 1].as_f64().expect("number"),
+                );
+                assert!((v - w).abs() <= 1e-12, "{name}[{i}]: {v} vs {w}");
+            }
+        }
+    }
+    assert_ne!(
+        column(&window.json, "x")[0],
+        column(&whole.json, "x")[0],
+        "x(0.5) reported as x(0)"
+    );
+}
+
+#[tokio::test]
+async fn t_start_is_checked() {
+    let cases = [
+        (r#""t_start": 2, "t_end": 2, "samples": 3"#, "t_end"),
+        (r#""t_start": 3, "t_end": 2, "samples": 3"#, "t_end"),
+        (r#""t_start": -1, "t_end": 2, "samples": 3"#, "t_start"),
+    ];
+    for (times, field) in cases {
+        let reply = post_json(
+            "/trajectory",
+            &format!(r#"{{"state": {AMPLITUDES}, {times}}}"#),
+        )
+        .await;
+        assert_error(
+            &reply,
+            StatusCode::UNPROCESSABLE_ENTITY,
+            "out_of_range",
+            Some(field),
+        );
+    }
+    let reply = post_json(
+        "/trajectory",
+        &format!(r#"{{"state": {AMPLITUDES}, "t_start": 1, "times": [1, 2]}}"#),
+    )
+    .await;
+    assert_error(
+        &reply,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "invalid_times",
+        None,
+    );
+    let reply = post_json(
+        "/trajectory",
+        &format!(r#"{{"state": {AMPLITUDES}, "t_start": 5, "t_end": 7, "samples": 1}}"#),
+    )
+    .await;
+    assert_eq!(reply.status, StatusCode::OK, "{}", reply.json);
+    assert_eq!(column(&reply.json, "t")[0], 5.0);
+}

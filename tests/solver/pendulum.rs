@@ -59,7 +59,11 @@ fn simulate(
             state: InitialState::Pendulum(state),
             model,
             method: None,
-            times: TimeSpec::Uniform { t_end, samples },
+            times: TimeSpec::Uniform {
+                t_start: 0.0,
+                t_end,
+                samples,
+            },
         },
         limits,
     )
@@ -275,7 +279,11 @@ fn measure_precession(eps: f64, j: f64, h_frac: f64) -> Measured {
             state: InitialState::Amplitudes(scaled),
             model: Model::ThreeWave,
             method: None,
-            times: TimeSpec::Uniform { t_end, samples },
+            times: TimeSpec::Uniform {
+                t_start: 0.0,
+                t_end,
+                samples,
+            },
         },
         &limits,
     )
@@ -396,6 +404,7 @@ fn three_wave_model_reconstructs_the_given_bob() {
             model: Model::ThreeWave,
             method: None,
             times: TimeSpec::Uniform {
+                t_start: 0.0,
                 t_end: 10.0 * pendular_period(&p),
                 samples: 101,
             },
@@ -442,6 +451,7 @@ fn three_wave_model_reconstructs_the_given_bob() {
         model,
         method: None,
         times: TimeSpec::Uniform {
+            t_start: 0.0,
             t_end: 10.0,
             samples: 11,
         },

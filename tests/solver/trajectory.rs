@@ -29,7 +29,11 @@ fn three_wave(
             state: InitialState::Amplitudes(state),
             model: Model::ThreeWave,
             method: Some(method),
-            times: TimeSpec::Uniform { t_end, samples },
+            times: TimeSpec::Uniform {
+                t_start: 0.0,
+                t_end,
+                samples,
+            },
         },
         &Limits::default(),
     )
@@ -229,5 +233,173 @@ fn turning_point_starts_are_exact() {
                 + (an.c[i] - nu.c[i]).norm();
             assert!(d < 1e-9, "j={j} f={f}: {d:e} at t = {}", an.t[i]);
         }
+    }
+}
+
+/// The state given is the state at `t = 0`: sampling a window that starts
+/// later gives the samples that a run from 0 gives at the same times, for
+/// every model and method and every form of the sample times.
+mod windows {
+    use super::amps;
+    use swinging_spring::solver::trajectory::pendulum::{PendulumParams, PendulumState};
+    use swinging_spring::solver::trajectory::{
+        compute, InitialState, Limits, Method, Model, Series, TimeSpec, TrajectoryRequest,
+    };
+
+    /// Same computation, same steps: equal to rounding.
+    const ABS_SAME_MOTION: f64 = 1e-12;
+
+    fn run(state: &InitialState, model: Model, method: Method, times: TimeSpec) -> Series {
+        compute(
+            &TrajectoryRequest {
+                state: state.clone(),
+                model,
+                method: Some(method),
+                times,
+            },
+            &Limits::default(),
+        )
+        .unwrap_or_else(|e| panic!("{model:?} {method:?}: {e}"))
+        .series
+    }
+
+    fn bob() -> InitialState {
+        let params = PendulumParams::new(9.81, 1.0, None).expect("spring");
+        InitialState::Pendulum(
+            PendulumState::new(params, [0.02, 0.0, 0.01, 0.0, 0.01, 0.0]).expect("state"),
+        )
+    }
+
+    fn cases() -> Vec<(&'static str, InitialState, Model, Method)> {
+        let a = InitialState::Amplitudes(amps((0.6, 0.0), (0.3, 0.1), (0.2, -0.1)));
+        vec![
+            ("analytic", a.clone(), Model::ThreeWave, Method::Analytic),
+            ("numerical", a, Model::ThreeWave, Method::Numerical),
+            ("bob analytic", bob(), Model::ThreeWave, Method::Analytic),
+            ("bob numerical", bob(), Model::ThreeWave, Method::Numerical),
+            ("cubic", bob(), Model::Cubic, Method::Numerical),
+            ("full", bob(), Model::Full, Method::Numerical),
+        ]
+    }
+
+    /// Every column of `window` against the rows of `whole` from `offset` on.
+    fn assert_same_samples(label: &str, whole: &Series, offset: usize, window: &Series) {
+        assert_eq!(whole.t.len(), window.t.len() + offset, "{label}: lengths");
+        for (i, &t) in window.t.iter().enumerate() {
+            let j = i + offset;
+            assert_eq!(whole.t[j], t, "{label}: times");
+            let mut worst = [
+                (whole.a[j] - window.a[i]).norm(),
+                (whole.b[j] - window.b[i]).norm(),
+                (whole.c[j] - window.c[i]).norm(),
+                (whole.phi[j] - window.phi[i]).abs(),
+            ]
+            .into_iter()
+            .fold(0.0f64, f64::max);
+            match (&whole.physical, &window.physical) {
+                (Some(w), Some(v)) => {
+                    worst = worst
+                        .max((w.states[j] - v.states[i]).amax())
+                        .max((w.energy[j] - v.energy[i]).abs())
+                        .max((w.lz[j] - v.lz[i]).abs());
+                }
+                (None, None) => {}
+                _ => panic!("{label}: bob columns in one series only"),
+            }
+            assert!(
+                worst <= super::windows::ABS_SAME_MOTION,
+                "{label}: at t = {t} the window differs from the run from 0 by {worst:e}"
+            );
+        }
+    }
+
+    #[test]
+    fn explicit_times_after_zero_sample_the_motion_from_zero() {
+        for (label, state, model, method) in cases() {
+            for start in [0.5, 7.5, 20.0] {
+                let window: Vec<f64> = [0.0, 0.25, 1.0, 3.3].iter().map(|d| start + d).collect();
+                let mut from_zero = vec![0.0];
+                from_zero.extend(&window);
+                let whole = run(&state, model, method, TimeSpec::Times(from_zero));
+                let part = run(&state, model, method, TimeSpec::Times(window));
+                assert_same_samples(&format!("{label}, window at {start}"), &whole, 1, &part);
+            }
+        }
+    }
+
+    #[test]
+    fn t_start_windows_sample_the_motion_from_zero() {
+        for (label, state, model, method) in cases() {
+            for (t_start, t_end, samples) in [(0.5, 4.5, 9u64), (7.5, 9.0, 4), (20.0, 21.0, 2)] {
+                let part = run(
+                    &state,
+                    model,
+                    method,
+                    TimeSpec::Uniform {
+                        t_start,
+                        t_end,
+                        samples,
+                    },
+                );
+                assert_eq!(part.t.first(), Some(&t_start), "{label}: first sample");
+                assert_eq!(part.t.last(), Some(&t_end), "{label}: last sample");
+                let mut from_zero = vec![0.0];
+                from_zero.extend(&part.t);
+                let whole = run(&state, model, method, TimeSpec::Times(from_zero));
+                assert_same_samples(&format!("{label}, t_start {t_start}"), &whole, 1, &part);
+            }
+            let part = run(
+                &state,
+                model,
+                method,
+                TimeSpec::Periods {
+                    t_start: 7.5,
+                    periods: 1.5,
+                    samples: 5,
+                },
+            );
+            assert_eq!(part.t.first(), Some(&7.5), "{label}: periods window start");
+            let mut from_zero = vec![0.0];
+            from_zero.extend(&part.t);
+            let whole = run(&state, model, method, TimeSpec::Times(from_zero));
+            assert_same_samples(&format!("{label}, periods from 7.5"), &whole, 1, &part);
+        }
+    }
+
+    /// The analytic and the numerical three-wave series on windows that start
+    /// at 0 and later: the same motion to ≤ 1e-9 in the amplitudes and φ.
+    #[test]
+    fn analytic_and_numerical_agree_on_windows() {
+        let states = [
+            amps((0.6, 0.0), (0.3, 0.1), (0.2, -0.1)),
+            amps((0.2, 0.1), (-0.5, 0.3), (0.35, 0.2)),
+            amps((-0.31, 0.44), (0.12, -0.05), (0.5, 0.27)),
+        ];
+        let mut worst: f64 = 0.0;
+        for amplitudes in states {
+            let state = InitialState::Amplitudes(amplitudes);
+            for start in [0.0, 0.5, 7.5, 20.0] {
+                let window = || TimeSpec::Uniform {
+                    t_start: start,
+                    t_end: start + 10.0,
+                    samples: 41,
+                };
+                let an = run(&state, Model::ThreeWave, Method::Analytic, window());
+                let nu = run(&state, Model::ThreeWave, Method::Numerical, window());
+                for i in 0..an.t.len() {
+                    let d = [
+                        (an.a[i] - nu.a[i]).norm(),
+                        (an.b[i] - nu.b[i]).norm(),
+                        (an.c[i] - nu.c[i]).norm(),
+                        (an.phi[i] - nu.phi[i]).abs(),
+                    ]
+                    .into_iter()
+                    .fold(0.0f64, f64::max);
+                    assert!(d <= 1e-9, "window at {start}, t = {}: {d:e}", an.t[i]);
+                    worst = worst.max(d);
+                }
+            }
+        }
+        println!("analytic vs numerical on windows: worst {worst:e}");
     }
 }

@@ -46,21 +46,27 @@ pub enum InitialState {
     Pendulum(PendulumState),
 }
 
-/// When to sample.
+/// When to sample. The initial state is the state at `t = 0` whatever the
+/// times: a window that starts later samples the same motion.
 #[derive(Debug, Clone, PartialEq)]
 pub enum TimeSpec {
     /// Explicit times, `≥ 0`, strictly ascending.
     Times(Vec<f64>),
-    /// `samples` times uniform on `[0, t_end]`.
+    /// `samples` times uniform on `[t_start, t_end]`.
     Uniform {
+        /// Start of the window (`0` for a run from the initial state).
+        t_start: f64,
         /// End time.
         t_end: f64,
-        /// Number of samples (both ends included).
+        /// Number of samples (both ends included; `1`: `t_start` alone).
         samples: u64,
     },
-    /// `samples` times uniform over `periods` pulsation periods.
+    /// `samples` times uniform on `[t_start, t_start + periods · T]`, `T` the
+    /// pulsation period.
     Periods {
-        /// Whole or fractional pulsation periods.
+        /// Start of the window, a time (not a number of periods).
+        t_start: f64,
+        /// Length of the window in pulsation periods, whole or fractional.
         periods: f64,
         /// Number of samples.
         samples: u64,
@@ -101,6 +107,13 @@ impl Default for Limits {
 const COST_PER_SAMPLE_S: f64 = 2.0e-6;
 const COST_PER_PULSATION_PERIOD_S: f64 = 25e-6;
 const COST_PER_PENDULAR_PERIOD_S: f64 = 40e-6;
+
+/// DOP853 intervals are cut at multiples of this many periods (pulsation
+/// periods for the three-wave equations, pendular periods `2π/ω_R` for the
+/// cubic and full models): a few hundred steps each, so the steps held per
+/// interval stay few and far below the integrator's step limit.
+const CHUNK_PULSATION_PERIODS: f64 = 4.0;
+const CHUNK_PENDULAR_PERIODS: f64 = 16.0;
 
 /// Predicted run time of a request: samples, plus integration span for the
 /// numerical methods.
@@ -229,7 +242,7 @@ pub fn compute(request: &TrajectoryRequest, limits: &Limits) -> Result<Trajector
     let t_end = times.last().copied().unwrap_or(0.0);
     let span_periods = match model {
         Model::ThreeWave => {
-            let reference = envelope.period.unwrap_or(2.0 * PI / envelope.ep_frequency);
+            let reference = reference_period(&envelope);
             if t_end > limits.max_pulsation_periods * reference {
                 return Err(invalid(
                     "t_end",
@@ -291,33 +304,44 @@ pub fn compute(request: &TrajectoryRequest, limits: &Limits) -> Result<Trajector
                 amplitudes.c.re,
                 amplitudes.c.im,
             ]);
-            let states = integrate_sampled(&ThreeWaveModel, y0, &times)?;
+            let chunk = CHUNK_PULSATION_PERIODS * reference_period(&envelope);
+            let mut swing_plane = ContinuousArg::default();
+            let samples = integrate_sampled(&ThreeWaveModel, y0, 0.0, &times, chunk, |_, y| {
+                swing_plane.follow(Complex64::new(y[0], y[1]) * Complex64::new(y[2], -y[3]))
+            })?;
             let mut series = Series::default();
-            for (t, y) in times.iter().zip(&states) {
+            for (t, (y, psi)) in times.iter().zip(&samples) {
                 series.t.push(*t);
                 series.a.push(Complex64::new(y[0], y[1]));
                 series.b.push(Complex64::new(y[2], y[3]));
                 series.c.push(Complex64::new(y[4], y[5]));
+                series.phi.push(0.5 * psi);
             }
-            series.phi = unwrapped_phi(&series.a, &series.b);
             series
         }
         (Model::Cubic | Model::Full, _) => {
             let p = pendulum.ok_or_else(|| invalid("model", String::new()))?;
-            let states = if model == Model::Cubic {
-                integrate_sampled(&CubicModel(p.params), p.y0, &times)?
+            let chunk = CHUNK_PENDULAR_PERIODS * 2.0 * PI / p.params.omega_r;
+            let mut swing_plane = ContinuousArg::default();
+            let mut follow = |t: f64, y: &PhaseState| {
+                let (a, b, _) = p.params.demodulate(y, t);
+                swing_plane.follow(a * b.conj())
+            };
+            let samples = if model == Model::Cubic {
+                integrate_sampled(&CubicModel(p.params), p.y0, 0.0, &times, chunk, &mut follow)?
             } else {
-                integrate_sampled(&FullModel(p.params), p.y0, &times)?
+                integrate_sampled(&FullModel(p.params), p.y0, 0.0, &times, chunk, &mut follow)?
             };
             let mut series = Series::default();
-            for (t, y) in times.iter().zip(&states) {
+            for (t, (y, psi)) in times.iter().zip(&samples) {
                 let (a, b, c) = p.params.demodulate(y, *t);
                 series.t.push(*t);
                 series.a.push(a);
                 series.b.push(b);
                 series.c.push(c);
+                series.phi.push(0.5 * psi);
             }
-            series.phi = unwrapped_phi(&series.a, &series.b);
+            let states: Vec<PhaseState> = samples.into_iter().map(|(y, _)| y).collect();
             let energy = states
                 .iter()
                 .map(|y| {
@@ -362,18 +386,36 @@ pub fn compute(request: &TrajectoryRequest, limits: &Limits) -> Result<Trajector
 /// `φ = ½ arg(A B*)`, unwrapped sample to sample (each step taken in `(−π, π]`
 /// of `arg(A B*)`; samples must resolve the rotation of the swing plane).
 pub fn unwrapped_phi(a: &[Complex64], b: &[Complex64]) -> Vec<f64> {
-    let mut out = Vec::with_capacity(a.len());
-    let mut previous: Option<f64> = None;
-    for (x, y) in a.iter().zip(b) {
-        let raw = (x * y.conj()).arg();
-        let value = match previous {
+    let mut swing_plane = ContinuousArg::default();
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| 0.5 * swing_plane.follow(x * y.conj()))
+        .collect()
+}
+
+/// The argument of a complex number followed continuously: each new value is
+/// taken within `(−π, π]` of the previous one.
+#[derive(Debug, Clone, Copy, Default)]
+struct ContinuousArg {
+    last: Option<f64>,
+}
+
+impl ContinuousArg {
+    fn follow(&mut self, z: Complex64) -> f64 {
+        let raw = z.arg();
+        let value = match self.last {
             None => raw,
             Some(p) => p + (raw - p + PI).rem_euclid(2.0 * PI) - PI,
         };
-        out.push(value);
-        previous = Some(value);
+        self.last = Some(value);
+        value
     }
-    out.into_iter().map(|psi| 0.5 * psi).collect()
+}
+
+/// The pulsation period, or the EP period `2π/ω_P` where it is infinite (the
+/// homoclinic orbit).
+fn reference_period(envelope: &Envelope) -> f64 {
+    envelope.period.unwrap_or(2.0 * PI / envelope.ep_frequency)
 }
 
 /// The sample times of a request, validated against the limits.
@@ -382,21 +424,52 @@ fn sample_times(
     envelope: &Envelope,
     limits: &Limits,
 ) -> Result<Vec<f64>, SolverError> {
-    let uniform =
-        |t_end: f64, samples: u64, field: &'static str| -> Result<Vec<f64>, SolverError> {
-            if !(t_end.is_finite() && t_end >= 0.0) {
-                return Err(invalid(
-                    field,
-                    format!("{field} = {t_end} must be a finite number ≥ 0"),
-                ));
-            }
-            check_samples(samples, limits)?;
-            if samples == 1 {
-                return Ok(vec![0.0]);
-            }
-            let last = (samples - 1) as f64;
-            Ok((0..samples).map(|k| t_end * (k as f64) / last).collect())
-        };
+    let uniform = |t_start: f64,
+                   t_end: f64,
+                   samples: u64,
+                   field: &'static str|
+     -> Result<Vec<f64>, SolverError> {
+        if !(t_start.is_finite() && t_start >= 0.0) {
+            return Err(invalid(
+                "t_start",
+                format!("t_start = {t_start} must be a finite number ≥ 0"),
+            ));
+        }
+        if !(t_end.is_finite() && t_end >= 0.0) {
+            return Err(invalid(
+                field,
+                format!("{field} = {t_end} must be a finite number ≥ 0"),
+            ));
+        }
+        check_samples(samples, limits)?;
+        if samples == 1 {
+            return Ok(vec![t_start]);
+        }
+        if t_end <= t_start {
+            return Err(invalid(
+                field,
+                format!("{samples} samples need a window of positive length: the end {t_end} must exceed the start {t_start}"),
+            ));
+        }
+        let last = (samples - 1) as f64;
+        let span = t_end - t_start;
+        let times: Vec<f64> = (0..samples)
+            .map(|k| {
+                if k == samples - 1 {
+                    t_end
+                } else {
+                    t_start + span * (k as f64) / last
+                }
+            })
+            .collect();
+        if times.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(invalid(
+                field,
+                format!("{samples} samples on [{t_start}, {t_end}] are closer than the resolution of the times: ask for fewer samples or a wider window"),
+            ));
+        }
+        Ok(times)
+    };
     match spec {
         TimeSpec::Times(times) => {
             check_samples(times.len() as u64, limits)?;
@@ -418,8 +491,16 @@ fn sample_times(
             }
             Ok(times.clone())
         }
-        TimeSpec::Uniform { t_end, samples } => uniform(*t_end, *samples, "t_end"),
-        TimeSpec::Periods { periods, samples } => {
+        TimeSpec::Uniform {
+            t_start,
+            t_end,
+            samples,
+        } => uniform(*t_start, *t_end, *samples, "t_end"),
+        TimeSpec::Periods {
+            t_start,
+            periods,
+            samples,
+        } => {
             let Some(period) = envelope.period else {
                 return Err(invalid(
                     "periods",
@@ -433,7 +514,7 @@ fn sample_times(
                     format!("periods = {periods} must be a finite number > 0"),
                 ));
             }
-            uniform(periods * period, *samples, "periods")
+            uniform(*t_start, t_start + periods * period, *samples, "periods")
         }
     }
 }
