@@ -57,15 +57,15 @@ where
             match inner.classify() {
                 Category::Syntax | Category::Eof | Category::Io => malformed(&inner),
                 Category::Data => {
+                    let message = inner.to_string();
                     let err = ApiError::new(
                         StatusCode::UNPROCESSABLE_ENTITY,
                         "invalid_body",
-                        format!("request body does not match the schema: {inner}"),
+                        format!("request body does not match the schema: {message}"),
                     );
-                    if path == "." || path.is_empty() {
-                        err
-                    } else {
-                        err.with_field(path)
+                    match field_of(&path, &message) {
+                        Some(field) => err.with_field(field),
+                        None => err,
                     }
                 }
             }
@@ -101,16 +101,59 @@ where
             .map(ApiQuery)
             .map_err(|e| {
                 let path = e.path().to_string();
+                let message = e.into_inner().to_string();
                 let err = ApiError::new(
                     StatusCode::BAD_REQUEST,
                     "invalid_query",
-                    format!("invalid query string: {}", e.into_inner()),
+                    format!("invalid query string: {message}"),
                 );
-                if path == "." || path.is_empty() {
-                    err
-                } else {
-                    err.with_field(path)
+                match field_of(&path, &message) {
+                    Some(field) => err.with_field(field),
+                    None => err,
                 }
             })
+    }
+}
+
+/// The field a deserialisation error is about: the path where it occurred,
+/// extended by the field that serde names for a missing, unknown or
+/// duplicate field (serde reports those at the enclosing object, whose path
+/// is `.` at the top level).
+fn field_of(path: &str, message: &str) -> Option<String> {
+    let named = ["missing field `", "unknown field `", "duplicate field `"]
+        .iter()
+        .find_map(|prefix| message.strip_prefix(prefix))
+        .and_then(|rest| rest.split('`').next())
+        .filter(|name| !name.is_empty());
+    let enclosing = (path != "." && !path.is_empty()).then_some(path);
+    match (enclosing, named) {
+        (Some(p), Some(name)) if !p.ends_with(name) => Some(format!("{p}.{name}")),
+        (Some(p), _) => Some(p.to_owned()),
+        (None, Some(name)) => Some(name.to_owned()),
+        (None, None) => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::field_of;
+
+    #[test]
+    fn fields_named_by_serde_are_joined_to_the_path() {
+        assert_eq!(field_of(".", "missing field `h`").as_deref(), Some("h"));
+        assert_eq!(
+            field_of("invariants", "missing field `h`").as_deref(),
+            Some("invariants.h")
+        );
+        assert_eq!(
+            field_of("invariants.k", "unknown field `k`, expected one of `n`").as_deref(),
+            Some("invariants.k")
+        );
+        assert_eq!(
+            field_of(".", "unknown field `x`, expected one of `n`, `j`").as_deref(),
+            Some("x")
+        );
+        assert_eq!(field_of("n", "invalid float literal").as_deref(), Some("n"));
+        assert_eq!(field_of(".", "data did not match any variant"), None);
     }
 }

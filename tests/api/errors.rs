@@ -113,7 +113,7 @@ async fn unknown_missing_and_mistyped_fields_are_rejected() {
             r#"{"invariants": {"n": 1, "j": 0, "h": 0, "k": 1}}"#,
             "invariants.k",
         ),
-        (r#"{"invariants": {"n": 1, "j": 0}}"#, "invariants"),
+        (r#"{"invariants": {"n": 1, "j": 0}}"#, "invariants.h"),
         (
             r#"{"invariants": {"n": 1, "j": 0, "h": "0"}}"#,
             "invariants.h",
@@ -267,4 +267,35 @@ async fn bad_queries_are_400_or_422() {
         "out_of_range",
         Some("alpha"),
     );
+}
+
+/// Every query endpoint names the missing, malformed or unknown parameter in
+/// `error.field` (a missing one used to give `field: null`).
+#[tokio::test]
+async fn every_query_endpoint_names_the_bad_parameter() {
+    let cases = [
+        ("/envelope?n=1&j=0.3", "h"),
+        ("/envelope?j=0.3&h=0.05", "n"),
+        ("/envelope?n=1&h=0.05", "j"),
+        ("/envelope?n=1&j=0.3&h=x", "h"),
+        ("/envelope?n=1&j=0.3&h=0.05&hh=1", "hh"),
+        ("/precession?n=1&j=0.3", "h"),
+        ("/precession?n=1&j=0.3&h=0.05&alpha=a", "alpha"),
+        ("/map?nj=10", "nh"),
+        ("/map?nh=10", "nj"),
+        ("/map?nj=10&nh=ten", "nh"),
+        ("/plot/bloom.svg?j=0.3&h=0.05&periods=many", "periods"),
+        ("/plot/trajectory.svg?j=0.3&h=0.05&colour=red", "colour"),
+        ("/plot/map.svg?nj=10", "quantity"),
+        ("/plot/map.svg?quantity=nonsense", "quantity"),
+    ];
+    for (uri, field) in cases {
+        let reply = get(uri).await;
+        assert_error(
+            &reply,
+            StatusCode::BAD_REQUEST,
+            "invalid_query",
+            Some(field),
+        );
+    }
 }

@@ -92,7 +92,7 @@ fn rows() -> Vec<(
             ENV,
             r#"{"invariants": {"n": 1, "j": 0}}"#,
             422,
-            "invariants",
+            "invariants.h",
         ),
         p(
             "unknown field",
@@ -259,7 +259,14 @@ fn rows() -> Vec<(
             "unknown query parameter",
             "/envelope?n=1&j=0&h=0&x=1",
             400,
-            "",
+            "x",
+        ),
+        g("missing query parameter", "/envelope?n=1&j=0.3", 400, "h"),
+        g(
+            "missing precession query parameter",
+            "/precession?j=0.3&h=0.05",
+            400,
+            "n",
         ),
         g(
             "plot periods out of range",
