@@ -25,7 +25,15 @@ fn main() -> std::process::ExitCode {
 }
 
 fn serve(config: swinging_spring::config::Config) -> std::process::ExitCode {
-    swinging_spring::telemetry::init(config.log_format, &config.log);
+    let logging = swinging_spring::telemetry::init(config.log_format, &config.log);
+    let code = run(config);
+    // After the runtime has shut down: write what the log buffer still holds
+    // (bounded wait, the sink may be stalled).
+    logging.flush();
+    code
+}
+
+fn run(config: swinging_spring::config::Config) -> std::process::ExitCode {
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .max_blocking_threads(config.max_blocking_threads as usize)

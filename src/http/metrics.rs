@@ -1,5 +1,6 @@
 //! `/metrics`: request counts and latency histograms per endpoint, in the
-//! Prometheus text format (`metrics` + `metrics-exporter-prometheus`).
+//! Prometheus text format (`metrics` + `metrics-exporter-prometheus`), and
+//! `log_lines_dropped_total`: the log lines lost to a stalled log sink.
 
 use axum::extract::{MatchedPath, Request};
 use axum::http::header;
@@ -60,14 +61,22 @@ pub async fn track(request: Request, next: Next) -> Response {
 /// `GET /metrics` (Prometheus text exposition format; not in the API document).
 pub async fn render() -> Response {
     match handle() {
-        Some(handle) => (
-            [(
-                header::CONTENT_TYPE,
-                "text/plain; version=0.0.4; charset=utf-8",
-            )],
-            handle.render(),
-        )
-            .into_response(),
+        Some(handle) => {
+            metrics::describe_counter!(
+                "log_lines_dropped_total",
+                "Log lines dropped because the log buffer was full (a stalled log sink)"
+            );
+            metrics::counter!("log_lines_dropped_total")
+                .absolute(crate::telemetry::dropped_log_lines());
+            (
+                [(
+                    header::CONTENT_TYPE,
+                    "text/plain; version=0.0.4; charset=utf-8",
+                )],
+                handle.render(),
+            )
+                .into_response()
+        }
         None => (
             axum::http::StatusCode::SERVICE_UNAVAILABLE,
             "metrics recorder unavailable\n",

@@ -59,3 +59,26 @@ async fn metrics_count_requests_per_route_and_time_them() {
         "{text}"
     );
 }
+
+/// `log_lines_dropped_total` is always exposed (0 here: these tests do not
+/// log through the lossy writer), so an alert on it has a series to watch.
+#[tokio::test]
+async fn metrics_report_dropped_log_lines() {
+    let base = spawn_app().await;
+    let text = reqwest::get(format!("{base}/metrics"))
+        .await
+        .expect("reply")
+        .text()
+        .await
+        .expect("text");
+    assert!(
+        text.contains("# TYPE log_lines_dropped_total counter"),
+        "{text}"
+    );
+    let value: Option<f64> = text
+        .lines()
+        .find(|l| l.starts_with("log_lines_dropped_total "))
+        .and_then(|l| l.rsplit(' ').next())
+        .and_then(|v| v.parse().ok());
+    assert_eq!(value, Some(0.0), "{text}");
+}

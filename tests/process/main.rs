@@ -4,4 +4,5 @@
 //! builds for these tests.
 
 mod lifecycle;
+mod log_stall;
 mod support;
