@@ -4,6 +4,18 @@ use clap::Parser;
 use swinging_spring::config::{Cli, Command};
 use swinging_spring::startup::Application;
 
+// The global allocator of the binary: jemalloc by default (after floods it keeps
+// less memory than glibc's per-thread arenas, and steadily; BENCHMARKS.md,
+// "Memory allocator").
+
+#[cfg(feature = "mimalloc")]
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
+#[cfg(all(feature = "jemalloc", not(feature = "mimalloc")))]
+#[global_allocator]
+static GLOBAL: tikv_jemallocator::Jemalloc = tikv_jemallocator::Jemalloc;
+
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     match cli.command {

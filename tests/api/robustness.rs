@@ -228,9 +228,10 @@ async fn sigterm_lets_a_slow_request_finish_and_exits_zero() {
 }
 
 /// Memory after floods: bounded above the baseline by what the allocator keeps
-/// of the floods' peaks (glibc holds freed arenas for reuse, one per thread that
-/// allocated, so the level wanders by tens of MB), and no growth beyond that
-/// from flood to flood (nothing leaks).
+/// of the floods' peaks (jemalloc returns dirty pages over seconds, not within
+/// the 300 ms waited here; this test binary, an unoptimised build, settles at
+/// 54–80 MB against 11 MB at rest), and no growth beyond that from flood to
+/// flood (nothing leaks).
 #[tokio::test(flavor = "multi_thread", worker_threads = 4)]
 async fn memory_returns_to_its_level_after_each_flood() {
     let (mut child, base) =
