@@ -4,6 +4,18 @@ use clap::Parser;
 use swinging_spring::config::{Cli, Command};
 use swinging_spring::startup::Application;
 
+// The global allocator of the binary: jemalloc by default (after floods it keeps
+// less memory than glibc's per-thread arenas, and steadily; BENCHMARKS.md,
+// "Memory allocator").
+
+#[cfg(feature = "mimalloc")]
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
+#[cfg(all(feature = "jemalloc", not(feature = "mimalloc")))]
+#[global_allocator]
+static GLOBAL: tikv_jemallocator::Jemalloc = tikv_jemallocator::Jemalloc;
+
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     match cli.command {
@@ -25,7 +37,15 @@ fn main() -> std::process::ExitCode {
 }
 
 fn serve(config: swinging_spring::config::Config) -> std::process::ExitCode {
-    swinging_spring::telemetry::init(config.log_format, &config.log);
+    let logging = swinging_spring::telemetry::init(config.log_format, &config.log);
+    let code = run(config);
+    // After the runtime has shut down: write what the log buffer still holds
+    // (bounded wait, the sink may be stalled).
+    logging.flush();
+    code
+}
+
+fn run(config: swinging_spring::config::Config) -> std::process::ExitCode {
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .max_blocking_threads(config.max_blocking_threads as usize)
