@@ -92,6 +92,21 @@ pub struct Config {
     /// Grace period for in-flight requests after SIGTERM / Ctrl-C, in milliseconds.
     #[arg(long, env = "SPRING_SHUTDOWN_GRACE_MS", default_value_t = 20_000)]
     pub shutdown_grace_ms: u64,
+    /// Time a client has to send a complete request head (request line and
+    /// headers), in milliseconds: from the connection's accept, or from the
+    /// first byte of a later request on a kept-alive connection. Exceeded:
+    /// the connection is closed.
+    #[arg(long, env = "SPRING_HEADER_READ_TIMEOUT_MS", default_value_t = 5_000, value_parser = clap::value_parser!(u64).range(1..))]
+    pub header_read_timeout_ms: u64,
+    /// A kept-alive connection with no request for this long, in
+    /// milliseconds, is closed.
+    #[arg(long, env = "SPRING_IDLE_TIMEOUT_MS", default_value_t = 60_000, value_parser = clap::value_parser!(u64).range(1..))]
+    pub idle_timeout_ms: u64,
+    /// Most connections open at once; more are refused at once (a minimal
+    /// 503 `overloaded` with `Retry-After: 1`, then closed). Keep it below the
+    /// process's limit of open files (`ulimit -n`, often 1024).
+    #[arg(long, env = "SPRING_MAX_CONNECTIONS", default_value_t = 768, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    pub max_connections: u32,
 }
 
 impl Default for Config {
@@ -113,6 +128,9 @@ impl Default for Config {
             max_pendular_periods: 100_000.0,
             enable_fault_routes: false,
             shutdown_grace_ms: 20_000,
+            header_read_timeout_ms: 5_000,
+            idle_timeout_ms: 60_000,
+            max_connections: 768,
         }
     }
 }

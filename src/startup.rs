@@ -1,5 +1,9 @@
 //! Binding, serving and graceful shutdown.
 
+mod accept;
+
+pub use accept::{ConnectionLimits, REFUSAL_SLOTS};
+
 use crate::config::Config;
 use crate::http::{app, AppState};
 use std::time::Duration;
@@ -30,27 +34,18 @@ impl Application {
         F: std::future::Future<Output = ()> + Send + 'static,
     {
         let grace = Duration::from_millis(self.config.shutdown_grace_ms);
+        let limits = ConnectionLimits {
+            header_read_timeout: Duration::from_millis(self.config.header_read_timeout_ms),
+            idle_timeout: Duration::from_millis(self.config.idle_timeout_ms),
+            max_connections: self.config.max_connections as usize,
+        };
         let router = app(AppState::new(&self.config));
-        let (stopped_tx, stopped_rx) = tokio::sync::oneshot::channel::<()>();
-        let signal = async move {
+        let stop = async move {
             shutdown.await;
             tracing::info!("shutdown requested: finishing in-flight requests");
-            let _ = stopped_tx.send(());
         };
-        let server = axum::serve(self.listener, router).with_graceful_shutdown(signal);
-        let server = tokio::spawn(async move { server.await });
-        tokio::pin!(server);
-        tokio::select! {
-            result = &mut server => return result.unwrap_or(Ok(())),
-            _ = stopped_rx => {}
-        }
-        match tokio::time::timeout(grace, &mut server).await {
-            Ok(result) => result.unwrap_or(Ok(())),
-            Err(_) => {
-                tracing::warn!(?grace, "grace period over: dropping remaining connections");
-                Ok(())
-            }
-        }
+        let server = tokio::spawn(accept::serve(self.listener, router, limits, stop, grace));
+        server.await.unwrap_or(Ok(()))
     }
 
     /// Serve until SIGTERM or Ctrl-C.

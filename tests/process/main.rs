@@ -4,4 +4,5 @@
 //! builds for these tests.
 
 mod lifecycle;
+mod slow_clients;
 mod support;

@@ -28,6 +28,12 @@ impl Service {
     /// log collector) unless a test takes them; returns once it accepts TCP
     /// connections.
     pub fn start(args: &[&str]) -> Service {
+        Service::start_with_env(args, &[])
+    }
+
+    /// [`Service::start`] with extra environment variables (the `SPRING_*`
+    /// twins of the flags).
+    pub fn start_with_env(args: &[&str], env: &[(&str, &str)]) -> Service {
         let addr = std::net::TcpListener::bind("127.0.0.1:0")
             .and_then(|l| l.local_addr())
             .expect("free port");
@@ -35,6 +41,7 @@ impl Service {
             .args(["--bind", &addr.to_string()])
             .args(args)
             .env_remove("RUST_LOG")
+            .envs(env.iter().copied())
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())

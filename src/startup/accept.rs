@@ -1,0 +1,395 @@
+//! The accept loop: HTTP/1.1 connections served by hyper, each watched for a
+//! header read timeout and an idle timeout, under a cap on open connections.
+//!
+//! Hand-written on hyper and hyper-util because `axum::serve` has none of
+//! these knobs: no header read timeout, no idle timeout, no connection cap.
+//!
+//! Why the timeouts are not hyper's `header_read_timeout`: hyper (1.x, see
+//! `proto/h1/conn.rs`, `poll_read_head`) starts that timer whenever it begins
+//! waiting for a request head, which on a kept-alive connection is right after
+//! the previous response, before the client has sent anything. It would
+//! therefore also cut every idle kept-alive connection at the header timeout.
+//! Here a connection is instead in one of three phases, tracked by
+//! [`Activity`]:
+//!
+//! - reading a head (from the accept, or from the first byte of a later
+//!   request): closed when the head is not complete within the header timeout;
+//! - serving a request (from the head until the response body is written):
+//!   no deadline here, the request time limit of the HTTP layer applies;
+//! - idle after a response: closed when no byte of a next request arrives
+//!   within the idle timeout.
+
+use crate::http::error::{ErrorBody, ErrorDetail};
+use axum::Router;
+use bytes::Bytes;
+use hyper::body::Incoming;
+use hyper_util::rt::TokioIo;
+use hyper_util::server::graceful::GracefulShutdown;
+use std::future::Future;
+use std::io;
+use std::pin::Pin;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::Arc;
+use std::task::{Context, Poll};
+use std::time::Duration;
+use tokio::io::{AsyncRead, AsyncReadExt, AsyncWrite, AsyncWriteExt, ReadBuf};
+use tokio::net::{TcpListener, TcpStream};
+use tokio::sync::{Notify, Semaphore};
+use tokio::time::Instant;
+
+/// Limits on connections.
+#[derive(Debug, Clone, Copy)]
+pub struct ConnectionLimits {
+    /// Time to send a complete request head.
+    pub header_read_timeout: Duration,
+    /// Time a kept-alive connection may wait for its next request.
+    pub idle_timeout: Duration,
+    /// Most connections served at once.
+    pub max_connections: usize,
+}
+
+/// Connections past the cap that are being answered the 503 at once (each
+/// for at most [`REFUSAL_TIME`]); past these, new connections are closed
+/// without a word. Counted in the descriptor budget of `--max-connections`.
+pub const REFUSAL_SLOTS: usize = 64;
+
+/// Longest time spent on one refused connection.
+const REFUSAL_TIME: Duration = Duration::from_millis(500);
+
+/// Pause after an accept error that is not about one connection (such as
+/// running out of descriptors), so the loop does not spin; short, so the
+/// service resumes as soon as descriptors are free again.
+const ACCEPT_BACKOFF: Duration = Duration::from_millis(20);
+
+/// Serve `router` on `listener` until `stop` resolves; then stop accepting,
+/// let open connections finish their requests for at most `grace`, and return.
+pub async fn serve<F>(
+    listener: TcpListener,
+    router: Router,
+    limits: ConnectionLimits,
+    stop: F,
+    grace: Duration,
+) -> io::Result<()>
+where
+    F: Future<Output = ()>,
+{
+    let slots = Arc::new(Semaphore::new(limits.max_connections));
+    let refusals = Arc::new(Semaphore::new(REFUSAL_SLOTS));
+    let refusal = refusal_response();
+    let graceful = GracefulShutdown::new();
+    let mut builder = hyper::server::conn::http1::Builder::new();
+    // Timeouts are the watchdog's (see the module comment), not hyper's.
+    builder.keep_alive(true).header_read_timeout(None);
+    let mut last_warning: Option<Instant> = None;
+    tokio::pin!(stop);
+    loop {
+        let accepted = tokio::select! {
+            accepted = listener.accept() => accepted,
+            () = &mut stop => break,
+        };
+        let stream = match accepted {
+            Ok((stream, _peer)) => stream,
+            Err(e) if is_connection_error(&e) => continue,
+            Err(e) => {
+                if last_warning.is_none_or(|t| t.elapsed() >= Duration::from_secs(1)) {
+                    tracing::warn!(error = %e, "accept failed; retrying");
+                    last_warning = Some(Instant::now());
+                }
+                tokio::time::sleep(ACCEPT_BACKOFF).await;
+                continue;
+            }
+        };
+        let Ok(permit) = slots.clone().try_acquire_owned() else {
+            refuse(stream, &refusals, &refusal);
+            continue;
+        };
+        let activity = Arc::new(Activity::new());
+        let io = TokioIo::new(Watched {
+            inner: stream,
+            activity: activity.clone(),
+        });
+        let service = {
+            let activity = activity.clone();
+            let router = router.clone();
+            hyper::service::service_fn(move |request: hyper::Request<Incoming>| {
+                let guard = activity.request_started();
+                let router = router.clone();
+                async move {
+                    let response = tower::ServiceExt::oneshot(router, request).await;
+                    response.map(|r| {
+                        r.map(|body| Tracked {
+                            body,
+                            _guard: guard,
+                        })
+                    })
+                }
+            })
+        };
+        let connection = graceful.watch(builder.serve_connection(io, service));
+        tokio::spawn(async move {
+            supervise(connection, &activity, limits).await;
+            drop(permit);
+        });
+    }
+    drop(listener);
+    tracing::info!("stopped accepting connections; finishing in-flight requests");
+    if tokio::time::timeout(grace, graceful.shutdown())
+        .await
+        .is_err()
+    {
+        tracing::warn!(?grace, "grace period over: dropping remaining connections");
+    }
+    Ok(())
+}
+
+/// Accept errors about one connection only (it was reset before the accept):
+/// retry at once.
+fn is_connection_error(e: &io::Error) -> bool {
+    matches!(
+        e.kind(),
+        io::ErrorKind::ConnectionRefused
+            | io::ErrorKind::ConnectionAborted
+            | io::ErrorKind::ConnectionReset
+    )
+}
+
+/// The answer to a connection past the cap: a complete minimal 503 with the
+/// JSON error body, then close.
+fn refusal_response() -> Bytes {
+    let body = ErrorBody {
+        error: ErrorDetail {
+            code: "overloaded".to_string(),
+            field: None,
+            message: "too many open connections; retry later".to_string(),
+            details: None,
+        },
+    };
+    let body = serde_json::to_string(&body).unwrap_or_else(|_| "{}".to_string());
+    Bytes::from(format!(
+        "HTTP/1.1 503 Service Unavailable\r\ncontent-type: application/json\r\nretry-after: 1\r\nconnection: close\r\ncontent-length: {}\r\n\r\n{body}",
+        body.len()
+    ))
+}
+
+/// Answer a connection past the cap with the 503 on a task of its own (so
+/// the accept loop never waits on a client), or, when [`REFUSAL_SLOTS`] are
+/// all busy, close it at once.
+fn refuse(stream: TcpStream, refusals: &Arc<Semaphore>, answer: &Bytes) {
+    metrics::counter!("http_connections_refused_total").increment(1);
+    let Ok(permit) = refusals.clone().try_acquire_owned() else {
+        return;
+    };
+    let answer = answer.clone();
+    tokio::spawn(async move {
+        let _permit = permit;
+        let mut stream = stream;
+        let _ = tokio::time::timeout(REFUSAL_TIME, async {
+            stream.write_all(&answer).await?;
+            stream.shutdown().await?;
+            // Read what the client sent until it closes: closing with
+            // unread data would reset the connection, and the client might
+            // lose the 503.
+            let mut sink = [0u8; 1024];
+            while stream.read(&mut sink).await? > 0 {}
+            Ok::<(), io::Error>(())
+        })
+        .await;
+    });
+}
+
+/// Poll the connection until it ends or misses its current deadline (then
+/// drop it, which closes the socket).
+async fn supervise<C>(connection: C, activity: &Activity, limits: ConnectionLimits)
+where
+    C: Future<Output = hyper::Result<()>>,
+{
+    tokio::pin!(connection);
+    loop {
+        let deadline = activity.deadline(limits);
+        let expired = async {
+            match deadline {
+                Some((at, _)) => tokio::time::sleep_until(at).await,
+                None => std::future::pending().await,
+            }
+        };
+        tokio::select! {
+            result = &mut connection => {
+                if let Err(e) = result {
+                    tracing::debug!(error = %e, "connection ended with an error");
+                }
+                return;
+            }
+            () = activity.changed.notified() => {}
+            () = expired => {
+                if let Some((at, phase)) = activity.deadline(limits) {
+                    if at <= Instant::now() {
+                        tracing::debug!(phase, "closing the connection: timeout");
+                        return;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// What one connection is doing, as seen from its socket reads and its
+/// requests. Times are milliseconds since `epoch`.
+#[derive(Debug)]
+struct Activity {
+    epoch: Instant,
+    /// Requests between head and end of the response body.
+    in_flight: AtomicUsize,
+    /// 1 + the time a request head began; 0 when no head is being read.
+    head_since: AtomicU64,
+    /// When the last response ended.
+    idle_since: AtomicU64,
+    /// Woken on every change of phase (the deadline moves).
+    changed: Notify,
+}
+
+impl Activity {
+    /// A just-accepted connection: reading its first head from now.
+    fn new() -> Self {
+        Activity {
+            epoch: Instant::now(),
+            in_flight: AtomicUsize::new(0),
+            head_since: AtomicU64::new(1),
+            idle_since: AtomicU64::new(0),
+            changed: Notify::new(),
+        }
+    }
+
+    fn now_ms(&self) -> u64 {
+        u64::try_from(self.epoch.elapsed().as_millis()).unwrap_or(u64::MAX - 1)
+    }
+
+    /// Bytes arrived: if the connection was idle, a request head has begun.
+    fn on_read(&self) {
+        if self.in_flight.load(Ordering::Acquire) == 0
+            && self.head_since.load(Ordering::Acquire) == 0
+        {
+            self.head_since.store(self.now_ms() + 1, Ordering::Release);
+            self.changed.notify_one();
+        }
+    }
+
+    /// A complete head was read: serving until the guard is dropped.
+    fn request_started(self: &Arc<Self>) -> RequestGuard {
+        self.in_flight.fetch_add(1, Ordering::AcqRel);
+        self.head_since.store(0, Ordering::Release);
+        self.changed.notify_one();
+        RequestGuard(self.clone())
+    }
+
+    fn request_finished(&self) {
+        if self.in_flight.fetch_sub(1, Ordering::AcqRel) == 1 {
+            self.idle_since.store(self.now_ms(), Ordering::Release);
+            self.changed.notify_one();
+        }
+    }
+
+    /// When the connection is to be closed, and which timeout that is; `None`
+    /// while a request is being served.
+    fn deadline(&self, limits: ConnectionLimits) -> Option<(Instant, &'static str)> {
+        if self.in_flight.load(Ordering::Acquire) > 0 {
+            return None;
+        }
+        let at = |ms: u64, timeout: Duration| self.epoch + Duration::from_millis(ms) + timeout;
+        match self.head_since.load(Ordering::Acquire) {
+            0 => Some((
+                at(self.idle_since.load(Ordering::Acquire), limits.idle_timeout),
+                "idle",
+            )),
+            since => Some((at(since - 1, limits.header_read_timeout), "header")),
+        }
+    }
+}
+
+/// Marks a request as being served while it lives.
+#[derive(Debug)]
+struct RequestGuard(Arc<Activity>);
+
+impl Drop for RequestGuard {
+    fn drop(&mut self) {
+        self.0.request_finished();
+    }
+}
+
+/// A response body that keeps its request counted as in flight until hyper
+/// has written it and drops it.
+struct Tracked {
+    body: axum::body::Body,
+    _guard: RequestGuard,
+}
+
+impl http_body::Body for Tracked {
+    type Data = Bytes;
+    type Error = axum::Error;
+
+    fn poll_frame(
+        mut self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+    ) -> Poll<Option<Result<http_body::Frame<Self::Data>, Self::Error>>> {
+        Pin::new(&mut self.body).poll_frame(cx)
+    }
+
+    fn is_end_stream(&self) -> bool {
+        self.body.is_end_stream()
+    }
+
+    fn size_hint(&self) -> http_body::SizeHint {
+        self.body.size_hint()
+    }
+}
+
+/// The socket, reporting reads to [`Activity`].
+struct Watched {
+    inner: TcpStream,
+    activity: Arc<Activity>,
+}
+
+impl AsyncRead for Watched {
+    fn poll_read(
+        self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+        buf: &mut ReadBuf<'_>,
+    ) -> Poll<io::Result<()>> {
+        let this = self.get_mut();
+        let before = buf.filled().len();
+        let result = Pin::new(&mut this.inner).poll_read(cx, buf);
+        if matches!(result, Poll::Ready(Ok(()))) && buf.filled().len() > before {
+            this.activity.on_read();
+        }
+        result
+    }
+}
+
+impl AsyncWrite for Watched {
+    fn poll_write(
+        self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+        buf: &[u8],
+    ) -> Poll<io::Result<usize>> {
+        Pin::new(&mut self.get_mut().inner).poll_write(cx, buf)
+    }
+
+    fn poll_flush(self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<io::Result<()>> {
+        Pin::new(&mut self.get_mut().inner).poll_flush(cx)
+    }
+
+    fn poll_shutdown(self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<io::Result<()>> {
+        Pin::new(&mut self.get_mut().inner).poll_shutdown(cx)
+    }
+
+    fn poll_write_vectored(
+        self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+        bufs: &[io::IoSlice<'_>],
+    ) -> Poll<io::Result<usize>> {
+        Pin::new(&mut self.get_mut().inner).poll_write_vectored(cx, bufs)
+    }
+
+    fn is_write_vectored(&self) -> bool {
+        self.inner.is_write_vectored()
+    }
+}

@@ -1,0 +1,324 @@
+//! Slow and idle clients against the binary: a flood of connections that
+//! trickle their request head is closed at the header read timeout while
+//! `/healthz` stays fast; past the connection cap new connections are refused
+//! at once and the others keep working; a kept-alive connection with no
+//! request is closed at the idle timeout, not before.
+//!
+//! The settings go through the `SPRING_*` environment twins of the flags.
+
+use crate::support::Service;
+use std::io::{Read, Write};
+use std::net::SocketAddr;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+use tokio::io::{AsyncReadExt, AsyncWriteExt};
+use tokio::net::TcpStream;
+
+/// Raise this process's soft limit of open files to its hard limit (the
+/// service, a child, inherits it): the floods need more than the usual 1024.
+fn raise_fd_limit(needed: u64) {
+    let mut limit = libc::rlimit {
+        rlim_cur: 0,
+        rlim_max: 0,
+    };
+    // SAFETY: getrlimit/setrlimit only read and write the struct passed.
+    unsafe {
+        assert_eq!(libc::getrlimit(libc::RLIMIT_NOFILE, &mut limit), 0);
+        limit.rlim_cur = limit.rlim_max;
+        assert_eq!(libc::setrlimit(libc::RLIMIT_NOFILE, &limit), 0);
+    }
+    assert!(
+        limit.rlim_cur >= needed,
+        "RLIMIT_NOFILE hard limit {} < {needed}: cannot run this test",
+        limit.rlim_cur
+    );
+}
+
+/// `GET /healthz` on a fresh connection (blocking, `Connection: close`):
+/// the status line and how long it took.
+fn probe_healthz(addr: SocketAddr) -> (String, Duration) {
+    let started = Instant::now();
+    let mut stream = std::net::TcpStream::connect(addr).expect("connect for the probe");
+    stream
+        .set_read_timeout(Some(Duration::from_secs(5)))
+        .expect("timeout");
+    stream
+        .write_all(b"GET /healthz HTTP/1.1\r\nHost: probe\r\nConnection: close\r\n\r\n")
+        .expect("probe request");
+    let mut reply = Vec::new();
+    let _ = stream.read_to_end(&mut reply);
+    let elapsed = started.elapsed();
+    let text = String::from_utf8_lossy(&reply);
+    (text.lines().next().unwrap_or("").to_owned(), elapsed)
+}
+
+/// Read one response (head and `content-length` body) from a kept-alive
+/// connection: its full text, or `None` if the connection closed first.
+async fn read_response(stream: &mut TcpStream) -> Option<String> {
+    let mut buf = Vec::new();
+    let mut chunk = [0u8; 4096];
+    loop {
+        if let Some(end) = buf.windows(4).position(|w| w == b"\r\n\r\n") {
+            let head = String::from_utf8_lossy(&buf[..end]).to_lowercase();
+            let length: usize = head
+                .lines()
+                .find_map(|l| l.strip_prefix("content-length:"))
+                .and_then(|v| v.trim().parse().ok())
+                .unwrap_or(0);
+            if buf.len() >= end + 4 + length {
+                return Some(String::from_utf8_lossy(&buf).into_owned());
+            }
+        }
+        match stream.read(&mut chunk).await {
+            Ok(0) | Err(_) => return None,
+            Ok(n) => buf.extend_from_slice(&chunk[..n]),
+        }
+    }
+}
+
+/// A kept-alive connection that has had one `GET /healthz` answered 200.
+async fn good_connection(addr: SocketAddr) -> TcpStream {
+    let mut stream = TcpStream::connect(addr).await.expect("connect");
+    assert!(healthz_again(&mut stream).await, "first request");
+    stream
+}
+
+/// One more `GET /healthz` on a kept-alive connection; true if answered 200.
+async fn healthz_again(stream: &mut TcpStream) -> bool {
+    if stream
+        .write_all(b"GET /healthz HTTP/1.1\r\nHost: keep\r\n\r\n")
+        .await
+        .is_err()
+    {
+        return false;
+    }
+    match tokio::time::timeout(Duration::from_secs(5), read_response(stream)).await {
+        Ok(Some(reply)) => reply.starts_with("HTTP/1.1 200"),
+        _ => false,
+    }
+}
+
+/// 2 000 connections each send a partial request line, then one header
+/// line about every second. With a 2 s header read timeout the service closes
+/// every one of them within 2 s + 1.5 s of its connect, and a fresh
+/// `GET /healthz` is answered in under 100 ms throughout.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn trickling_heads_are_closed_at_the_header_timeout_and_health_stays_fast() {
+    const CONNECTIONS: usize = 2_000;
+    let header_timeout = Duration::from_millis(2_000);
+    let margin = Duration::from_millis(1_500);
+    raise_fd_limit(CONNECTIONS as u64 + 200);
+    let service = Service::start_with_env(
+        &[],
+        &[
+            ("SPRING_HEADER_READ_TIMEOUT_MS", "2000"),
+            // The cap is not what this test is about: room for all of them.
+            ("SPRING_MAX_CONNECTIONS", "4000"),
+        ],
+    );
+    let addr = service.addr;
+
+    let done = Arc::new(AtomicBool::new(false));
+    let prober = {
+        let done = done.clone();
+        std::thread::spawn(move || {
+            let mut latencies = Vec::new();
+            while !done.load(Ordering::Acquire) {
+                let (status, elapsed) = probe_healthz(addr);
+                assert_eq!(status, "HTTP/1.1 200 OK", "healthz during the flood");
+                latencies.push(elapsed);
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            latencies
+        })
+    };
+
+    // How long until the service closed each connection (None: still open
+    // when the test stopped waiting).
+    let give_up = header_timeout + Duration::from_secs(6);
+    let mut tasks = Vec::with_capacity(CONNECTIONS);
+    for i in 0..CONNECTIONS {
+        let mut stream = TcpStream::connect(addr).await.expect("connect");
+        let connected = Instant::now();
+        tasks.push(tokio::spawn(async move {
+            if stream.write_all(b"GET /healthz HTT").await.is_err() {
+                return Some(connected.elapsed());
+            }
+            // Spread the trickle: 0.8 s to 1.2 s between lines.
+            let pause = Duration::from_millis(800 + (i % 400) as u64);
+            let mut line = 0;
+            let mut buf = [0u8; 256];
+            while connected.elapsed() < give_up {
+                tokio::select! {
+                    read = stream.read(&mut buf) => match read {
+                        Ok(0) | Err(_) => return Some(connected.elapsed()),
+                        // Anything the service says (a 408) is fine; wait for the close.
+                        Ok(_) => {}
+                    },
+                    _ = tokio::time::sleep(pause) => {
+                        line += 1;
+                        let header = format!("\r\nX-Trickle-{line}: 1");
+                        if stream.write_all(header.as_bytes()).await.is_err() {
+                            return Some(connected.elapsed());
+                        }
+                    }
+                }
+            }
+            None
+        }));
+    }
+    let mut closed_after = Vec::with_capacity(CONNECTIONS);
+    for task in tasks {
+        closed_after.push(task.await.expect("trickle task"));
+    }
+    done.store(true, Ordering::Release);
+    let latencies = prober.join().expect("prober");
+
+    let still_open = closed_after.iter().filter(|c| c.is_none()).count();
+    let slowest_close = closed_after.iter().flatten().max().copied();
+    let slowest_probe = latencies.iter().max().copied().unwrap_or_default();
+    eprintln!(
+        "{CONNECTIONS} trickling connections: {still_open} still open after {give_up:?}, \
+         slowest close {slowest_close:?}; {} healthz probes, slowest {slowest_probe:?}",
+        latencies.len()
+    );
+    assert_eq!(still_open, 0, "connections held open past {give_up:?}");
+    let late = closed_after
+        .iter()
+        .flatten()
+        .filter(|c| **c > header_timeout + margin)
+        .count();
+    assert_eq!(
+        late, 0,
+        "connections closed later than the header timeout + {margin:?} (slowest {slowest_close:?})"
+    );
+    assert!(latencies.len() >= 10, "too few probes: {}", latencies.len());
+    assert!(
+        slowest_probe < Duration::from_millis(100),
+        "slowest healthz during the flood: {slowest_probe:?}"
+    );
+}
+
+/// With `--max-connections 50`: 10 kept-alive good connections, then 200
+/// more that send nothing. At most 40 of those are held; the rest are
+/// refused within 500 ms (closed, or a 503 `overloaded` with `Retry-After`).
+/// The good connections still answer, and so do fresh ones after the flood.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn past_the_connection_cap_new_connections_are_refused_at_once() {
+    raise_fd_limit(600);
+    let service = Service::start_with_env(
+        &[],
+        &[
+            ("SPRING_MAX_CONNECTIONS", "50"),
+            ("SPRING_HEADER_READ_TIMEOUT_MS", "30000"),
+        ],
+    );
+    let addr = service.addr;
+    let mut good = Vec::new();
+    for _ in 0..10 {
+        good.push(good_connection(addr).await);
+    }
+
+    // Connect all 200 first, then see what each gets within 500 ms.
+    let mut attempts = Vec::new();
+    for _ in 0..200 {
+        let started = Instant::now();
+        let stream = TcpStream::connect(addr).await.expect("connect");
+        attempts.push(tokio::spawn(async move {
+            let mut stream = stream;
+            let mut reply = Vec::new();
+            let outcome =
+                tokio::time::timeout(Duration::from_millis(500), stream.read_to_end(&mut reply))
+                    .await;
+            let refused_after = outcome.is_ok().then(|| started.elapsed());
+            (stream, refused_after, reply)
+        }));
+    }
+    let mut flood = Vec::new();
+    let mut held = 0;
+    let mut slowest_refusal = Duration::ZERO;
+    for attempt in attempts {
+        let (stream, refused_after, reply) = attempt.await.expect("flood task");
+        match refused_after {
+            None => held += 1,
+            Some(after) => {
+                slowest_refusal = slowest_refusal.max(after);
+                if !reply.is_empty() {
+                    let text = String::from_utf8_lossy(&reply);
+                    assert!(text.starts_with("HTTP/1.1 503"), "refusal: {text}");
+                    assert!(
+                        text.to_lowercase().contains("\r\nretry-after: 1\r\n"),
+                        "{text}"
+                    );
+                    assert!(text.contains(r#""code":"overloaded""#), "{text}");
+                }
+            }
+        }
+        flood.push(stream);
+    }
+    eprintln!(
+        "cap 50, 10 good + 200 flood: {held} held, {} refused, slowest refusal {slowest_refusal:?}",
+        200 - held
+    );
+    assert!(held <= 40, "{held} flood connections held past a cap of 50");
+    assert!(
+        held >= 30,
+        "only {held} flood connections held: cap too strict?"
+    );
+
+    for (i, stream) in good.iter_mut().enumerate() {
+        assert!(
+            healthz_again(stream).await,
+            "good connection {i} during the flood"
+        );
+    }
+    drop(flood);
+    // The service notices the closed flood connections and frees their slots.
+    let started = Instant::now();
+    loop {
+        let (status, _) = probe_healthz(addr);
+        if status == "HTTP/1.1 200 OK" {
+            break;
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(3),
+            "fresh connections after the flood: {status:?}"
+        );
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    for (i, stream) in good.iter_mut().enumerate() {
+        assert!(healthz_again(stream).await, "good connection {i} after");
+    }
+}
+
+/// A kept-alive connection that had one request answered and then says
+/// nothing is closed at the idle timeout (3 s) — not at the shorter header
+/// read timeout (1 s), which is for a request head once it has begun.
+#[tokio::test]
+async fn an_idle_kept_alive_connection_is_closed_at_the_idle_timeout() {
+    let service = Service::start_with_env(
+        &[],
+        &[
+            ("SPRING_HEADER_READ_TIMEOUT_MS", "1000"),
+            ("SPRING_IDLE_TIMEOUT_MS", "3000"),
+        ],
+    );
+    let mut stream = good_connection(service.addr).await;
+    let idle_from = Instant::now();
+    let mut buf = [0u8; 64];
+    let early = tokio::time::timeout(Duration::from_millis(2_000), stream.read(&mut buf)).await;
+    assert!(
+        early.is_err(),
+        "closed or answered after {:?} of idleness: {early:?}",
+        idle_from.elapsed()
+    );
+    let late = tokio::time::timeout(Duration::from_millis(2_500), stream.read(&mut buf)).await;
+    let idle_for = idle_from.elapsed();
+    eprintln!("idle kept-alive connection: {late:?} after {idle_for:?}");
+    assert!(
+        matches!(late, Ok(Ok(0)) | Ok(Err(_))),
+        "not closed after {idle_for:?} of idleness: {late:?}"
+    );
+    assert!(idle_for >= Duration::from_millis(2_900), "{idle_for:?}");
+}
