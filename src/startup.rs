@@ -45,12 +45,29 @@ impl Application {
             tracing::info!("shutdown requested: finishing in-flight requests");
         };
         let server = tokio::spawn(accept::serve(self.listener, router, limits, stop, grace));
-        server.await.unwrap_or(Ok(()))
+        server_outcome(server.await)
     }
 
     /// Serve until SIGTERM or Ctrl-C.
     pub async fn serve(self) -> std::io::Result<()> {
         self.serve_until(shutdown_signal()).await
+    }
+}
+
+/// What the server task's end means for the process: its own result, or an
+/// error if it panicked or was cancelled (never a clean exit). The caller
+/// (`main`) logs the error and exits non-zero.
+fn server_outcome(
+    joined: Result<std::io::Result<()>, tokio::task::JoinError>,
+) -> std::io::Result<()> {
+    match joined {
+        Ok(result) => result,
+        Err(e) if e.is_panic() => Err(std::io::Error::other(format!(
+            "the server task panicked: {e}"
+        ))),
+        Err(e) => Err(std::io::Error::other(format!(
+            "the server task did not finish: {e}"
+        ))),
     }
 }
 
@@ -75,5 +92,31 @@ pub async fn shutdown_signal() {
     tokio::select! {
         _ = ctrl_c => {},
         _ = terminate => {},
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::server_outcome;
+
+    #[tokio::test]
+    async fn a_server_task_that_panics_is_an_error() {
+        let joined = tokio::spawn(async { panic!("accept loop bug") }).await;
+        let outcome = server_outcome(joined);
+        let error = outcome.expect_err("a panic reported as a clean exit");
+        assert!(error.to_string().contains("accept loop bug"), "{error}");
+    }
+
+    #[tokio::test]
+    async fn a_server_task_that_fails_is_that_error() {
+        let joined = tokio::spawn(async { Err(std::io::Error::other("listener broke")) }).await;
+        let error = server_outcome(joined).expect_err("failure reported as success");
+        assert_eq!(error.to_string(), "listener broke");
+    }
+
+    #[tokio::test]
+    async fn a_server_task_that_ends_well_is_ok() {
+        let joined = tokio::spawn(async { Ok(()) }).await;
+        assert!(server_outcome(joined).is_ok());
     }
 }
