@@ -92,6 +92,12 @@ pub struct Config {
     /// Grace period for in-flight requests after SIGTERM / Ctrl-C, in milliseconds.
     #[arg(long, env = "SPRING_SHUTDOWN_GRACE_MS", default_value_t = 20_000)]
     pub shutdown_grace_ms: u64,
+    /// After SIGTERM / Ctrl-C, time to keep accepting and serving while
+    /// `/readyz` answers 503 `draining` (so load balancers stop sending new
+    /// traffic), in milliseconds; then the listener closes and the grace
+    /// period begins.
+    #[arg(long, env = "SPRING_SHUTDOWN_DELAY_MS", default_value_t = 0)]
+    pub shutdown_delay_ms: u64,
     /// Time a client has to send a complete request head (request line and
     /// headers), in milliseconds: from the connection's accept, or from the
     /// first byte of a later request on a kept-alive connection. Exceeded:
@@ -128,6 +134,7 @@ impl Default for Config {
             max_pendular_periods: 100_000.0,
             enable_fault_routes: false,
             shutdown_grace_ms: 20_000,
+            shutdown_delay_ms: 0,
             header_read_timeout_ms: 5_000,
             idle_timeout_ms: 60_000,
             max_connections: 768,

@@ -27,8 +27,10 @@ impl Application {
         self.listener.local_addr()
     }
 
-    /// Serve until `shutdown` resolves, then let in-flight requests finish
-    /// (for at most the configured grace period).
+    /// Serve until `shutdown` resolves; then answer `/readyz` with 503
+    /// `draining` while still serving for the shutdown delay, then stop
+    /// accepting and let in-flight requests finish (for at most the grace
+    /// period).
     pub async fn serve_until<F>(self, shutdown: F) -> std::io::Result<()>
     where
         F: std::future::Future<Output = ()> + Send + 'static,
@@ -39,10 +41,18 @@ impl Application {
             idle_timeout: Duration::from_millis(self.config.idle_timeout_ms),
             max_connections: self.config.max_connections as usize,
         };
-        let router = app(AppState::new(&self.config));
+        let delay = Duration::from_millis(self.config.shutdown_delay_ms);
+        let state = AppState::new(&self.config);
+        let readiness = state.readiness.clone();
+        let router = app(state);
         let stop = async move {
             shutdown.await;
-            tracing::info!("shutdown requested: finishing in-flight requests");
+            readiness.start_draining();
+            tracing::info!(
+                ?delay,
+                "shutdown requested: /readyz answers 503 draining; still serving for the delay"
+            );
+            tokio::time::sleep(delay).await;
         };
         let server = tokio::spawn(accept::serve(self.listener, router, limits, stop, grace));
         server_outcome(server.await)

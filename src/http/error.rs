@@ -22,7 +22,7 @@ pub struct ErrorDetail {
     /// Stable machine-readable code, e.g. `malformed_json`, `invalid_body`,
     /// `not_finite`, `out_of_range`, `outside_accessible_domain`, `invalid_state`,
     /// `unsupported_media_type`, `payload_too_large`, `not_found`,
-    /// `method_not_allowed`, `timeout`, `overloaded`, `internal`.
+    /// `method_not_allowed`, `timeout`, `overloaded`, `draining`, `internal`.
     pub code: String,
     /// The offending input, as a dotted path (`invariants.h`, `amplitudes.a.re`,
     /// or a query parameter name); `null` when no single field is to blame.

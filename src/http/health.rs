@@ -1,7 +1,13 @@
 //! `/healthz` (liveness) and `/readyz` (readiness).
 
+use crate::http::error::{ApiError, ErrorBody};
+use crate::http::AppState;
+use axum::extract::State;
+use axum::http::StatusCode;
 use axum::Json;
 use serde::Serialize;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use utoipa::ToSchema;
 
 /// Health status.
@@ -12,14 +18,58 @@ pub struct Health {
     pub status: &'static str,
 }
 
+/// Whether the service wants new traffic: a flag shared between the handlers
+/// and the process, which turns it off when shutdown begins (clones share it).
+#[derive(Debug, Clone, Default)]
+pub struct Readiness {
+    draining: Arc<AtomicBool>,
+}
+
+impl Readiness {
+    /// Ready (not draining).
+    pub fn new() -> Self {
+        Readiness::default()
+    }
+
+    /// From now on `/readyz` answers 503 `draining`.
+    pub fn start_draining(&self) {
+        self.draining.store(true, Ordering::Release);
+    }
+
+    /// Whether shutdown has begun.
+    pub fn is_draining(&self) -> bool {
+        self.draining.load(Ordering::Acquire)
+    }
+}
+
 /// Liveness: the process is up and serving.
 #[utoipa::path(get, path = "/healthz", tag = "health", responses((status = 200, body = Health)))]
 pub async fn healthz() -> Json<Health> {
     Json(Health { status: "ok" })
 }
 
-/// Readiness: ready to take traffic (the service has no dependencies to wait for).
-#[utoipa::path(get, path = "/readyz", tag = "health", responses((status = 200, body = Health)))]
-pub async fn readyz() -> Json<Health> {
-    Json(Health { status: "ok" })
+/// Readiness: ready to take traffic.
+///
+/// 200 while serving (the service has no dependencies to wait for); 503
+/// `draining` from the start of shutdown, while the last requests are still
+/// served.
+#[utoipa::path(
+    get,
+    path = "/readyz",
+    tag = "health",
+    responses(
+        (status = 200, description = "Ready to take traffic", body = Health),
+        (status = 503, description = "Shutting down (`draining`): send new traffic elsewhere", body = ErrorBody,
+         example = json!({"error": {"code": "draining", "field": null, "message": "shutting down: send new requests elsewhere"}})),
+    )
+)]
+pub async fn readyz(State(state): State<AppState>) -> Result<Json<Health>, ApiError> {
+    if state.readiness.is_draining() {
+        return Err(ApiError::new(
+            StatusCode::SERVICE_UNAVAILABLE,
+            "draining",
+            "shutting down: send new requests elsewhere",
+        ));
+    }
+    Ok(Json(Health { status: "ok" }))
 }

@@ -41,6 +41,9 @@ pub struct AppState {
     pub solver: SolverPool,
     /// Limits on the work of a trajectory request.
     pub limits: crate::solver::trajectory::Limits,
+    /// Readiness for `/readyz`; the process turns it off when it begins to
+    /// shut down.
+    pub readiness: health::Readiness,
     body_limit: usize,
     request_timeout: Duration,
     cors_origins: String,
@@ -62,6 +65,7 @@ impl AppState {
                 max_pendular_periods: config.max_pendular_periods,
                 time_budget_s: config.request_timeout_ms as f64 / 1000.0,
             },
+            readiness: health::Readiness::new(),
             body_limit: config.body_limit,
             request_timeout: Duration::from_millis(config.request_timeout_ms),
             cors_origins: config.cors_origins.clone(),

@@ -308,3 +308,39 @@ async fn the_healthcheck_subcommand_reports_up_and_down() {
         .expect("join");
     assert_eq!(down.code(), Some(1));
 }
+
+/// The readiness flag of the state: `/readyz` is 200 until the process turns
+/// it off, then 503 `draining` (the JSON error body, no field); `/healthz`
+/// stays 200.
+#[tokio::test]
+async fn readyz_follows_the_readiness_flag_and_healthz_does_not() {
+    use axum::body::Body;
+    use axum::http::Request;
+    use tower::ServiceExt;
+    let state = swinging_spring::http::AppState::new(&Config::default());
+    let readiness = state.readiness.clone();
+    let router = swinging_spring::http::app(state);
+    let status_of = |uri: &'static str| {
+        let router = router.clone();
+        async move {
+            let response = router
+                .oneshot(Request::get(uri).body(Body::empty()).expect("request"))
+                .await
+                .expect("infallible");
+            let status = response.status();
+            let bytes = http_body_util::BodyExt::collect(response.into_body())
+                .await
+                .expect("body")
+                .to_bytes();
+            let json: serde_json::Value = serde_json::from_slice(&bytes).expect("JSON");
+            (status, json)
+        }
+    };
+    assert_eq!(status_of("/readyz").await.0, 200);
+    readiness.start_draining();
+    let (status, body) = status_of("/readyz").await;
+    assert_eq!(status, 503, "{body}");
+    assert_eq!(body["error"]["code"], "draining", "{body}");
+    assert!(body["error"]["field"].is_null(), "{body}");
+    assert_eq!(status_of("/healthz").await.0, 200);
+}

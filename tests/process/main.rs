@@ -3,6 +3,7 @@
 //! points it at `target/release/swinging-spring`), otherwise the one Cargo
 //! builds for these tests.
 
+mod draining;
 mod lifecycle;
 mod slow_clients;
 mod support;

@@ -1,0 +1,80 @@
+//! Draining after SIGTERM: `/readyz` answers 503 `draining` at once while the
+//! listener still accepts and serves for the shutdown delay; then new
+//! connections are refused, the request in flight completes and the process
+//! exits 0.
+
+use crate::support::Service;
+use std::time::{Duration, Instant};
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn sigterm_turns_readiness_off_serves_for_the_delay_then_drains() {
+    let delay = Duration::from_millis(2_000);
+    let mut service = Service::start_with_env(
+        &["--enable-fault-routes"],
+        &[("SPRING_SHUTDOWN_DELAY_MS", "2000")],
+    );
+    let base = service.base.clone();
+    // No connection reuse: every request below comes on a new connection.
+    let client = reqwest::Client::builder()
+        .pool_max_idle_per_host(0)
+        .timeout(Duration::from_secs(10))
+        .build()
+        .expect("client");
+    let ready = client.get(format!("{base}/readyz")).send().await;
+    assert_eq!(ready.expect("readyz").status(), 200, "ready before SIGTERM");
+
+    let slow = {
+        let (client, base) = (client.clone(), base.clone());
+        tokio::spawn(async move {
+            let reply = client
+                .get(format!("{base}/_fault/sleep?ms=4000"))
+                .send()
+                .await
+                .expect("the slow request");
+            let status = reply.status();
+            (status, reply.text().await.unwrap_or_default())
+        })
+    };
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    let signalled = Instant::now();
+    service.terminate();
+    tokio::time::sleep(Duration::from_millis(200)).await;
+
+    for at in ["at once", "later in the delay"] {
+        let ready = client
+            .get(format!("{base}/readyz"))
+            .send()
+            .await
+            .unwrap_or_else(|e| panic!("readyz {at} after SIGTERM: {e}"));
+        assert_eq!(ready.status(), 503, "readyz {at} after SIGTERM");
+        let body: serde_json::Value = ready.json().await.expect("JSON body");
+        assert_eq!(body["error"]["code"], "draining", "{body}");
+        assert!(body["error"]["field"].is_null(), "{body}");
+        assert!(body["error"]["message"].is_string(), "{body}");
+        let health = client
+            .get(format!("{base}/healthz"))
+            .send()
+            .await
+            .unwrap_or_else(|e| panic!("healthz {at} after SIGTERM: {e}"));
+        assert_eq!(health.status(), 200, "healthz {at} after SIGTERM");
+        tokio::time::sleep(Duration::from_millis(1_200)).await;
+    }
+
+    let after_delay = delay + Duration::from_millis(500);
+    tokio::time::sleep(after_delay.saturating_sub(signalled.elapsed())).await;
+    assert!(
+        service.child.try_wait().expect("wait").is_none(),
+        "exited before the request in flight finished"
+    );
+    assert!(
+        std::net::TcpStream::connect(service.addr).is_err(),
+        "a new connection was accepted {:?} after SIGTERM (delay {delay:?})",
+        signalled.elapsed()
+    );
+
+    let (status, text) = slow.await.expect("slow task");
+    assert_eq!(status, 200, "the request in flight: {text}");
+    assert_eq!(text, "slept 4000 ms\n");
+    let exit = service.wait_exit(Duration::from_secs(10));
+    assert!(exit.success(), "exit status {exit:?}");
+}
