@@ -9,6 +9,12 @@ use crate::http::{app, AppState};
 use std::time::Duration;
 use tokio::net::TcpListener;
 
+/// Connections the kernel may hold complete but not yet accepted (capped by
+/// `net.core.somaxconn`). tokio's default, 1024, overflowed under a burst of
+/// 2 000 connects: the kernel then drops SYNs, and a client, even a health
+/// probe, waits for its 1 s retransmission.
+const LISTEN_BACKLOG: u32 = 4096;
+
 /// A bound, not yet serving, application.
 pub struct Application {
     listener: TcpListener,
@@ -18,7 +24,14 @@ pub struct Application {
 impl Application {
     /// Bind `config.bind` (port 0 picks a free port).
     pub async fn bind(config: Config) -> std::io::Result<Application> {
-        let listener = TcpListener::bind(config.bind).await?;
+        let socket = if config.bind.is_ipv4() {
+            tokio::net::TcpSocket::new_v4()?
+        } else {
+            tokio::net::TcpSocket::new_v6()?
+        };
+        socket.set_reuseaddr(true)?;
+        socket.bind(config.bind)?;
+        let listener = socket.listen(LISTEN_BACKLOG)?;
         Ok(Application { listener, config })
     }
 
