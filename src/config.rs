@@ -141,3 +141,23 @@ impl Default for Config {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `Config::default()` lists the same defaults as the clap attributes
+    /// (when no `SPRING_*` variable is set).
+    #[test]
+    fn default_matches_the_flag_defaults() {
+        if std::env::vars().any(|(k, _)| k.starts_with("SPRING_")) {
+            eprintln!("SPRING_* set in the environment: not comparable");
+            return;
+        }
+        let parsed = Cli::try_parse_from(["swinging-spring"]).expect("no arguments");
+        assert_eq!(
+            format!("{:?}", parsed.config),
+            format!("{:?}", Config::default())
+        );
+    }
+}
