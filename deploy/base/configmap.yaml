@@ -12,5 +12,17 @@ data:
   SPRING_MAX_CONCURRENT_SOLVES: "4"
   SPRING_MAX_QUEUED_SOLVES: "32"
   SPRING_REQUEST_TIMEOUT_MS: "10000"
-  # Must stay below terminationGracePeriodSeconds (30 s) minus the preStop pause (5 s).
+  # After SIGTERM: /readyz answers 503 draining while the pod serves on for the
+  # delay (3 s), then the listener closes and in-flight requests drain for the
+  # grace (20 s). preStop pause (5 s) + delay + grace = 28 s, inside
+  # terminationGracePeriodSeconds (30 s) with 2 s to spare.
+  SPRING_SHUTDOWN_DELAY_MS: "3000"
   SPRING_SHUTDOWN_GRACE_MS: "20000"
+  # Slow or idle clients: a request head must be complete within 5 s, a
+  # kept-alive connection idle for 60 s is closed (a proxy in front that keeps
+  # idle backend connections longer must retry or be set below this).
+  SPRING_HEADER_READ_TIMEOUT_MS: "5000"
+  SPRING_IDLE_TIMEOUT_MS: "60000"
+  # Open connections; past it a fast 503 overloaded. Below the container's
+  # open-file limit (often 1024) with room for the process's own descriptors.
+  SPRING_MAX_CONNECTIONS: "768"

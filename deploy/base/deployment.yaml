@@ -22,9 +22,10 @@ spec:
         prometheus.io/port: "8080"
         prometheus.io/path: "/metrics"
     spec:
-      # SIGTERM → the service drains in-flight requests for up to 20 s
-      # (SPRING_SHUTDOWN_GRACE_MS), after a 5 s preStop pause that lets the
-      # endpoints controller take the pod out of the Service first.
+      # A 5 s preStop pause lets the endpoints controller take the pod out of
+      # the Service first; then SIGTERM → /readyz 503 draining, serving for
+      # 3 s (SPRING_SHUTDOWN_DELAY_MS), then in-flight requests drain for up
+      # to 20 s (SPRING_SHUTDOWN_GRACE_MS): 28 s in all.
       terminationGracePeriodSeconds: 30
       automountServiceAccountToken: false
       securityContext:
