@@ -89,6 +89,13 @@ pub struct Config {
         hide = true
     )]
     pub enable_fault_routes: bool,
+    /// Budget, in bytes, of the large response bodies in flight (trajectories,
+    /// maps): each reserves its predicted size before any work and holds its
+    /// body's size until the body is sent; past it, 503 `overloaded` with
+    /// `Retry-After`. Size it to the memory limit minus the baseline and the
+    /// allocator's slack.
+    #[arg(long, env = "SPRING_RESPONSE_BUDGET_BYTES", default_value_t = 128 * 1024 * 1024, value_parser = clap::value_parser!(u64).range(1024..))]
+    pub response_budget_bytes: u64,
     /// Grace period for in-flight requests after SIGTERM / Ctrl-C, in milliseconds.
     #[arg(long, env = "SPRING_SHUTDOWN_GRACE_MS", default_value_t = 20_000)]
     pub shutdown_grace_ms: u64,
@@ -133,6 +140,7 @@ impl Default for Config {
             max_pulsation_periods: 10_000.0,
             max_pendular_periods: 100_000.0,
             enable_fault_routes: false,
+            response_budget_bytes: 128 * 1024 * 1024,
             shutdown_grace_ms: 20_000,
             shutdown_delay_ms: 0,
             header_read_timeout_ms: 5_000,

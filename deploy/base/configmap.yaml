@@ -12,6 +12,10 @@ data:
   SPRING_MAX_CONCURRENT_SOLVES: "4"
   SPRING_MAX_QUEUED_SOLVES: "32"
   SPRING_REQUEST_TIMEOUT_MS: "10000"
+  # Large bodies in flight (trajectories, maps, waiting for slow readers): half
+  # the container's 256Mi memory limit; the rest is the baseline (~10 MB), the
+  # allocator's slack and the small requests. Past it, 503 overloaded at once.
+  SPRING_RESPONSE_BUDGET_BYTES: "134217728"
   # After SIGTERM: /readyz answers 503 draining while the pod serves on for the
   # delay (3 s), then the listener closes and in-flight requests drain for the
   # grace (20 s). preStop pause (5 s) + delay + grace = 28 s, inside

@@ -1,12 +1,14 @@
 //! `/map`: the grid of the paper's contour figures, as data.
 
+use super::budget::MAX_JSON_NUMBER_BYTES;
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiQuery;
 use super::AppState;
 use crate::solver::map::{map, Map, MapPoint, Worst};
 use crate::solver::Alpha;
 use axum::extract::State;
-use axum::Json;
+use axum::http::header;
+use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};
 use serde_json::value::RawValue;
 use utoipa::{IntoParams, ToSchema};
@@ -243,7 +245,7 @@ impl MapResponse {
 pub async fn map_get(
     State(state): State<AppState>,
     ApiQuery(query): ApiQuery<MapQuery>,
-) -> Result<Json<MapResponse>, ApiError> {
+) -> Result<Response, ApiError> {
     let alpha = query
         .alpha
         .map(Alpha::new)
@@ -252,8 +254,32 @@ pub async fn map_get(
         .unwrap_or_default();
     crate::solver::map::check_grid(query.nj, query.nh).map_err(|e| ApiError::invalid("", e))?;
     let n = query.n.unwrap_or(1.0);
-    state
+    let reservation = state
+        .responses
+        .reserve(predicted_bytes(query.nj * query.nh), "nj")?;
+    let body = state
         .solver
-        .run(move || Ok(Json(MapResponse::new(&map(n, query.nj, query.nh, alpha)?))))
-        .await
+        .run(move || {
+            let grid = map(n, query.nj, query.nh, alpha)?;
+            let response = MapResponse::new(&grid);
+            drop(grid);
+            // Rendered on the blocking pool: tens of MB for the largest grids.
+            serde_json::to_vec(&response).map_err(ApiError::internal)
+        })
+        .await?;
+    Ok((
+        [(header::CONTENT_TYPE, "application/json")],
+        reservation.hold(body),
+    )
+        .into_response())
+}
+
+/// Arrays of one value per grid point in the response.
+const ARRAYS_PER_POINT: u64 = 10;
+
+/// Memory a map may take until its body is sent: per point, each array's
+/// JSON text twice (the arrays are rendered, then copied into the body; the
+/// solver's points, about fifteen doubles, are dropped before the copy).
+fn predicted_bytes(points: u64) -> u64 {
+    points * 2 * ARRAYS_PER_POINT * MAX_JSON_NUMBER_BYTES
 }

@@ -2,6 +2,7 @@
 //! thin: extract → validated solver types → solver on the blocking pool → DTO.
 
 pub mod blocking;
+pub mod budget;
 pub mod dto;
 pub mod envelope;
 pub mod error;
@@ -44,6 +45,8 @@ pub struct AppState {
     /// Readiness for `/readyz`; the process turns it off when it begins to
     /// shut down.
     pub readiness: health::Readiness,
+    /// Bytes of large responses in flight.
+    pub responses: budget::ResponseBudget,
     body_limit: usize,
     request_timeout: Duration,
     cors_origins: String,
@@ -66,6 +69,7 @@ impl AppState {
                 time_budget_s: config.request_timeout_ms as f64 / 1000.0,
             },
             readiness: health::Readiness::new(),
+            responses: budget::ResponseBudget::new(config.response_budget_bytes),
             body_limit: config.body_limit,
             request_timeout: Duration::from_millis(config.request_timeout_ms),
             cors_origins: config.cors_origins.clone(),

@@ -1,20 +1,20 @@
 //! `/trajectory`: time series of the amplitudes and of the bob, as columnar
 //! JSON or CSV.
 
+use super::budget::MAX_JSON_NUMBER_BYTES;
 use super::dto::{AmplitudesDto, InvariantsDto, InvariantsOut};
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiJson;
 use super::AppState;
 use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
 use crate::solver::trajectory::{
-    amplitudes_at_turning_point, compute, InitialState, Method, Model, TimeSpec, Trajectory,
-    TrajectoryRequest,
+    amplitudes_at_turning_point, compute, InitialState, Limits, Method, Model, TimeSpec,
+    Trajectory, TrajectoryRequest,
 };
 use crate::solver::{Amplitudes, InvalidInput, Invariants};
 use axum::extract::{Query, State};
 use axum::http::{header, HeaderMap, StatusCode};
 use axum::response::{IntoResponse, Response};
-use axum::Json;
 use serde::{Deserialize, Serialize};
 use utoipa::{IntoParams, ToSchema};
 
@@ -277,6 +277,11 @@ impl SeriesDto {
     }
 
     /// The columns in order, with their names.
+    /// Columns of a series without a bob.
+    pub const COLUMNS: u64 = 13;
+    /// Columns of a series with the bob's `x … vz`, `energy`, `lz`.
+    pub const COLUMNS_WITH_BOB: u64 = 21;
+
     fn columns(&self) -> Vec<(&'static str, &Vec<f64>)> {
         let mut cols: Vec<(&'static str, &Vec<f64>)> = vec![
             ("t", &self.t),
@@ -312,7 +317,7 @@ impl SeriesDto {
 
     fn to_csv(&self) -> String {
         let cols = self.columns();
-        let mut out = String::with_capacity(self.t.len() * cols.len() * 24);
+        let mut out = String::with_capacity(self.t.len() * cols.len() * TYPICAL_JSON_NUMBER_BYTES);
         // Shortest round-trip representation, as in the JSON body.
         let mut number = ryu::Buffer::new();
         let header: Vec<&str> = cols.iter().map(|(n, _)| *n).collect();
@@ -476,12 +481,15 @@ pub async fn trajectory_post(
                 .is_some_and(|v| v.contains("text/csv")));
     let request = request.parse()?;
     let limits = state.limits;
-    let response = state
+    let mut reservation = state
+        .responses
+        .reserve(predicted_bytes(&request, &limits), "samples")?;
+    let (body, content_type) = state
         .solver
         .run(move || {
             let trajectory = compute(&request, &limits)?;
             let env = &trajectory.envelope;
-            Ok(TrajectoryResponse {
+            let response = TrajectoryResponse {
                 model: model_of(trajectory.model),
                 method: method_of(trajectory.method),
                 invariants: InvariantsOut::from(env),
@@ -492,16 +500,77 @@ pub async fn trajectory_post(
                 },
                 samples: trajectory.series.t.len(),
                 series: SeriesDto::new(&trajectory),
-            })
+            };
+            drop(trajectory);
+            // Rendered here, on the blocking pool: a large body takes tens of
+            // milliseconds, too long for an async worker.
+            if csv {
+                Ok((
+                    response.series.to_csv().into_bytes(),
+                    "text/csv; charset=utf-8",
+                ))
+            } else {
+                let values = response.samples * response.series.columns().len();
+                let mut body = Vec::with_capacity(values * TYPICAL_JSON_NUMBER_BYTES);
+                serde_json::to_writer(&mut body, &response).map_err(ApiError::internal)?;
+                Ok((body, "application/json"))
+            }
         })
         .await?;
-    if csv {
-        Ok((
-            [(header::CONTENT_TYPE, "text/csv; charset=utf-8")],
-            response.series.to_csv(),
-        )
-            .into_response())
+    reservation.shrink_to(body.len());
+    Ok((
+        [(header::CONTENT_TYPE, content_type)],
+        reservation.hold(body),
+    )
+        .into_response())
+}
+
+/// Length of a sample's text in JSON, on average (shortest round trip, e.g.
+/// `0.5689191823211712,`): the body's first allocation, which grows if needed.
+const TYPICAL_JSON_NUMBER_BYTES: usize = 20;
+
+/// Memory a trajectory request may take until its body is sent: per value,
+/// its JSON text and, while the body is rendered, the series and its DTO.
+fn predicted_bytes(request: &TrajectoryRequest, limits: &Limits) -> u64 {
+    let samples = request.times.sample_count().min(limits.max_samples);
+    let columns = if matches!(request.state, InitialState::Pendulum(_)) {
+        SeriesDto::COLUMNS_WITH_BOB
     } else {
-        Ok(Json(response).into_response())
+        SeriesDto::COLUMNS
+    };
+    samples * columns * (MAX_JSON_NUMBER_BYTES + 16)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::trajectory::Limits;
+
+    /// The column counts the response budget predicts with are the columns
+    /// the series has.
+    #[test]
+    fn column_counts_match_the_series() {
+        let spring = PendulumParams::new(9.81, 1.0, None).expect("spring");
+        for (state, expected) in [
+            (
+                InitialState::Invariants(Invariants::new(1.0, 0.3, 0.05).expect("invariants")),
+                SeriesDto::COLUMNS,
+            ),
+            (
+                InitialState::Pendulum(
+                    PendulumState::new(spring, [0.02, 0.0, 0.01, 0.0, 0.01, 0.0]).expect("bob"),
+                ),
+                SeriesDto::COLUMNS_WITH_BOB,
+            ),
+        ] {
+            let request = TrajectoryRequest {
+                state,
+                model: Model::ThreeWave,
+                method: None,
+                times: TimeSpec::Times(vec![0.0, 1.0]),
+            };
+            let trajectory = compute(&request, &Limits::default()).expect("trajectory");
+            assert_eq!(SeriesDto::new(&trajectory).columns().len() as u64, expected);
+        }
     }
 }

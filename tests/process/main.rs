@@ -6,5 +6,6 @@
 mod draining;
 mod lifecycle;
 mod log_stall;
+mod memory;
 mod slow_clients;
 mod support;

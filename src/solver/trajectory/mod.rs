@@ -73,6 +73,16 @@ pub enum TimeSpec {
     },
 }
 
+impl TimeSpec {
+    /// How many samples are asked for (before any check).
+    pub fn sample_count(&self) -> u64 {
+        match self {
+            TimeSpec::Times(times) => times.len() as u64,
+            TimeSpec::Uniform { samples, .. } | TimeSpec::Periods { samples, .. } => *samples,
+        }
+    }
+}
+
 /// Limits on the work of one request.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
@@ -141,6 +151,20 @@ pub struct Series {
     pub phi: Vec<f64>,
     /// Position and velocity of the bob, when there is one.
     pub physical: Option<Physical>,
+}
+
+impl Series {
+    /// An empty series with room for `samples` samples.
+    pub fn with_capacity(samples: usize) -> Series {
+        Series {
+            t: Vec::with_capacity(samples),
+            a: Vec::with_capacity(samples),
+            b: Vec::with_capacity(samples),
+            c: Vec::with_capacity(samples),
+            phi: Vec::with_capacity(samples),
+            physical: None,
+        }
+    }
 }
 
 /// The bob's columns.
@@ -284,7 +308,7 @@ pub fn compute(request: &TrajectoryRequest, limits: &Limits) -> Result<Trajector
     let series = match (model, method) {
         (Model::ThreeWave, Method::Analytic) => {
             let solution = AnalyticThreeWave::new(&amplitudes)?;
-            let mut series = Series::default();
+            let mut series = Series::with_capacity(times.len());
             for &t in &times {
                 let p = solution.at(t)?;
                 series.t.push(t);
@@ -309,7 +333,7 @@ pub fn compute(request: &TrajectoryRequest, limits: &Limits) -> Result<Trajector
             let samples = integrate_sampled(&ThreeWaveModel, y0, 0.0, &times, chunk, |_, y| {
                 swing_plane.follow(Complex64::new(y[0], y[1]) * Complex64::new(y[2], -y[3]))
             })?;
-            let mut series = Series::default();
+            let mut series = Series::with_capacity(times.len());
             for (t, (y, psi)) in times.iter().zip(&samples) {
                 series.t.push(*t);
                 series.a.push(Complex64::new(y[0], y[1]));
@@ -332,7 +356,7 @@ pub fn compute(request: &TrajectoryRequest, limits: &Limits) -> Result<Trajector
             } else {
                 integrate_sampled(&FullModel(p.params), p.y0, 0.0, &times, chunk, &mut follow)?
             };
-            let mut series = Series::default();
+            let mut series = Series::with_capacity(times.len());
             for (t, (y, psi)) in times.iter().zip(&samples) {
                 let (a, b, c) = p.params.demodulate(y, *t);
                 series.t.push(*t);

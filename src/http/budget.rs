@@ -1,0 +1,174 @@
+//! A byte budget for large responses in flight: a request that will build a
+//! large body (a trajectory, a map) reserves its predicted size before any
+//! work, and holds what its body actually takes until the body has been sent
+//! (or the client has gone). The solver semaphore bounds computations; this
+//! bounds the bodies waiting for slow readers, so memory stays inside the
+//! container's limit under ordinary traffic.
+
+use super::error::ApiError;
+use axum::body::Body;
+use axum::http::StatusCode;
+use bytes::Bytes;
+use std::sync::Arc;
+use tokio::sync::{OwnedSemaphorePermit, Semaphore};
+
+/// The budget is counted in units of this many bytes.
+const UNIT: u64 = 1024;
+
+/// Longest text of a double as serde_json writes it (shortest round trip,
+/// e.g. `-2.2250738585072014e-308`), plus its separator.
+pub const MAX_JSON_NUMBER_BYTES: u64 = 25;
+
+/// Bytes of fixed overhead per response (keys, envelope, headers).
+const OVERHEAD_BYTES: u64 = 64 * 1024;
+
+/// Shared byte budget of the responses in flight.
+#[derive(Debug, Clone)]
+pub struct ResponseBudget {
+    units: Arc<Semaphore>,
+    total_units: u64,
+}
+
+/// Part of the budget, held by one response.
+#[derive(Debug)]
+pub struct Reservation {
+    permit: OwnedSemaphorePermit,
+}
+
+impl ResponseBudget {
+    /// A budget of `bytes` (at least one unit).
+    pub fn new(bytes: u64) -> Self {
+        let total_units = (bytes / UNIT).clamp(1, Semaphore::MAX_PERMITS as u64);
+        ResponseBudget {
+            units: Arc::new(Semaphore::new(total_units as usize)),
+            total_units,
+        }
+    }
+
+    /// The whole budget, in bytes.
+    pub fn total_bytes(&self) -> u64 {
+        self.total_units * UNIT
+    }
+
+    /// Bytes not reserved now.
+    pub fn available_bytes(&self) -> u64 {
+        self.units.available_permits() as u64 * UNIT
+    }
+
+    /// Reserve `bytes` (a prediction, plus the fixed overhead) at once, or
+    /// refuse: 503 `overloaded` with `Retry-After` while other responses hold
+    /// the budget; 422 naming `field` if the request alone could never fit.
+    pub fn reserve(&self, bytes: u64, field: &str) -> Result<Reservation, ApiError> {
+        let units = bytes.saturating_add(OVERHEAD_BYTES).div_ceil(UNIT);
+        if units > self.total_units {
+            return Err(ApiError::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "out_of_range",
+                format!(
+                    "the response would take about {} MB, more than this server's budget for responses in flight ({} MB): ask for fewer samples or points",
+                    bytes.div_ceil(1_000_000),
+                    self.total_bytes() / 1_000_000
+                ),
+            )
+            .with_field(field));
+        }
+        // `units ≤ total_units ≤ Semaphore::MAX_PERMITS < u32::MAX`.
+        let count = u32::try_from(units).map_err(ApiError::internal)?;
+        match self.units.clone().try_acquire_many_owned(count) {
+            Ok(permit) => Ok(Reservation { permit }),
+            Err(_) => Err(ApiError::new(
+                StatusCode::SERVICE_UNAVAILABLE,
+                "overloaded",
+                "the service is at its budget for large responses in flight; retry shortly",
+            )
+            .with_retry_after(1)),
+        }
+    }
+}
+
+impl Reservation {
+    /// Keep what a body of `bytes` needs and give the rest of the reservation
+    /// back (a rendered body is smaller than the prediction, which also
+    /// counts the computation's working memory).
+    pub fn shrink_to(&mut self, bytes: usize) {
+        let keep = (bytes as u64).div_ceil(UNIT).max(1) as usize;
+        if keep < self.permit.num_permits() {
+            drop(self.permit.split(self.permit.num_permits() - keep));
+        }
+    }
+
+    /// `body` as a response body whose bytes hold, until the last of them has
+    /// been written to the client or dropped, the part of this reservation
+    /// their allocation takes (the spare capacity is released first). The
+    /// bytes, not the body, carry it: hyper drops a body as soon as it has
+    /// taken its last frame, long before a slow client has read it.
+    pub fn hold(mut self, mut body: Vec<u8>) -> Body {
+        body.shrink_to_fit();
+        self.shrink_to(body.capacity());
+        Body::from(Bytes::from_owner(HeldBytes {
+            bytes: body,
+            _reservation: self,
+        }))
+    }
+}
+
+/// Bytes of a response and the reservation they hold.
+struct HeldBytes {
+    bytes: Vec<u8>,
+    _reservation: Reservation,
+}
+
+impl AsRef<[u8]> for HeldBytes {
+    fn as_ref(&self) -> &[u8] {
+        &self.bytes
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reservations_are_refused_past_the_budget_and_released_on_drop() {
+        let budget = ResponseBudget::new(10 * 1024 * 1024);
+        let first = budget.reserve(6 * 1024 * 1024, "samples").expect("fits");
+        let refused = budget
+            .reserve(6 * 1024 * 1024, "samples")
+            .expect_err("over the budget");
+        assert_eq!(refused.status, StatusCode::SERVICE_UNAVAILABLE);
+        drop(first);
+        assert!(budget.reserve(6 * 1024 * 1024, "samples").is_ok());
+        let never = budget
+            .reserve(11 * 1024 * 1024, "samples")
+            .expect_err("larger than the whole budget");
+        assert_eq!(never.status, StatusCode::UNPROCESSABLE_ENTITY);
+    }
+
+    #[test]
+    fn a_shrunk_reservation_keeps_only_its_body() {
+        let budget = ResponseBudget::new(10 * 1024 * 1024);
+        let mut held = budget.reserve(8 * 1024 * 1024, "samples").expect("fits");
+        held.shrink_to(1024 * 1024);
+        assert_eq!(budget.available_bytes(), 9 * 1024 * 1024);
+        // A body of 3 000 bytes keeps 3 units of 1 KiB until its bytes are gone,
+        // even after the body itself is dropped by whoever wrote it.
+        let body = held.hold(vec![b' '; 3000]);
+        assert_eq!(budget.available_bytes(), 10 * 1024 * 1024 - 3 * 1024);
+        let bytes = take_bytes(body);
+        assert_eq!(budget.available_bytes(), 10 * 1024 * 1024 - 3 * 1024);
+        drop(bytes);
+        assert_eq!(budget.available_bytes(), 10 * 1024 * 1024);
+    }
+
+    /// The bytes of a one-frame body, the body dropped.
+    fn take_bytes(body: Body) -> Bytes {
+        use http_body::Body as _;
+        let mut body = std::pin::pin!(body);
+        let waker = std::task::Waker::noop();
+        let mut cx = std::task::Context::from_waker(waker);
+        match body.as_mut().poll_frame(&mut cx) {
+            std::task::Poll::Ready(Some(Ok(frame))) => frame.into_data().expect("data"),
+            _ => panic!("a one-frame body is ready at once"),
+        }
+    }
+}
