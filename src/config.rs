@@ -115,6 +115,11 @@ pub struct Config {
     /// milliseconds, is closed.
     #[arg(long, env = "SPRING_IDLE_TIMEOUT_MS", default_value_t = 60_000, value_parser = clap::value_parser!(u64).range(1..))]
     pub idle_timeout_ms: u64,
+    /// Time a response may wait, in milliseconds, for a client that accepts
+    /// none of its bytes (its socket stays full); exceeded: the connection is
+    /// closed. A client reading slowly but steadily is never cut.
+    #[arg(long, env = "SPRING_WRITE_TIMEOUT_MS", default_value_t = 30_000, value_parser = clap::value_parser!(u64).range(1..))]
+    pub write_timeout_ms: u64,
     /// Most connections open at once; more are refused at once (a minimal
     /// 503 `overloaded` with `Retry-After: 1`, then closed). Keep it below the
     /// process's limit of open files (`ulimit -n`, often 1024).
@@ -145,6 +150,7 @@ impl Default for Config {
             shutdown_delay_ms: 0,
             header_read_timeout_ms: 5_000,
             idle_timeout_ms: 60_000,
+            write_timeout_ms: 30_000,
             max_connections: 768,
         }
     }

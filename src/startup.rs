@@ -52,6 +52,7 @@ impl Application {
         let limits = ConnectionLimits {
             header_read_timeout: Duration::from_millis(self.config.header_read_timeout_ms),
             idle_timeout: Duration::from_millis(self.config.idle_timeout_ms),
+            write_timeout: Duration::from_millis(self.config.write_timeout_ms),
             max_connections: self.config.max_connections as usize,
         };
         let delay = Duration::from_millis(self.config.shutdown_delay_ms);

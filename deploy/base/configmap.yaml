@@ -27,6 +27,9 @@ data:
   # idle backend connections longer must retry or be set below this).
   SPRING_HEADER_READ_TIMEOUT_MS: "5000"
   SPRING_IDLE_TIMEOUT_MS: "60000"
+  # A client that reads none of a response for 30 s is cut, so stalled readers
+  # cannot hold the response budget.
+  SPRING_WRITE_TIMEOUT_MS: "30000"
   # Open connections; past it a fast 503 overloaded. Below the container's
   # open-file limit (often 1024) with room for the process's own descriptors.
   SPRING_MAX_CONNECTIONS: "768"

@@ -14,10 +14,17 @@
 //!
 //! - reading a head (from the accept, or from the first byte of a later
 //!   request): closed when the head is not complete within the header timeout;
-//! - serving a request (from the head until the response body is written):
-//!   no deadline here, the request time limit of the HTTP layer applies;
+//! - serving a request (from the head until hyper has taken the response
+//!   body's last frame): no deadline here, the request time limit of the HTTP
+//!   layer applies;
 //! - idle after a response: closed when no byte of a next request arrives
-//!   within the idle timeout.
+//!   within the idle timeout, counted from the last byte of the response
+//!   written (hyper takes a body's last frame long before a slow client has
+//!   read it).
+//!
+//! Across all three, a write that the client's socket refuses (it is full:
+//! the client reads nothing) starts the write timeout; any byte written
+//! stops it. A client reading slowly but steadily is never cut.
 
 use crate::http::error::{ErrorBody, ErrorDetail};
 use axum::Router;
@@ -44,6 +51,8 @@ pub struct ConnectionLimits {
     pub header_read_timeout: Duration,
     /// Time a kept-alive connection may wait for its next request.
     pub idle_timeout: Duration,
+    /// Time a response may wait for a client that accepts none of its bytes.
+    pub write_timeout: Duration,
     /// Most connections served at once.
     pub max_connections: usize,
 }
@@ -241,8 +250,11 @@ struct Activity {
     in_flight: AtomicUsize,
     /// 1 + the time a request head began; 0 when no head is being read.
     head_since: AtomicU64,
-    /// When the last response ended.
+    /// When the last response ended, or its last byte was written.
     idle_since: AtomicU64,
+    /// 1 + the time a write was first refused (the socket full); 0 while
+    /// writes go through.
+    write_blocked_since: AtomicU64,
     /// Woken on every change of phase (the deadline moves).
     changed: Notify,
 }
@@ -255,6 +267,7 @@ impl Activity {
             in_flight: AtomicUsize::new(0),
             head_since: AtomicU64::new(1),
             idle_since: AtomicU64::new(0),
+            write_blocked_since: AtomicU64::new(0),
             changed: Notify::new(),
         }
     }
@@ -269,6 +282,26 @@ impl Activity {
             && self.head_since.load(Ordering::Acquire) == 0
         {
             self.head_since.store(self.now_ms() + 1, Ordering::Release);
+            self.changed.notify_one();
+        }
+    }
+
+    /// The socket refused a write: the client is not reading now.
+    fn on_write_refused(&self) {
+        if self.write_blocked_since.load(Ordering::Acquire) == 0 {
+            self.write_blocked_since
+                .store(self.now_ms() + 1, Ordering::Release);
+            self.changed.notify_one();
+        }
+    }
+
+    /// Bytes were written: the client reads; after the last response the
+    /// connection is idle from now.
+    fn on_written(&self) {
+        if self.in_flight.load(Ordering::Acquire) == 0 {
+            self.idle_since.store(self.now_ms(), Ordering::Release);
+        }
+        if self.write_blocked_since.swap(0, Ordering::AcqRel) != 0 {
             self.changed.notify_one();
         }
     }
@@ -291,10 +324,14 @@ impl Activity {
     /// When the connection is to be closed, and which timeout that is; `None`
     /// while a request is being served.
     fn deadline(&self, limits: ConnectionLimits) -> Option<(Instant, &'static str)> {
+        let at = |ms: u64, timeout: Duration| self.epoch + Duration::from_millis(ms) + timeout;
+        match self.write_blocked_since.load(Ordering::Acquire) {
+            0 => {}
+            since => return Some((at(since - 1, limits.write_timeout), "write")),
+        }
         if self.in_flight.load(Ordering::Acquire) > 0 {
             return None;
         }
-        let at = |ms: u64, timeout: Duration| self.epoch + Duration::from_millis(ms) + timeout;
         match self.head_since.load(Ordering::Acquire) {
             0 => Some((
                 at(self.idle_since.load(Ordering::Acquire), limits.idle_timeout),
@@ -364,13 +401,27 @@ impl AsyncRead for Watched {
     }
 }
 
+impl Watched {
+    /// Report a write's outcome to [`Activity`].
+    fn written(&self, result: Poll<io::Result<usize>>) -> Poll<io::Result<usize>> {
+        match &result {
+            Poll::Ready(Ok(n)) if *n > 0 => self.activity.on_written(),
+            Poll::Pending => self.activity.on_write_refused(),
+            _ => {}
+        }
+        result
+    }
+}
+
 impl AsyncWrite for Watched {
     fn poll_write(
         self: Pin<&mut Self>,
         cx: &mut Context<'_>,
         buf: &[u8],
     ) -> Poll<io::Result<usize>> {
-        Pin::new(&mut self.get_mut().inner).poll_write(cx, buf)
+        let this = self.get_mut();
+        let result = Pin::new(&mut this.inner).poll_write(cx, buf);
+        this.written(result)
     }
 
     fn poll_flush(self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<io::Result<()>> {
@@ -386,7 +437,9 @@ impl AsyncWrite for Watched {
         cx: &mut Context<'_>,
         bufs: &[io::IoSlice<'_>],
     ) -> Poll<io::Result<usize>> {
-        Pin::new(&mut self.get_mut().inner).poll_write_vectored(cx, bufs)
+        let this = self.get_mut();
+        let result = Pin::new(&mut this.inner).poll_write_vectored(cx, bufs);
+        this.written(result)
     }
 
     fn is_write_vectored(&self) -> bool {

@@ -8,4 +8,5 @@ mod lifecycle;
 mod log_stall;
 mod memory;
 mod slow_clients;
+mod slow_readers;
 mod support;
