@@ -20,7 +20,12 @@ pub struct Service {
     /// unless a test takes them.
     pub stdout: Option<ChildStdout>,
     pub stderr: Option<ChildStderr>,
+    /// One service at a time: the tests measure latency, memory and
+    /// timeouts, which a neighbour's flood on the same two cores would skew.
+    _turn: std::sync::MutexGuard<'static, ()>,
 }
+
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 impl Service {
     /// Start the binary on a free port of 127.0.0.1 with `args` (after
@@ -34,6 +39,11 @@ impl Service {
     /// [`Service::start`] with extra environment variables (the `SPRING_*`
     /// twins of the flags).
     pub fn start_with_env(args: &[&str], env: &[(&str, &str)]) -> Service {
+        // A test that failed while holding the turn leaves it poisoned; the
+        // next one may still run.
+        let turn = ONE_AT_A_TIME
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         let addr = std::net::TcpListener::bind("127.0.0.1:0")
             .and_then(|l| l.local_addr())
             .expect("free port");
@@ -66,6 +76,7 @@ impl Service {
             addr,
             stdout,
             stderr,
+            _turn: turn,
         }
     }
 
