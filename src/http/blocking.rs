@@ -2,7 +2,7 @@
 //! for work of a few microseconds, right on the async worker.
 
 use super::error::ApiError;
-use axum::http::StatusCode;
+use crate::http::error_code::ErrorCode;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use tokio::sync::Semaphore;
@@ -83,8 +83,7 @@ impl SolverPool {
 /// 503: every solver slot is busy and the queue is full.
 fn overloaded() -> ApiError {
     ApiError::new(
-        StatusCode::SERVICE_UNAVAILABLE,
-        "overloaded",
+        ErrorCode::Overloaded,
         "the service is at its limit of concurrent and queued computations; retry shortly",
     )
     .with_retry_after(1)

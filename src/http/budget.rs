@@ -6,8 +6,8 @@
 //! container's limit under ordinary traffic.
 
 use super::error::ApiError;
+use crate::http::error_code::ErrorCode;
 use axum::body::Body;
-use axum::http::StatusCode;
 use bytes::Bytes;
 use std::sync::Arc;
 use tokio::sync::{OwnedSemaphorePermit, Semaphore};
@@ -62,8 +62,7 @@ impl ResponseBudget {
         let units = bytes.saturating_add(OVERHEAD_BYTES).div_ceil(UNIT);
         if units > self.total_units {
             return Err(ApiError::new(
-                StatusCode::UNPROCESSABLE_ENTITY,
-                "out_of_range",
+                ErrorCode::OutOfRange,
                 format!(
                     "the response would take about {} MB, more than this server's budget for responses in flight ({} MB): ask for fewer samples or points",
                     bytes.div_ceil(1_000_000),
@@ -77,8 +76,7 @@ impl ResponseBudget {
         match self.units.clone().try_acquire_many_owned(count) {
             Ok(permit) => Ok(Reservation { permit }),
             Err(_) => Err(ApiError::new(
-                StatusCode::SERVICE_UNAVAILABLE,
-                "overloaded",
+                ErrorCode::Overloaded,
                 "the service is at its budget for large responses in flight; retry shortly",
             )
             .with_retry_after(1)),
@@ -135,13 +133,13 @@ mod tests {
         let refused = budget
             .reserve(6 * 1024 * 1024, "samples")
             .expect_err("over the budget");
-        assert_eq!(refused.status, StatusCode::SERVICE_UNAVAILABLE);
+        assert_eq!(refused.code, ErrorCode::Overloaded);
         drop(first);
         assert!(budget.reserve(6 * 1024 * 1024, "samples").is_ok());
         let never = budget
             .reserve(11 * 1024 * 1024, "samples")
             .expect_err("larger than the whole budget");
-        assert_eq!(never.status, StatusCode::UNPROCESSABLE_ENTITY);
+        assert_eq!(never.code, ErrorCode::OutOfRange);
     }
 
     #[test]

@@ -2,8 +2,8 @@
 //! schemas, and their conversion into validated solver types.
 
 use super::error::ApiError;
+use crate::http::error_code::ErrorCode;
 use crate::solver::{Alpha, Amplitudes, Envelope, Invariants};
-use axum::http::StatusCode;
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 use utoipa::{IntoParams, ToSchema};
@@ -81,15 +81,13 @@ impl StateRequest {
                 .map_err(|e| ApiError::invalid("amplitudes", e))?,
             (Some(_), Some(_)) => {
                 return Err(ApiError::new(
-                    StatusCode::UNPROCESSABLE_ENTITY,
-                    "invalid_state",
+                    ErrorCode::InvalidState,
                     "give the state either as `invariants` or as `amplitudes`, not both",
                 ))
             }
             (None, None) => {
                 return Err(ApiError::new(
-                    StatusCode::UNPROCESSABLE_ENTITY,
-                    "invalid_state",
+                    ErrorCode::InvalidState,
                     "a state is required: `invariants` {n, j, h} or `amplitudes` {a, b, c}",
                 ))
             }

@@ -2,7 +2,8 @@
 //! non-2xx response (extractor rejections, validation, 404/405/413/415, timeouts,
 //! panics).
 
-use crate::solver::{InvalidInput, SolverError};
+pub use super::error_code::ErrorCode;
+use crate::solver::{InvalidInput, InvalidKind, SolverError};
 use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
 use serde::Serialize;
@@ -19,13 +20,11 @@ pub struct ErrorBody {
 /// What went wrong, for programs (`code`, `field`) and for people (`message`).
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct ErrorDetail {
-    /// Stable machine-readable code, e.g. `malformed_json`, `invalid_body`,
-    /// `not_finite`, `out_of_range`, `outside_accessible_domain`, `invalid_state`,
-    /// `unsupported_media_type`, `payload_too_large`, `not_found`,
-    /// `method_not_allowed`, `timeout`, `overloaded`, `draining`, `internal`.
-    pub code: String,
+    /// Stable machine-readable code (the list in its schema).
+    pub code: ErrorCode,
     /// The offending input, as a dotted path (`invariants.h`, `amplitudes.a.re`,
     /// or a query parameter name); `null` when no single field is to blame.
+    #[schema(required = true)]
     pub field: Option<String>,
     /// Human-readable explanation, naming the value and the bound.
     pub message: String,
@@ -42,7 +41,7 @@ pub struct ApiError {
     /// HTTP status.
     pub status: StatusCode,
     /// See [`ErrorDetail::code`].
-    pub code: &'static str,
+    pub code: ErrorCode,
     /// See [`ErrorDetail::field`].
     pub field: Option<String>,
     /// See [`ErrorDetail::message`].
@@ -54,10 +53,10 @@ pub struct ApiError {
 }
 
 impl ApiError {
-    /// A new error.
-    pub fn new(status: StatusCode, code: &'static str, message: impl Into<String>) -> Self {
+    /// A new error, with the status of its code.
+    pub fn new(code: ErrorCode, message: impl Into<String>) -> Self {
         ApiError {
-            status,
+            status: code.status(),
             code,
             field: None,
             message: message.into(),
@@ -88,8 +87,7 @@ impl ApiError {
     pub fn internal(detail: impl std::fmt::Display) -> Self {
         tracing::error!(%detail, "internal error");
         ApiError::new(
-            StatusCode::INTERNAL_SERVER_ERROR,
-            "internal",
+            ErrorCode::Internal,
             "internal error: this is a bug of the service; the request id is in the x-request-id header",
         )
     }
@@ -101,34 +99,43 @@ impl ApiError {
             (false, true) => prefix.to_string(),
             (false, false) => format!("{prefix}.{}", e.field),
         };
-        ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, e.kind.code(), e.message).with_field(field)
+        let code = match e.kind {
+            InvalidKind::NotFinite => ErrorCode::NotFinite,
+            InvalidKind::OutOfRange => ErrorCode::OutOfRange,
+            InvalidKind::OutsideAccessibleDomain => ErrorCode::OutsideAccessibleDomain,
+        };
+        ApiError::new(code, e.message).with_field(field)
     }
 
     /// The default error for a bare status code (used to give framework
     /// responses the same JSON body).
     pub fn from_status(status: StatusCode) -> Self {
         let (code, message) = match status {
-            StatusCode::NOT_FOUND => ("not_found", "no such resource; see /openapi.json"),
+            StatusCode::NOT_FOUND => (ErrorCode::NotFound, "no such resource; see /openapi.json"),
             StatusCode::METHOD_NOT_ALLOWED => (
-                "method_not_allowed",
+                ErrorCode::MethodNotAllowed,
                 "method not allowed on this resource; see the Allow header",
             ),
             StatusCode::PAYLOAD_TOO_LARGE => (
-                "payload_too_large",
+                ErrorCode::PayloadTooLarge,
                 "request body exceeds the configured limit",
             ),
             StatusCode::UNSUPPORTED_MEDIA_TYPE => (
-                "unsupported_media_type",
+                ErrorCode::UnsupportedMediaType,
                 "expected Content-Type: application/json",
             ),
             StatusCode::REQUEST_TIMEOUT | StatusCode::SERVICE_UNAVAILABLE => (
-                "timeout",
+                ErrorCode::Timeout,
                 "the request did not complete within the configured time limit",
             ),
-            s if s.is_server_error() => ("internal", "internal error"),
-            _ => ("bad_request", "bad request"),
+            s if s.is_server_error() => (ErrorCode::Internal, "internal error"),
+            _ => (ErrorCode::BadRequest, "bad request"),
         };
-        ApiError::new(status, code, message)
+        // The framework's status stays (e.g. 408 answered as `timeout`).
+        ApiError {
+            status,
+            ..ApiError::new(code, message)
+        }
     }
 }
 
@@ -137,11 +144,7 @@ impl From<SolverError> for ApiError {
         match e {
             SolverError::Invalid(invalid) => ApiError::invalid("", invalid),
             SolverError::Elliptic(e) => ApiError::internal(e),
-            SolverError::Numerical(e) => ApiError::new(
-                StatusCode::UNPROCESSABLE_ENTITY,
-                "integration_failed",
-                e.to_string(),
-            ),
+            SolverError::Numerical(e) => ApiError::new(ErrorCode::IntegrationFailed, e.to_string()),
         }
     }
 }
@@ -150,7 +153,7 @@ impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
         let body = ErrorBody {
             error: ErrorDetail {
-                code: self.code.to_string(),
+                code: self.code,
                 field: self.field,
                 message: self.message,
                 details: self.details,

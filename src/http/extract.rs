@@ -1,6 +1,7 @@
 //! Extractors whose rejections use the service's JSON error body.
 
 use super::error::ApiError;
+use crate::http::error_code::ErrorCode;
 use axum::extract::{FromRequest, FromRequestParts, Request};
 use axum::http::request::Parts;
 use axum::http::{header, StatusCode};
@@ -30,8 +31,7 @@ where
             });
         if !is_json {
             return Err(ApiError::new(
-                StatusCode::UNSUPPORTED_MEDIA_TYPE,
-                "unsupported_media_type",
+                ErrorCode::UnsupportedMediaType,
                 "expected Content-Type: application/json",
             ));
         }
@@ -42,11 +42,7 @@ where
                 if status == StatusCode::PAYLOAD_TOO_LARGE {
                     ApiError::from_status(status)
                 } else {
-                    ApiError::new(
-                        StatusCode::BAD_REQUEST,
-                        "bad_request",
-                        rejection.body_text(),
-                    )
+                    ApiError::new(ErrorCode::BadRequest, rejection.body_text())
                 }
             })?;
         let mut de = serde_json::Deserializer::from_slice(&bytes);
@@ -59,8 +55,7 @@ where
                 Category::Data => {
                     let message = inner.to_string();
                     let err = ApiError::new(
-                        StatusCode::UNPROCESSABLE_ENTITY,
-                        "invalid_body",
+                        ErrorCode::InvalidBody,
                         format!("request body does not match the schema: {message}"),
                     );
                     match field_of(&path, &message) {
@@ -77,8 +72,7 @@ where
 
 fn malformed(e: &serde_json::Error) -> ApiError {
     ApiError::new(
-        StatusCode::BAD_REQUEST,
-        "malformed_json",
+        ErrorCode::MalformedJson,
         format!("request body is not valid JSON: {e}"),
     )
 }
@@ -103,8 +97,7 @@ where
                 let path = e.path().to_string();
                 let message = e.into_inner().to_string();
                 let err = ApiError::new(
-                    StatusCode::BAD_REQUEST,
-                    "invalid_query",
+                    ErrorCode::InvalidQuery,
                     format!("invalid query string: {message}"),
                 );
                 match field_of(&path, &message) {

@@ -1,9 +1,9 @@
 //! `/healthz` (liveness) and `/readyz` (readiness).
 
 use crate::http::error::{ApiError, ErrorBody};
+use crate::http::error_code::ErrorCode;
 use crate::http::AppState;
 use axum::extract::State;
-use axum::http::StatusCode;
 use axum::Json;
 use serde::Serialize;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -66,8 +66,7 @@ pub async fn healthz() -> Json<Health> {
 pub async fn readyz(State(state): State<AppState>) -> Result<Json<Health>, ApiError> {
     if state.readiness.is_draining() {
         return Err(ApiError::new(
-            StatusCode::SERVICE_UNAVAILABLE,
-            "draining",
+            ErrorCode::Draining,
             "shutting down: send new requests elsewhere",
         ));
     }

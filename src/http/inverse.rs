@@ -5,12 +5,12 @@ use super::dto::ComplexDto;
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiJson;
 use super::AppState;
+use crate::http::error_code::ErrorCode;
 use crate::solver::inverse::{inverse_approximate, inverse_exact, Inverse, InverseError, Target};
 use crate::solver::trajectory::amplitudes_at_turning_point;
 use crate::solver::trajectory::pendulum::PendulumParams;
 use crate::solver::{Alpha, Envelope, InvalidInput};
 use axum::extract::State;
-use axum::http::StatusCode;
 use axum::Json;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
@@ -157,18 +157,16 @@ fn angle(p: f64, rad: f64) -> EnvelopeTarget {
 fn inverse_error(e: InverseError) -> ApiError {
     match e {
         InverseError::OutsideDomain { j, h, h_max } => ApiError::new(
-            StatusCode::UNPROCESSABLE_ENTITY,
-            "outside_accessible_domain",
+            ErrorCode::OutsideAccessibleDomain,
             InverseError::OutsideDomain { j, h, h_max }.to_string(),
         )
         .with_field("p")
         .with_details(serde_json::json!({"j": j, "h": h, "h_max": h_max, "hint": "method \"exact\" reaches this target"})),
         InverseError::Unreachable(m) => {
-            ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "unreachable_target", m).with_field("p")
+            ApiError::new(ErrorCode::UnreachableTarget, m).with_field("p")
         }
         InverseError::NotConverged(it) => ApiError::new(
-            StatusCode::UNPROCESSABLE_ENTITY,
-            "not_converged",
+            ErrorCode::NotConverged,
             InverseError::NotConverged(it).to_string(),
         ),
         InverseError::Solver(e) => e.into(),
@@ -203,8 +201,7 @@ pub async fn inverse_post(
         (None, Some(r)) => r,
         _ => {
             return Err(ApiError::new(
-                StatusCode::UNPROCESSABLE_ENTITY,
-                "invalid_body",
+                ErrorCode::InvalidBody,
                 "give exactly one of `precession_deg` and `precession_rad`",
             ))
         }

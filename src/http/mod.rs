@@ -6,6 +6,7 @@ pub mod budget;
 pub mod dto;
 pub mod envelope;
 pub mod error;
+pub mod error_code;
 pub mod extract;
 pub mod fault;
 pub mod health;

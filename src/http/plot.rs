@@ -3,6 +3,7 @@
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiQuery;
 use super::AppState;
+use crate::http::error_code::ErrorCode;
 use crate::plot::{bloom::bloom_svg, map::map_svg, trajectory::trajectory_svg};
 use crate::solver::inverse::{inverse_exact, Target};
 use crate::solver::map::map;
@@ -10,7 +11,7 @@ use crate::solver::trajectory::amplitudes_at_turning_point;
 use crate::solver::trajectory::analytic::AnalyticThreeWave;
 use crate::solver::{Alpha, Envelope, InvalidInput, InvalidKind, Invariants, SolverError};
 use axum::extract::State;
-use axum::http::{header, StatusCode};
+use axum::http::header;
 use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
 use std::f64::consts::PI;
@@ -55,18 +56,12 @@ impl PlotStateQuery {
                 )
                 .map_err(|e| ApiError::invalid("", e))?;
                 let inverse = inverse_exact(n, target, Alpha::default()).map_err(|e| {
-                    ApiError::new(
-                        StatusCode::UNPROCESSABLE_ENTITY,
-                        "unreachable_target",
-                        e.to_string(),
-                    )
-                    .with_field("p")
+                    ApiError::new(ErrorCode::UnreachableTarget, e.to_string()).with_field("p")
                 })?;
                 Ok(inverse.invariants)
             }
             _ => Err(ApiError::new(
-                StatusCode::UNPROCESSABLE_ENTITY,
-                "invalid_state",
+                ErrorCode::InvalidState,
                 "give either `j` and `h` (with optional `n`) or `p` and `precession_deg`",
             )),
         }

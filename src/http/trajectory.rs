@@ -6,6 +6,7 @@ use super::dto::{AmplitudesDto, InvariantsDto, InvariantsOut};
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiJson;
 use super::AppState;
+use crate::http::error_code::ErrorCode;
 use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
 use crate::solver::trajectory::{
     amplitudes_at_turning_point, compute, InitialState, Limits, Method, Model, TimeSpec,
@@ -13,7 +14,7 @@ use crate::solver::trajectory::{
 };
 use crate::solver::{Amplitudes, InvalidInput, Invariants};
 use axum::extract::{Query, State};
-use axum::http::{header, HeaderMap, StatusCode};
+use axum::http::{header, HeaderMap};
 use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};
 use utoipa::{IntoParams, ToSchema};
@@ -383,8 +384,7 @@ impl TrajectoryRequestDto {
             }
             _ => {
                 return Err(ApiError::new(
-                    StatusCode::UNPROCESSABLE_ENTITY,
-                    "invalid_state",
+                    ErrorCode::InvalidState,
                     "give `state` in exactly one form: `invariants`, `amplitudes` or `pendulum`",
                 )
                 .with_field("state"))
@@ -394,8 +394,7 @@ impl TrajectoryRequestDto {
             (None, state) => state,
             (Some(_), InitialState::Pendulum(_)) => {
                 return Err(ApiError::new(
-                    StatusCode::UNPROCESSABLE_ENTITY,
-                    "invalid_state",
+                    ErrorCode::InvalidState,
                     "`spring` is for an `invariants` or `amplitudes` state; a `pendulum` state has its own `g` and `length`",
                 )
                 .with_field("spring"))
@@ -420,8 +419,7 @@ impl TrajectoryRequestDto {
             },
             _ => {
                 return Err(ApiError::new(
-                    StatusCode::UNPROCESSABLE_ENTITY,
-                    "invalid_times",
+                    ErrorCode::InvalidTimes,
                     "give the sample times as exactly one of: `times`, `t_end` + `samples`, `periods` + `samples` (the last two with an optional `t_start`)",
                 ))
             }
@@ -471,7 +469,7 @@ pub async fn trajectory_post(
     ApiJson(request): ApiJson<TrajectoryRequestDto>,
 ) -> Result<Response, ApiError> {
     let query = query
-        .map_err(|e| ApiError::new(StatusCode::BAD_REQUEST, "invalid_query", e.body_text()))?
+        .map_err(|e| ApiError::new(ErrorCode::InvalidQuery, e.body_text()))?
         .0;
     let csv = query.format == Some(FormatDto::Csv)
         || (query.format.is_none()

@@ -17,7 +17,7 @@ pub struct InvalidInput {
     pub message: String,
 }
 
-/// The kinds of invalid input, mapped to stable error codes.
+/// The kinds of invalid input (the HTTP layer maps each to an error code).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum InvalidKind {
     /// NaN or ±∞.
@@ -26,17 +26,6 @@ pub enum InvalidKind {
     OutOfRange,
     /// `|h| > h_max(n, j)`: the invariants describe no real motion.
     OutsideAccessibleDomain,
-}
-
-impl InvalidKind {
-    /// The stable machine-readable code of this kind.
-    pub fn code(self) -> &'static str {
-        match self {
-            InvalidKind::NotFinite => "not_finite",
-            InvalidKind::OutOfRange => "out_of_range",
-            InvalidKind::OutsideAccessibleDomain => "outside_accessible_domain",
-        }
-    }
 }
 
 impl InvalidInput {

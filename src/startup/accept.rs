@@ -26,7 +26,7 @@
 //! the client reads nothing) starts the write timeout; any byte written
 //! stops it. A client reading slowly but steadily is never cut.
 
-use crate::http::error::{ErrorBody, ErrorDetail};
+use crate::http::error::{ErrorBody, ErrorCode, ErrorDetail};
 use axum::Router;
 use bytes::Bytes;
 use hyper::body::Incoming;
@@ -167,7 +167,7 @@ fn is_connection_error(e: &io::Error) -> bool {
 fn refusal_response() -> Bytes {
     let body = ErrorBody {
         error: ErrorDetail {
-            code: "overloaded".to_string(),
+            code: ErrorCode::Overloaded,
             field: None,
             message: "too many open connections; retry later".to_string(),
             details: None,
