@@ -169,7 +169,7 @@ async fn respond(
 /// Envelope of a state given in the body.
 #[utoipa::path(
     post,
-    path = "/envelope",
+    path = "/envelope", operation_id = "post_envelope",
     tag = "envelope",
     request_body(content = StateRequest, examples(
         ("invariants" = (value = json!({"invariants": {"n": 1.0, "j": 0.3, "h": 0.05}}))),
@@ -194,7 +194,7 @@ pub async fn envelope_post(
 /// Envelope of a state given as query parameters.
 #[utoipa::path(
     get,
-    path = "/envelope",
+    path = "/envelope", operation_id = "get_envelope",
     tag = "envelope",
     params(StateQuery),
     responses(

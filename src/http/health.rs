@@ -43,7 +43,7 @@ impl Readiness {
 }
 
 /// Liveness: the process is up and serving.
-#[utoipa::path(get, path = "/healthz", tag = "health", responses((status = 200, body = Health)))]
+#[utoipa::path(get, path = "/healthz", operation_id = "get_healthz", tag = "health", responses((status = 200, description = "The process is up and serving", body = Health)))]
 pub async fn healthz() -> Json<Health> {
     Json(Health { status: "ok" })
 }
@@ -55,7 +55,7 @@ pub async fn healthz() -> Json<Health> {
 /// served.
 #[utoipa::path(
     get,
-    path = "/readyz",
+    path = "/readyz", operation_id = "get_readyz",
     tag = "health",
     responses(
         (status = 200, description = "Ready to take traffic", body = Health),

@@ -176,7 +176,7 @@ fn inverse_error(e: InverseError) -> ApiError {
 /// Invariants and initial conditions for a target envelope.
 #[utoipa::path(
     post,
-    path = "/inverse",
+    path = "/inverse", operation_id = "post_inverse",
     tag = "inverse",
     request_body(content = InverseRequest, examples(
         ("exact" = (value = json!({"n": 1.0, "p": 0.9, "precession_deg": 30.0}))),

@@ -232,7 +232,7 @@ impl MapResponse {
 /// over the accessible domain (Figs. NumAna, DgcAna, Pamp).
 #[utoipa::path(
     get,
-    path = "/map",
+    path = "/map", operation_id = "get_map",
     tag = "map",
     params(MapQuery),
     responses(

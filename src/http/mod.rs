@@ -82,6 +82,8 @@ impl AppState {
 
 #[derive(OpenApi)]
 #[openapi(
+    servers((url = "/", description = "The service that serves this document")),
+    modifiers(&NoAuthentication),
     info(
         title = "swinging-spring",
         description = "Pulsation and precession of the resonant swinging spring (elastic pendulum at 2:1 resonance), computed exactly from the invariants of the three-wave equations after Lynch & Houghton, *Pulsation and precession of the resonant swinging spring*. Equation labels such as (dphi) refer to that paper.",
@@ -98,6 +100,16 @@ impl AppState {
     )
 )]
 struct ApiDoc;
+
+/// `security: []`: no operation needs credentials (the service is public and
+/// keeps no secrets; see SECURITY.md).
+struct NoAuthentication;
+
+impl utoipa::Modify for NoAuthentication {
+    fn modify(&self, openapi: &mut utoipa::openapi::OpenApi) {
+        openapi.security = Some(Vec::new());
+    }
+}
 
 fn routes() -> OpenApiRouter<AppState> {
     OpenApiRouter::with_openapi(ApiDoc::openapi())

@@ -161,7 +161,7 @@ fn series(inv: &Invariants, t_end: f64, samples: usize) -> Result<Samples, Solve
 }
 
 /// The bloom: `A_maj` against `φ` over about 180° of precession (Fig. Blooms).
-#[utoipa::path(get, path = "/plot/bloom.svg", tag = "plot", params(PlotStateQuery),
+#[utoipa::path(get, path = "/plot/bloom.svg", operation_id = "plot_bloom_svg", tag = "plot", params(PlotStateQuery),
     responses(
         (status = 200, description = "SVG picture", content_type = "image/svg+xml", body = String),
         (status = 400, description = "Bad query", body = ErrorBody),
@@ -210,7 +210,7 @@ pub async fn bloom_get(
 }
 
 /// `|A|, |B|, |C|` and `φ` against time.
-#[utoipa::path(get, path = "/plot/trajectory.svg", tag = "plot", params(PlotStateQuery),
+#[utoipa::path(get, path = "/plot/trajectory.svg", operation_id = "plot_trajectory_svg", tag = "plot", params(PlotStateQuery),
     responses(
         (status = 200, description = "SVG picture", content_type = "image/svg+xml", body = String),
         (status = 400, description = "Bad query", body = ErrorBody),
@@ -244,7 +244,7 @@ pub async fn trajectory_get(
 }
 
 /// A heat map over the accessible domain with the `h_max` curve and a colour bar.
-#[utoipa::path(get, path = "/plot/map.svg", tag = "plot", params(PlotMapQuery),
+#[utoipa::path(get, path = "/plot/map.svg", operation_id = "plot_map_svg", tag = "plot", params(PlotMapQuery),
     responses(
         (status = 200, description = "SVG picture", content_type = "image/svg+xml", body = String),
         (status = 400, description = "Bad query", body = ErrorBody),

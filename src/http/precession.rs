@@ -153,7 +153,7 @@ async fn respond(
 /// Precession of a state given in the body.
 #[utoipa::path(
     post,
-    path = "/precession",
+    path = "/precession", operation_id = "post_precession",
     tag = "precession",
     request_body(content = StateRequest, examples(
         ("invariants" = (value = json!({"invariants": {"n": 1.0, "j": 0.3, "h": 0.05}, "alpha": 0.458}))),
@@ -178,7 +178,7 @@ pub async fn precession_post(
 /// Precession of a state given as query parameters.
 #[utoipa::path(
     get,
-    path = "/precession",
+    path = "/precession", operation_id = "get_precession",
     tag = "precession",
     params(StateQuery),
     responses(

@@ -443,7 +443,7 @@ impl TrajectoryRequestDto {
 /// Sample a trajectory.
 #[utoipa::path(
     post,
-    path = "/trajectory",
+    path = "/trajectory", operation_id = "post_trajectory",
     tag = "trajectory",
     params(TrajectoryQuery),
     request_body(content = TrajectoryRequestDto, examples(
