@@ -1,0 +1,5 @@
+# openapi-python-client settings for scripts/contract_check.sh.
+# The generator knows only JSON, octet-stream and text/* bodies; the SVG pictures
+# (image/svg+xml, an XML text format) are read as text rather than dropped.
+content_type_overrides:
+  image/svg+xml: text/plain
