@@ -1,0 +1,190 @@
+// Call every operation of the served OpenAPI document with openapi-fetch and the
+// types openapi-typescript generates from it (generated/schema.d.ts).
+//
+//     node dist/call_every_operation.js http://127.0.0.1:8080
+//
+// Type-checked with `tsc --strict` first: `calls` is a Record over every
+// operationId of the generated `operations`, so an operation without a call does
+// not compile; at run time the served document's operationIds are compared with
+// `calls` as well. Each call's 200 is typed by the generated schema (and its
+// fields checked at run time), and one bad input per operation must come back as
+// the typed ErrorBody naming the field.
+
+import createClient from "openapi-fetch";
+import type { components, operations, paths } from "./generated/schema.js";
+
+type OperationId = keyof operations;
+type ErrorBody = components["schemas"]["ErrorBody"];
+
+const base = (process.argv[2] ?? "").replace(/\/$/, "");
+const client = createClient<paths>({ baseUrl: base });
+const failures: string[] = [];
+
+function fail(op: OperationId | string, what: string): void {
+  failures.push(`${op}: ${what}`);
+  console.error(`FAIL ${op}: ${what}`);
+}
+
+function isNumber(v: unknown): v is number {
+  return typeof v === "number" && Number.isFinite(v);
+}
+
+function expectOk<T>(op: OperationId, r: { data?: T; error?: unknown; response: Response }): T | undefined {
+  if (r.response.status !== 200 || r.data === undefined) {
+    fail(op, `expected 200, got ${r.response.status}: ${JSON.stringify(r.error)}`);
+    return undefined;
+  }
+  return r.data;
+}
+
+function expectText(op: OperationId, r: { data?: string; response: Response }, type: string, starts: string): void {
+  const data = expectOk(op, r);
+  if (data === undefined) return;
+  const got = r.response.headers.get("content-type") ?? "";
+  if (!got.startsWith(type)) fail(op, `content-type ${got}, expected ${type}`);
+  if (typeof data !== "string" || !data.startsWith(starts)) fail(op, `200 text does not start with ${starts}`);
+}
+
+function expectError(op: OperationId, r: { error?: ErrorBody; response: Response }, status: number, field: string): void {
+  if (r.response.status !== status || r.error === undefined) {
+    fail(op, `bad input: expected ${status}, got ${r.response.status}`);
+    return;
+  }
+  const detail = r.error.error;
+  if (typeof detail?.code !== "string" || detail.code === "") fail(op, `bad input: no error.code`);
+  if (typeof detail?.message !== "string") fail(op, `bad input: no error.message`);
+  if (detail?.field !== field) fail(op, `bad input: error.field is ${JSON.stringify(detail?.field)}, expected ${field}`);
+}
+
+function near(op: OperationId, what: string, got: unknown, want: number): void {
+  if (!isNumber(got) || Math.abs(got - want) > 1e-9) fail(op, `${what} = ${String(got)}, expected ${want}`);
+}
+
+const inv = { n: 1, j: 0.3, h: 0.05 };
+const amps = { a: { re: 0.6, im: 0 }, b: { re: 0.3, im: 0.1 }, c: { re: 0.2, im: -0.1 } };
+
+const calls: Record<OperationId, () => Promise<void>> = {
+  async get_envelope() {
+    const ok = expectOk("get_envelope", await client.GET("/envelope", { params: { query: inv } }));
+    if (ok) {
+      const deg: number = ok.precession.deg;
+      near("get_envelope", "precession.deg", deg, 65.78816858553246);
+      if (typeof ok.regime !== "string") fail("get_envelope", "regime is not a string");
+    }
+    const bad = await client.GET("/envelope", { params: { query: { n: 1, j: 0.5, h: 0.2 } } });
+    expectError("get_envelope", bad, 422, "h");
+  },
+  async post_envelope() {
+    const ok = expectOk("post_envelope", await client.POST("/envelope", { body: { amplitudes: amps } }));
+    if (ok) near("post_envelope", "invariants.j", ok.invariants.j, 0.26);
+    const bad = await client.POST("/envelope", { body: { invariants: { n: 1, j: 0.5, h: 0.2 } } });
+    expectError("post_envelope", bad, 422, "invariants.h");
+  },
+  async get_precession() {
+    const ok = expectOk("get_precession", await client.GET("/precession", { params: { query: inv } }));
+    if (ok && ok.methods.length !== 8) fail("get_precession", `${ok.methods.length} methods, expected 8`);
+    const bad = await client.GET("/precession", { params: { query: { ...inv, alpha: 2 } } });
+    expectError("get_precession", bad, 422, "alpha");
+  },
+  async post_precession() {
+    const ok = expectOk("post_precession", await client.POST("/precession", { body: { amplitudes: amps } }));
+    if (ok) {
+      near("post_precession", "exact.deg", ok.exact.deg, 68.0987177834817);
+      const first = ok.methods[0];
+      if (first?.method !== "jacobi" || !isNumber(first.error_deg)) fail("post_precession", "methods[0] is not jacobi");
+    }
+    const bad = await client.POST("/precession", { body: { invariants: inv, alpha: 7 } });
+    expectError("post_precession", bad, 422, "alpha");
+  },
+  async post_trajectory() {
+    const body = { state: { invariants: inv }, periods: 1, samples: 3 };
+    const ok = expectOk("post_trajectory", await client.POST("/trajectory", { body }));
+    // One 200 for JSON and CSV: the body is typed TrajectoryResponse | string.
+    if (typeof ok === "string") fail("post_trajectory", "JSON was asked for, text came back");
+    else if (ok) {
+      const t: number[] = ok.series.t;
+      if (t.length !== 3 || !t.every(isNumber)) fail("post_trajectory", `series.t is ${JSON.stringify(t)}`);
+    }
+    const csv = await client.POST("/trajectory", { body, params: { query: { format: "csv" } }, parseAs: "text" });
+    expectText("post_trajectory", csv, "text/csv", "t,a_re,a_im");
+    const accept = await client.POST("/trajectory", { body, headers: { accept: "text/csv" }, parseAs: "text" });
+    expectText("post_trajectory", accept, "text/csv", "t,a_re,a_im");
+    const bad = await client.POST("/trajectory", { body: { ...body, samples: 0 } });
+    expectError("post_trajectory", bad, 422, "samples");
+  },
+  async post_inverse() {
+    const ok = expectOk("post_inverse", await client.POST("/inverse", { body: { n: 1, p: 0.9, precession_deg: 30 } }));
+    if (ok) near("post_inverse", "achieved.precession_deg", ok.achieved.precession_deg, 30);
+    const bad = await client.POST("/inverse", { body: { n: 1, p: 1.5, precession_deg: 30 } });
+    expectError("post_inverse", bad, 422, "p");
+  },
+  async get_map() {
+    const ok = expectOk("get_map", await client.GET("/map", { params: { query: { n: 1, nj: 6, nh: 5 } } }));
+    if (ok && (ok.u.length !== 5 || !isNumber(ok.summary.best_alpha?.alpha))) fail("get_map", "no u grid or best alpha");
+    const bad = await client.GET("/map", { params: { query: { n: 1, nj: 1000, nh: 1000 } } });
+    expectError("get_map", bad, 422, "nj");
+  },
+  async plot_bloom_svg() {
+    const query = { p: 0.9, precession_deg: 80 };
+    expectText("plot_bloom_svg", await client.GET("/plot/bloom.svg", { params: { query }, parseAs: "text" }), "image/svg+xml", "<svg");
+    const bad = await client.GET("/plot/bloom.svg", { params: { query: { ...query, p: 2 } } });
+    expectError("plot_bloom_svg", bad, 422, "p");
+  },
+  async plot_map_svg() {
+    const query = { quantity: "error_dgc", nj: 10, nh: 10 } as const;
+    expectText("plot_map_svg", await client.GET("/plot/map.svg", { params: { query }, parseAs: "text" }), "image/svg+xml", "<svg");
+    const bad = await client.GET("/plot/map.svg", { params: { query: { quantity: "error_dgc", alpha: 5 } } });
+    expectError("plot_map_svg", bad, 422, "alpha");
+  },
+  async plot_trajectory_svg() {
+    const query = { j: 0.3, h: 0.05, periods: 3 };
+    expectText("plot_trajectory_svg", await client.GET("/plot/trajectory.svg", { params: { query }, parseAs: "text" }), "image/svg+xml", "<svg");
+    const bad = await client.GET("/plot/trajectory.svg", { params: { query: { ...query, periods: -1 } } });
+    expectError("plot_trajectory_svg", bad, 422, "periods");
+  },
+  // The probes take no input, so there is no bad input to send.
+  async get_healthz() {
+    const ok = expectOk("get_healthz", await client.GET("/healthz"));
+    if (ok && ok.status !== "ok") fail("get_healthz", `status ${ok.status}`);
+  },
+  async get_readyz() {
+    const ok = expectOk("get_readyz", await client.GET("/readyz"));
+    if (ok && ok.status !== "ok") fail("get_readyz", `status ${ok.status}`);
+  },
+};
+
+async function main(): Promise<number> {
+  const documentFile = process.argv[3];
+  const document = documentFile
+    ? JSON.parse((await import("node:fs")).readFileSync(documentFile, "utf8"))
+    : await (await fetch(`${base}/openapi.json`)).json();
+  const served = new Set<string>();
+  for (const [path, item] of Object.entries(document.paths as Record<string, Record<string, { operationId?: string }>>)) {
+    for (const [method, op] of Object.entries(item)) {
+      if (["get", "put", "post", "delete", "patch", "head", "options", "trace"].includes(method)) {
+        served.add(op.operationId ?? `${method.toUpperCase()} ${path} (no operationId)`);
+      }
+    }
+  }
+  for (const op of served) if (!(op in calls)) fail(op, "operation of the served document with no call in call_every_operation.ts");
+  for (const op of Object.keys(calls)) if (!served.has(op)) fail(op, "called here but not in the served document");
+
+  for (const op of Object.keys(calls) as OperationId[]) {
+    if (!served.has(op)) continue;
+    const before = failures.length;
+    try {
+      await calls[op]();
+    } catch (e) {
+      fail(op, `threw ${String(e)}`);
+    }
+    console.log(`${failures.length === before ? "ok  " : "FAIL"} ${op}`);
+  }
+  if (failures.length > 0) {
+    console.error(`\n${failures.length} contract failure(s) through openapi-fetch`);
+    return 1;
+  }
+  console.log(`\nall ${served.size} operations called through openapi-fetch`);
+  return 0;
+}
+
+process.exitCode = await main();
