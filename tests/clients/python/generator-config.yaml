@@ -3,3 +3,6 @@
 # (image/svg+xml, an XML text format) are read as text rather than dropped.
 content_type_overrides:
   image/svg+xml: text/plain
+# No formatting of the generated code (the default runs ruff, which is not
+# installed): every remaining generator warning fails the check.
+post_hooks: []

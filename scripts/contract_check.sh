@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# Contract checks of the served OpenAPI document against a release build:
+#   1. openapi-spec-validator accepts it, and openapi/openapi.json equals it;
+#   2. redocly lint (recommended rules, tests/clients/redocly.yaml) finds no error;
+#   3. openapi-python-client generates a client from it, and
+#      tests/clients/python/call_every_operation.py calls every operation through it;
+#   4. openapi-typescript generates types from it, and
+#      tests/clients/typescript/call_every_operation.ts (openapi-fetch) passes
+#      tsc --strict and then calls every operation.
+#
+#     bash scripts/contract_check.sh      # about a minute once the tools are installed
+#
+# Installs its tools itself, pinned: a venv under target/contract-venv (PyPI) and
+# tests/clients/typescript/node_modules from its package-lock.json (npm ci).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+step() { printf '\n== %s ==\n' "$*"; }
+
+venv=target/contract-venv
+work=target/contract
+ts=tests/clients/typescript
+if [ ! -x "$venv/bin/openapi-python-client" ] || [ ! -x "$venv/bin/openapi-spec-validator" ]; then
+  python3 -m venv "$venv"
+  "$venv/bin/pip" install -q --disable-pip-version-check \
+    "openapi-spec-validator==0.9.0" "openapi-python-client==0.29.1"
+fi
+(cd "$ts" && npm ci --no-audit --no-fund --loglevel=error)
+mkdir -p "$work"
+
+cargo build -q --release
+port="$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')"
+base="http://127.0.0.1:${port}"
+log="$work/service.log"
+target/release/swinging-spring --bind "127.0.0.1:${port}" --log warn >"$log" 2>&1 &
+pid=$!
+trap 'kill "$pid" 2>/dev/null || true' EXIT
+for _ in $(seq 1 60); do curl -fsS "$base/healthz" >/dev/null 2>&1 && break; sleep 0.5; done
+curl -fsS "$base/openapi.json" -o "$work/openapi.json"
+
+step "openapi-spec-validator on the served document"
+"$venv/bin/openapi-spec-validator" --validation-errors all "$work/openapi.json"
+
+step "the committed openapi/openapi.json is the served document"
+python3 - "$work/openapi.json" openapi/openapi.json <<'PY'
+import json, sys
+served, committed = (json.load(open(p)) for p in sys.argv[1:3])
+if served != committed:
+    sys.exit("openapi/openapi.json differs from the served document: "
+             "cargo run --release -- openapi > openapi/openapi.json")
+print("equal")
+PY
+
+step "redocly lint (recommended rules)"
+"$ts/node_modules/.bin/redocly" lint --config tests/clients/redocly.yaml --format=stylish "$work/openapi.json"
+
+step "Python client (openapi-python-client) calling every operation"
+rm -rf "$work/python-client"
+# The generator can exit 0 without writing a client: the directory is the proof.
+"$venv/bin/openapi-python-client" generate --path "$work/openapi.json" \
+  --config tests/clients/python/generator-config.yaml --meta setup \
+  --output-path "$work/python-client" --fail-on-warning
+test -f "$work/python-client/setup.py"
+"$venv/bin/pip" install -q --disable-pip-version-check --force-reinstall --no-deps "./$work/python-client"
+"$venv/bin/python" tests/clients/python/call_every_operation.py "$base"
+
+step "TypeScript types (openapi-typescript) and openapi-fetch calling every operation"
+rm -rf "$ts/generated" "$ts/dist"
+"$ts/node_modules/.bin/openapi-typescript" "$work/openapi.json" -o "$ts/generated/schema.d.ts"
+"$ts/node_modules/.bin/tsc" -p "$ts/tsconfig.json" --strict
+node "$ts/dist/call_every_operation.js" "$base"
+
+if grep -q "ERROR" "$log"; then
+  echo "the service logged errors during the contract checks:" >&2
+  grep "ERROR" "$log" | head -20 >&2
+  exit 1
+fi
+echo
+echo "contract checks passed"
