@@ -119,6 +119,7 @@ fn routes() -> OpenApiRouter<AppState> {
             precession::precession_get
         ))
         .routes(routes!(trajectory::trajectory_post))
+        .routes(routes!(trajectory::trajectory_csv_post))
         .routes(routes!(inverse::inverse_post))
         .routes(routes!(map::map_get))
         .routes(routes!(plot::bloom_get))

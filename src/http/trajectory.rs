@@ -477,6 +477,42 @@ pub async fn trajectory_post(
                 .get(header::ACCEPT)
                 .and_then(|v| v.to_str().ok())
                 .is_some_and(|v| v.contains("text/csv")));
+    series_response(state, request, csv).await
+}
+
+/// Sample a trajectory, as CSV only: the same request and columns as
+/// `POST /trajectory`, for clients (and generated clients) that want one
+/// media type per operation.
+#[utoipa::path(
+    post,
+    path = "/trajectory.csv", operation_id = "post_trajectory_csv",
+    tag = "trajectory",
+    request_body(content = TrajectoryRequestDto, examples(
+        ("analytic three-wave" = (value = json!({"state": {"invariants": {"n": 1.0, "j": 0.3, "h": 0.05}}, "periods": 1.0, "samples": 3}))),
+    )),
+    responses(
+        (status = 200, description = "The series as CSV: a header row of column names (those of `SeriesDto`), then one row per sample", content_type = "text/csv", body = String),
+        (status = 400, description = "Malformed JSON", body = ErrorBody),
+        (status = 413, description = "Body too large", body = ErrorBody),
+        (status = 415, description = "Not JSON", body = ErrorBody),
+        (status = 422, description = "Invalid state, times or limits", body = ErrorBody),
+        (status = 503, description = "Overloaded (`overloaded`, with `Retry-After`) or over the request time limit (`timeout`)", body = ErrorBody),
+    )
+)]
+pub async fn trajectory_csv_post(
+    State(state): State<AppState>,
+    ApiJson(request): ApiJson<TrajectoryRequestDto>,
+) -> Result<Response, ApiError> {
+    series_response(state, request, true).await
+}
+
+/// Compute the series of `request` within the limits and the response
+/// budget, and render it as CSV or JSON.
+async fn series_response(
+    state: AppState,
+    request: TrajectoryRequestDto,
+    csv: bool,
+) -> Result<Response, ApiError> {
     let request = request.parse()?;
     let limits = state.limits;
     let mut reservation = state

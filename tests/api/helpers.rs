@@ -14,6 +14,8 @@ pub struct Reply {
     pub status: StatusCode,
     pub content_type: String,
     pub json: Value,
+    /// The body as text (lossy UTF-8).
+    pub text: String,
     pub headers: axum::http::HeaderMap,
 }
 
@@ -41,6 +43,7 @@ pub async fn send_with(config: Config, request: Request<Body>) -> Reply {
         status,
         content_type,
         json,
+        text: String::from_utf8_lossy(&bytes).into_owned(),
         headers,
     }
 }

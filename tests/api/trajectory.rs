@@ -360,3 +360,37 @@ async fn t_start_is_checked() {
     assert_eq!(reply.status, StatusCode::OK, "{}", reply.json);
     assert_eq!(column(&reply.json, "t")[0], 5.0);
 }
+
+/// `POST /trajectory.csv` answers the CSV of `POST /trajectory?format=csv`,
+/// as its only media type (one per operation, for generated clients).
+#[tokio::test]
+async fn the_csv_route_answers_the_csv_of_the_format_query() {
+    let body = format!(r#"{{"state": {AMPLITUDES}, "t_start": 2.5, "t_end": 4, "samples": 4}}"#);
+    let by_query = send(
+        Request::post("/trajectory?format=csv")
+            .header("content-type", "application/json")
+            .body(Body::from(body.clone()))
+            .expect("request"),
+    )
+    .await;
+    let by_route = send(
+        Request::post("/trajectory.csv")
+            .header("content-type", "application/json")
+            .body(Body::from(body))
+            .expect("request"),
+    )
+    .await;
+    assert_eq!(by_route.status, StatusCode::OK);
+    assert!(
+        by_route.content_type.starts_with("text/csv"),
+        "{}",
+        by_route.content_type
+    );
+    assert_eq!(by_route.text, by_query.text);
+    assert_eq!(by_route.text.lines().count(), 5);
+    assert!(by_route
+        .text
+        .lines()
+        .nth(1)
+        .is_some_and(|row| row.starts_with("2.5,")));
+}

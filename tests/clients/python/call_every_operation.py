@@ -250,9 +250,23 @@ def _(api: Any, client: Client) -> None:
         if not isinstance(parsed, str):
             print(f"note post_trajectory: a CSV 200 comes back as {type(parsed).__name__}, not text")
     except ValueError as e:  # json.JSONDecodeError
-        print(f"note post_trajectory: the generated client cannot receive CSV ({type(e).__name__}: {e})")
+        print(
+            "note post_trajectory: the generated client reads this operation's 200 as JSON"
+            f" ({type(e).__name__}); generated clients get CSV from post_trajectory_csv"
+        )
     bad = TrajectoryRequestDto(state=TrajectoryStateDto(invariants=INV), periods=1.0, samples=0)
     expect_error("post_trajectory", api.sync_detailed(client=client, body=bad), 422, "samples")
+
+
+@calls("post_trajectory_csv")
+def _(api: Any, client: Client) -> None:
+    body = TrajectoryRequestDto(state=TrajectoryStateDto(invariants=INV), periods=1.0, samples=3)
+    response = api.sync_detailed(client=client, body=body)
+    expect_text("post_trajectory_csv", response, "text/csv", "t,a_re,a_im")
+    if isinstance(response.parsed, str) and len(response.parsed.splitlines()) != 4:
+        fail("post_trajectory_csv", f"expected a header and 3 rows: {response.parsed[:120]!r}")
+    bad = TrajectoryRequestDto(state=TrajectoryStateDto(invariants=INV), periods=1.0, samples=0)
+    expect_error("post_trajectory_csv", api.sync_detailed(client=client, body=bad), 422, "samples")
 
 
 @calls("post_inverse")

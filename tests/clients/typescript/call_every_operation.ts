@@ -51,7 +51,7 @@ function expectError(op: OperationId, r: { error?: ErrorBody; response: Response
     return;
   }
   const detail = r.error.error;
-  if (typeof detail?.code !== "string" || detail.code === "") fail(op, `bad input: no error.code`);
+  if (typeof detail?.code !== "string" || detail.code.length === 0) fail(op, `bad input: no error.code`);
   if (typeof detail?.message !== "string") fail(op, `bad input: no error.message`);
   if (detail?.field !== field) fail(op, `bad input: error.field is ${JSON.stringify(detail?.field)}, expected ${field}`);
 }
@@ -111,6 +111,13 @@ const calls: Record<OperationId, () => Promise<void>> = {
     expectText("post_trajectory", accept, "text/csv", "t,a_re,a_im");
     const bad = await client.POST("/trajectory", { body: { ...body, samples: 0 } });
     expectError("post_trajectory", bad, 422, "samples");
+  },
+  async post_trajectory_csv() {
+    const body = { state: { invariants: inv }, periods: 1, samples: 3 };
+    const csv = await client.POST("/trajectory.csv", { body, parseAs: "text" });
+    expectText("post_trajectory_csv", csv, "text/csv", "t,a_re,a_im");
+    const bad = await client.POST("/trajectory.csv", { body: { ...body, samples: 0 } });
+    expectError("post_trajectory_csv", bad, 422, "samples");
   },
   async post_inverse() {
     const ok = expectOk("post_inverse", await client.POST("/inverse", { body: { n: 1, p: 0.9, precession_deg: 30 } }));
