@@ -3,6 +3,7 @@
 
 pub mod blocking;
 pub mod budget;
+pub mod doc_conventions;
 pub mod dto;
 pub mod envelope;
 pub mod error;
@@ -23,6 +24,7 @@ use axum::http::{header, HeaderName, HeaderValue, Method, Request, StatusCode};
 use axum::response::{IntoResponse, Response};
 use axum::Router;
 use blocking::SolverPool;
+use doc_conventions::ResponseConventions;
 use std::time::Duration;
 use tower::ServiceBuilder;
 use tower_http::catch_panic::CatchPanicLayer;
@@ -83,7 +85,6 @@ impl AppState {
 #[derive(OpenApi)]
 #[openapi(
     servers((url = "/", description = "The service that serves this document")),
-    modifiers(&NoAuthentication),
     info(
         title = "swinging-spring",
         description = "Pulsation and precession of the resonant swinging spring (elastic pendulum at 2:1 resonance), computed exactly from the invariants of the three-wave equations after Lynch & Houghton, *Pulsation and precession of the resonant swinging spring*. Equation labels such as (dphi) refer to that paper.",
@@ -100,16 +101,6 @@ impl AppState {
     )
 )]
 struct ApiDoc;
-
-/// `security: []`: no operation needs credentials (the service is public and
-/// keeps no secrets; see SECURITY.md).
-struct NoAuthentication;
-
-impl utoipa::Modify for NoAuthentication {
-    fn modify(&self, openapi: &mut utoipa::openapi::OpenApi) {
-        openapi.security = Some(Vec::new());
-    }
-}
 
 fn routes() -> OpenApiRouter<AppState> {
     OpenApiRouter::with_openapi(ApiDoc::openapi())
@@ -131,7 +122,15 @@ fn routes() -> OpenApiRouter<AppState> {
 
 /// The OpenAPI 3.1 document of the service.
 pub fn openapi() -> utoipa::openapi::OpenApi {
-    routes().split_for_parts().1
+    routes_and_document().1
+}
+
+/// The router and its document, the document's conventions applied once all
+/// operations are in it.
+fn routes_and_document() -> (axum::Router<AppState>, utoipa::openapi::OpenApi) {
+    let (router, mut api) = routes().split_for_parts();
+    utoipa::Modify::modify(&ResponseConventions, &mut api);
+    (router, api)
 }
 
 /// The OpenAPI document as pretty JSON (the committed `openapi/openapi.json`).
@@ -145,7 +144,7 @@ pub fn openapi_json() -> String {
 /// tower-http layers (request id, trace, panic → 500, JSON error bodies, CORS,
 /// gzip, timeout, body limit).
 pub fn app(state: AppState) -> Router {
-    let (router, api) = routes().split_for_parts();
+    let (router, api) = routes_and_document();
     let request_id = HeaderName::from_static("x-request-id");
     let layers = ServiceBuilder::new()
         .layer(SetRequestIdLayer::new(request_id.clone(), MakeRequestUuid))
