@@ -31,6 +31,7 @@ impl From<ComplexDto> for Complex64 {
 #[schema(example = json!({"n": 1.0, "j": 0.3, "h": 0.05}))]
 pub struct InvariantsDto {
     /// `N = |A|²+|B|²+2|C|²`, in `[1e-100, 1e100]`.
+    #[param(minimum = 1e-100, maximum = 1e100)]
     pub n: f64,
     /// `J = |A|²−|B|²` (angular momentum), `|j| ≤ n`.
     pub j: f64,
@@ -65,6 +66,7 @@ pub struct StateRequest {
     pub amplitudes: Option<AmplitudesDto>,
     /// `α ∈ [0, 1]` of (Optform) and of `Z0` in (Papprox); default 0.458.
     #[serde(default)]
+    #[schema(minimum = 0.0, maximum = 1.0)]
     pub alpha: Option<f64>,
 }
 
@@ -103,6 +105,7 @@ impl StateRequest {
 pub struct StateQuery {
     /// `N`, in `[1e-100, 1e100]`.
     #[param(example = 1.0)]
+    #[param(minimum = 1e-100, maximum = 1e100)]
     pub n: f64,
     /// `J`, `|j| ≤ n`.
     #[param(example = 0.3)]
@@ -112,6 +115,7 @@ pub struct StateQuery {
     pub h: f64,
     /// `α ∈ [0, 1]`; default 0.458.
     #[param(example = 0.458)]
+    #[param(minimum = 0.0, maximum = 1.0)]
     pub alpha: Option<f64>,
 }
 

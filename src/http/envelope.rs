@@ -51,6 +51,7 @@ pub struct PulsationOut {
     /// Period `T = 2K(k)/(ν√N)` of `|C|²`, eq. (Period-T), in the time unit of
     /// the three-wave equations; `null` at the homoclinic point (infinite, see
     /// `period_note`). At `h = ±h_max` it is the limit `2π/ω_P`.
+    #[schema(required = true)]
     pub period: Option<f64>,
     /// Why `period` is `null`, when it is.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -79,6 +80,7 @@ pub struct EllipticOut {
     /// Parameter `m = k² = (C2²−C3²)/(C1²−C3²)`.
     pub m: f64,
     /// `K(k)`; `null` at the homoclinic point (infinite).
+    #[schema(required = true)]
     pub k_complete: Option<f64>,
 }
 

@@ -1,5 +1,8 @@
 //! `/inverse`: initial conditions for a prescribed envelope (the paper's
 //! Question 2), approximately (InverseJH) or exactly.
+// The schema bounds of `precession_rad` are ±π/2 written out: utoipa's
+// `minimum`/`maximum` take literals only.
+#![allow(clippy::approx_constant)]
 
 use super::dto::ComplexDto;
 use super::error::{ApiError, ErrorBody};
@@ -41,14 +44,18 @@ pub struct SpringDto {
 #[schema(example = json!({"n": 1.0, "p": 0.9, "precession_deg": 30.0}))]
 pub struct InverseRequest {
     /// Scale `N` of the three-wave amplitudes, in `[1e-100, 1e100]`.
+    #[schema(minimum = 1e-100, maximum = 1e100)]
     pub n: f64,
     /// Pulsation amplitude `P ∈ [0, 1]` (P = 1 only with zero precession).
+    #[schema(minimum = 0.0, maximum = 1.0)]
     pub p: f64,
     /// Precession per pulsation in degrees, `|Δφ| ≤ 90`; its sign is given to `J`.
     #[serde(default)]
+    #[schema(minimum = -90.0, maximum = 90.0)]
     pub precession_deg: Option<f64>,
     /// The same in radians, `|Δφ| ≤ π/2`.
     #[serde(default)]
+    #[schema(minimum = -1.5707963267948966, maximum = 1.5707963267948966)]
     pub precession_rad: Option<f64>,
     /// `exact` (default) or `approximate`.
     #[serde(default)]
@@ -56,6 +63,7 @@ pub struct InverseRequest {
     /// `α ∈ [0, 1]` of `Z0 = (N + α|J|)/2` in (InverseJH), and of the exact
     /// solve's starting point; default 0.458.
     #[serde(default)]
+    #[schema(minimum = 0.0, maximum = 1.0)]
     pub alpha: Option<f64>,
     /// Also return the bob's initial position and velocity for this spring
     /// (ModSolA–C inverted). The amplitude scale is `√N/κ`: choose `n` small

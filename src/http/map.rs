@@ -20,15 +20,19 @@ use utoipa::{IntoParams, ToSchema};
 pub struct MapQuery {
     /// `N`, in `[1e-100, 1e100]` (the map is scale invariant; default 1).
     #[param(example = 1.0)]
+    #[param(minimum = 1e-100, maximum = 1e100)]
     pub n: Option<f64>,
     /// Points in `j` (interior of `(0, n)`), ≥ 2; `nj × nh ≤ 250 000`.
     #[param(example = 60)]
+    #[param(minimum = 2, maximum = 125000)]
     pub nj: u64,
     /// Points in `h` for each `j`, from 0 to `h_max` (edge included), ≥ 2.
     #[param(example = 60)]
+    #[param(minimum = 2, maximum = 125000)]
     pub nh: u64,
     /// `α ∈ [0, 1]` of (Optform) and (Papprox); default 0.458.
     #[param(example = 0.458)]
+    #[param(minimum = 0.0, maximum = 1.0)]
     pub alpha: Option<f64>,
 }
 

@@ -24,19 +24,23 @@ use utoipa::{IntoParams, ToSchema};
 #[into_params(parameter_in = Query)]
 pub struct PlotStateQuery {
     /// `N` (default 1).
+    #[param(minimum = 1e-100, maximum = 1e100)]
     pub n: Option<f64>,
     /// `J` (with `h`).
     pub j: Option<f64>,
     /// `H` (with `j`).
     pub h: Option<f64>,
     /// Target pulsation amplitude (with `precession_deg`).
+    #[param(minimum = 0.0, maximum = 1.0)]
     pub p: Option<f64>,
     /// Target precession per pulsation, degrees (with `p`).
+    #[param(minimum = -90.0, maximum = 90.0)]
     pub precession_deg: Option<f64>,
     /// Pulsation periods to draw: trajectory default 3; bloom default enough
     /// for about 180° of total precession (the paper's choice); at most 50 and
     /// 200 respectively. A commensurate Δφ closes into a star after the right
     /// number (80° → 9 pulsations, nine points).
+    #[param(exclusive_minimum = 0.0)]
     pub periods: Option<f64>,
 }
 
@@ -99,12 +103,16 @@ pub struct PlotMapQuery {
     #[param(inline)]
     pub quantity: Quantity,
     /// `N` (default 1).
+    #[param(minimum = 1e-100, maximum = 1e100)]
     pub n: Option<f64>,
     /// Grid points in `j` (default 60, 2…400).
+    #[param(minimum = 2, maximum = 125000)]
     pub nj: Option<u64>,
     /// Grid points in `h` (default 60, 2…400).
+    #[param(minimum = 2, maximum = 125000)]
     pub nh: Option<u64>,
     /// `α` (default 0.458).
+    #[param(minimum = 0.0, maximum = 1.0)]
     pub alpha: Option<f64>,
 }
 

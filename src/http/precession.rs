@@ -79,10 +79,13 @@ pub struct MethodResult {
     /// The paper's equation label.
     pub equation: String,
     /// Radians; `null` where the formula is undefined (see `note`).
+    #[schema(required = true)]
     pub rad: Option<f64>,
     /// Degrees; `null` where the formula is undefined.
+    #[schema(required = true)]
     pub deg: Option<f64>,
     /// `deg − exact.deg`; `null` where the formula is undefined.
+    #[schema(required = true)]
     pub error_deg: Option<f64>,
     /// Why the value is `null`, when it is.
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -25,8 +25,10 @@ use utoipa::{IntoParams, ToSchema};
 #[schema(example = json!({"g": 9.81, "length": 1.0, "x": 0.01, "y": 0.0, "z": 0.02, "vx": 0.0, "vy": 0.005, "vz": 0.0}))]
 pub struct PendulumDto {
     /// Gravity, > 0 (SI: m/s²; any consistent units work).
+    #[schema(exclusive_minimum = 0.0)]
     pub g: f64,
     /// Equilibrium length ℓ, > 0.
+    #[schema(exclusive_minimum = 0.0)]
     pub length: f64,
     /// Position relative to the equilibrium of the bob (pivot at (0, 0, ℓ), z up).
     pub x: f64,
@@ -43,6 +45,7 @@ pub struct PendulumDto {
     /// Elastic frequency ω_Z, to detune the cubic and full models (default
     /// 2√(g/ℓ), exact resonance).
     #[serde(default)]
+    #[schema(exclusive_minimum = 0.0)]
     pub omega_z: Option<f64>,
 }
 
@@ -54,11 +57,14 @@ pub struct PendulumDto {
 #[serde(deny_unknown_fields)]
 pub struct SpringDto {
     /// Gravity (> 0), e.g. 9.81 m/s².
+    #[schema(exclusive_minimum = 0.0)]
     pub g: f64,
     /// Length ℓ of the stretched spring at rest (> 0), e.g. 1 m.
+    #[schema(exclusive_minimum = 0.0)]
     pub length: f64,
     /// Elastic frequency ω_Z (default 2√(g/ℓ), exact resonance).
     #[serde(default)]
+    #[schema(exclusive_minimum = 0.0)]
     pub omega_z: Option<f64>,
 }
 
@@ -115,12 +121,15 @@ pub struct TrajectoryRequestDto {
     pub method: Option<MethodDto>,
     /// Explicit sample times (≥ 0, strictly ascending; at most the sample limit).
     #[serde(default)]
+    #[schema(max_items = 100000)]
     pub times: Option<Vec<f64>>,
     /// End time of uniform sampling on `[t_start, t_end]`.
     #[serde(default)]
+    #[schema(minimum = 0.0)]
     pub t_end: Option<f64>,
     /// Length in pulsation periods of uniform sampling from `t_start`.
     #[serde(default)]
+    #[schema(exclusive_minimum = 0.0)]
     pub periods: Option<f64>,
     /// Start of the sampled window (≥ 0, default 0) for `t_end` + `samples`
     /// or `periods` + `samples`: the state given is the state at `t = 0`
@@ -130,6 +139,7 @@ pub struct TrajectoryRequestDto {
     pub t_start: Option<f64>,
     /// Number of uniform samples, both ends included (1 to the sample limit, 100 000 by default).
     #[serde(default)]
+    #[schema(minimum = 1, maximum = 100000)]
     pub samples: Option<u64>,
     /// A spring for an `invariants` or `amplitudes` state: the state becomes
     /// that spring's bob, so the `cubic` and `full` models run too and the
@@ -181,6 +191,7 @@ pub struct EnvelopeSummary {
     /// Pulsation amplitude `P`, eq. (Pana).
     pub p: f64,
     /// Period `T`, eq. (Period-T); `null` at the homoclinic point.
+    #[schema(required = true)]
     pub period: Option<f64>,
     /// Exact precession per pulsation, eq. (dphi).
     pub precession_rad: f64,
