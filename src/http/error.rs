@@ -31,7 +31,7 @@ pub struct ErrorDetail {
     /// Machine-readable particulars, when there are any (e.g. the offending
     /// `h` and `h_max` of an approximate inverse outside the domain).
     #[serde(skip_serializing_if = "Option::is_none")]
-    #[schema(value_type = Option<Object>)]
+    #[schema(value_type = Option<std::collections::HashMap<String, serde_json::Value>>)]
     pub details: Option<serde_json::Value>,
 }
 
