@@ -106,10 +106,10 @@ pub struct PlotMapQuery {
     #[param(minimum = 1e-100, maximum = 1e100)]
     pub n: Option<f64>,
     /// Grid points in `j` (default 60, 2…400).
-    #[param(minimum = 2, maximum = 125000)]
+    #[param(minimum = 2, maximum = 400)]
     pub nj: Option<u64>,
     /// Grid points in `h` (default 60, 2…400).
-    #[param(minimum = 2, maximum = 125000)]
+    #[param(minimum = 2, maximum = 400)]
     pub nh: Option<u64>,
     /// `α` (default 0.458).
     #[param(minimum = 0.0, maximum = 1.0)]
