@@ -36,9 +36,13 @@ pub const ABS_SETUP_INVARIANT: f64 = 1e-15;
 /// reported an ulp high.
 pub const ABS_PRECESSION_BOUND_RAD: f64 = 1e-15;
 /// The same next to the homoclinic corner, `m` within 1e-120 of 1 (`J/N` and
-/// `H/h_max` below ~1e-200), where `R_J` at `mc ≈ 0` gives `|Δφ|` a few 1e-14
-/// above the true value (which is below `π/2`).
-pub const ABS_PRECESSION_BOUND_CORNER_RAD: f64 = 1e-13;
+/// `H/h_max` below ~1e-200): eq. (dphi) is there the difference of two `λΠ`
+/// each of size ~`K(m) ≈ ln(4/k')`, up to ~700, so rounding leaves `|Δφ|` up
+/// to a few hundred ulps above the true value (which is below `π/2`).
+/// Measured: at most 1.79e-13 on a 3000 × 3300 log grid of `j/n ∈ [1e-300, 1]`,
+/// `h/h_max ∈ [1e-330, 1]` (n = 1); proptest found 1.78e-13 at
+/// `(1, 1.33e-238, 3.15e-319)`, over the earlier bound of 1e-13.
+pub const ABS_PRECESSION_BOUND_CORNER_RAD: f64 = 3e-13;
 /// `Δφ(−j, h) = Δφ(j, −h) = −Δφ(j, h)`: the solver evaluates every sign at
 /// `(|j|, |h|)`, so the symmetry is exact up to rounding of `Δφ ≤ π/2`.
 pub const ABS_SIGN_SYMMETRY_RAD: f64 = 1e-15;
