@@ -169,6 +169,11 @@ fn series(inv: &Invariants, t_end: f64, samples: usize) -> Result<Samples, Solve
 }
 
 /// The bloom: `A_maj` against `φ` over about 180° of precession (Fig. Blooms).
+///
+/// The state is either `j` and `h` (with optional `n`) or a target `p` and
+/// `precession_deg`, reached with the exact inverse: exactly one pair, a rule
+/// query parameters cannot state in the schema (422 `invalid_state` otherwise).
+/// Also beyond the schema: `|j| ≤ n`, `|h| ≤ h_max(n, j)`, a reachable target.
 #[utoipa::path(get, path = "/plot/bloom.svg", operation_id = "plot_bloom_svg", tag = "plot", params(PlotStateQuery),
     responses(
         (status = 200, description = "SVG picture", content_type = "image/svg+xml", body = String),
@@ -218,6 +223,11 @@ pub async fn bloom_get(
 }
 
 /// `|A|, |B|, |C|` and `φ` against time.
+///
+/// The analytic three-wave solution from the paper's initial condition. The
+/// state is either `j` and `h` (with optional `n`) or a target `p` and
+/// `precession_deg`: exactly one pair, a rule query parameters cannot state in
+/// the schema (422 `invalid_state` otherwise); `|j| ≤ n`, `|h| ≤ h_max(n, j)`.
 #[utoipa::path(get, path = "/plot/trajectory.svg", operation_id = "plot_trajectory_svg", tag = "plot", params(PlotStateQuery),
     responses(
         (status = 200, description = "SVG picture", content_type = "image/svg+xml", body = String),
@@ -252,6 +262,9 @@ pub async fn trajectory_get(
 }
 
 /// A heat map over the accessible domain with the `h_max` curve and a colour bar.
+///
+/// One of the `/map` quantities on an `nj × nh` grid (each at most 400),
+/// drawn as the paper's figures are.
 #[utoipa::path(get, path = "/plot/map.svg", operation_id = "plot_map_svg", tag = "plot", params(PlotMapQuery),
     responses(
         (status = 200, description = "SVG picture", content_type = "image/svg+xml", body = String),
@@ -276,11 +289,6 @@ pub async fn map_get(
             ));
         }
     }
-    if q.quantity == Quantity::Regimes {
-        return Ok(svg(
-            crate::plot::regimes::regimes_svg().map_err(plot_failed)?
-        ));
-    }
     let alpha = q
         .alpha
         .map(Alpha::new)
@@ -288,6 +296,13 @@ pub async fn map_get(
         .map_err(|e| ApiError::invalid("", e))?
         .unwrap_or_default();
     let n = q.n.unwrap_or(1.0);
+    Invariants::new(n, 0.0, 0.0).map_err(|e| ApiError::invalid("", e))?;
+    // Every parameter is checked, even those the regimes diagram does not use.
+    if q.quantity == Quantity::Regimes {
+        return Ok(svg(
+            crate::plot::regimes::regimes_svg().map_err(plot_failed)?
+        ));
+    }
     let quantity = q.quantity;
     let body = state
         .solver

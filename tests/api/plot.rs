@@ -127,6 +127,20 @@ async fn plot_errors() {
         "out_of_range",
         Some("periods"),
     );
+    // The regimes diagram uses neither `alpha` nor `n`, but they are still
+    // checked (schemathesis: `alpha=2e282` used to draw the diagram).
+    assert_error(
+        &get("/plot/map.svg?quantity=regimes&alpha=2e282").await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "out_of_range",
+        Some("alpha"),
+    );
+    assert_error(
+        &get("/plot/map.svg?quantity=regimes&n=-1").await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "out_of_range",
+        Some("n"),
+    );
     assert_error(
         &get("/plot/bloom.svg?p=1&precession_deg=40").await,
         StatusCode::UNPROCESSABLE_ENTITY,
