@@ -4,6 +4,8 @@
 #   2. redocly lint (recommended rules, tests/clients/redocly.yaml) finds no error;
 #   3. openapi-python-client generates a client from it, and
 #      tests/clients/python/call_every_operation.py calls every operation through it;
+#      tests/clients/python/exactly_one_of.py checks that the schema's oneOf
+#      alternatives and the service accept and refuse the same bodies;
 #   4. openapi-typescript generates types from it, and
 #      tests/clients/typescript/call_every_operation.ts (openapi-fetch) passes
 #      tsc --strict and then calls every operation.
@@ -22,7 +24,7 @@ ts=tests/clients/typescript
 if [ ! -x "$venv/bin/openapi-python-client" ] || [ ! -x "$venv/bin/openapi-spec-validator" ]; then
   python3 -m venv "$venv"
   "$venv/bin/pip" install -q --disable-pip-version-check \
-    "openapi-spec-validator==0.9.0" "openapi-python-client==0.29.1"
+    "openapi-spec-validator==0.9.0" "openapi-python-client==0.29.1" "jsonschema==4.26.0"
 fi
 (cd "$ts" && npm ci --no-audit --no-fund --loglevel=error)
 mkdir -p "$work"
@@ -62,6 +64,9 @@ rm -rf "$work/python-client"
 test -f "$work/python-client/setup.py"
 "$venv/bin/pip" install -q --disable-pip-version-check --force-reinstall --no-deps "./$work/python-client"
 "$venv/bin/python" tests/clients/python/call_every_operation.py "$base"
+
+step "the \"exactly one of\" rules: schema (jsonschema) and service agree"
+"$venv/bin/python" tests/clients/python/exactly_one_of.py "$base"
 
 step "TypeScript types (openapi-typescript) and openapi-fetch calling every operation"
 rm -rf "$ts/generated" "$ts/dist"

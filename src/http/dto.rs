@@ -52,22 +52,68 @@ pub struct AmplitudesDto {
     pub c: ComplexDto,
 }
 
-/// A state in one of two forms (exactly one must be given), and the optional
-/// `α` of the optimal formula.
-#[derive(Debug, Clone, Deserialize, ToSchema)]
+/// The body of `POST /envelope` and `POST /precession` as the service reads
+/// it: the keys of both forms of [`StateRequestForms`], each optional, so that
+/// a body with none or both gets the service's own message. A form's key may
+/// be left out but not sent as `null` (the schema has no `null` for it).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StateRequest {
+    #[serde(default, deserialize_with = "present")]
+    pub invariants: Option<InvariantsDto>,
+    #[serde(default, deserialize_with = "present")]
+    pub amplitudes: Option<AmplitudesDto>,
+    #[serde(default)]
+    pub alpha: Option<f64>,
+}
+
+/// A state in exactly one of its two forms, and the optional `α` of the
+/// optimal formula.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[serde(untagged)]
+#[schema(as = StateRequest)]
+pub enum StateRequestForms {
+    /// The state as invariants.
+    Invariants(StateFromInvariants),
+    /// The state as complex amplitudes.
+    Amplitudes(StateFromAmplitudes),
+}
+
+/// A state given by its invariants.
+#[derive(Debug, Clone, Serialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"invariants": {"n": 1.0, "j": 0.3, "h": 0.05}}))]
-pub struct StateRequest {
+pub struct StateFromInvariants {
     /// The state as invariants.
-    #[serde(default)]
-    pub invariants: Option<InvariantsDto>,
-    /// The state as complex amplitudes (N, J, H are computed from them).
-    #[serde(default)]
-    pub amplitudes: Option<AmplitudesDto>,
+    pub invariants: InvariantsDto,
     /// `α ∈ [0, 1]` of (Optform) and of `Z0` in (Papprox); default 0.458.
     #[serde(default)]
     #[schema(minimum = 0.0, maximum = 1.0)]
     pub alpha: Option<f64>,
+}
+
+/// A state given by its complex amplitudes (N, J, H are computed from them).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"amplitudes": {"a": {"re": 0.6, "im": 0.0}, "b": {"re": 0.3, "im": 0.1}, "c": {"re": 0.2, "im": -0.1}}}))]
+pub struct StateFromAmplitudes {
+    /// The state as complex amplitudes.
+    pub amplitudes: AmplitudesDto,
+    /// `α ∈ [0, 1]` of (Optform) and of `Z0` in (Papprox); default 0.458.
+    #[serde(default)]
+    #[schema(minimum = 0.0, maximum = 1.0)]
+    pub alpha: Option<f64>,
+}
+
+/// Deserialize a key of one form of an "exactly one of" body: absent is
+/// `None` (with `#[serde(default)]`), `null` is refused like any other value
+/// of the wrong type, as the schema's alternatives say.
+pub fn present<'de, D, T>(deserializer: D) -> Result<Option<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    T::deserialize(deserializer).map(Some)
 }
 
 impl StateRequest {
@@ -164,6 +210,41 @@ impl From<&Envelope> for InvariantsOut {
             n_plus: i.n_plus(),
             n_minus: i.n_minus(),
             h_max: env.h_max,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Both alternatives of the schema read as the body the service parses.
+    #[test]
+    fn both_alternatives_read_as_the_request_the_service_parses() {
+        let c = |re, im| ComplexDto { re, im };
+        let bodies = [
+            StateRequestForms::Invariants(StateFromInvariants {
+                invariants: InvariantsDto {
+                    n: 1.0,
+                    j: 0.3,
+                    h: 0.05,
+                },
+                alpha: Some(0.5),
+            }),
+            StateRequestForms::Amplitudes(StateFromAmplitudes {
+                amplitudes: AmplitudesDto {
+                    a: c(0.6, 0.0),
+                    b: c(0.3, 0.1),
+                    c: c(0.2, -0.1),
+                },
+                alpha: None,
+            }),
+        ];
+        for body in bodies {
+            let json = serde_json::to_string(&body).expect("serialisable");
+            let read: StateRequest =
+                serde_json::from_str(&json).unwrap_or_else(|e| panic!("{json}: {e}"));
+            assert!(read.parse().is_ok(), "{json}");
         }
     }
 }

@@ -1,6 +1,6 @@
 //! `/envelope`: roots, pulsation, period, exact precession and regime of a state.
 
-use super::dto::{InvariantsOut, StateQuery, StateRequest};
+use super::dto::{InvariantsOut, StateQuery, StateRequest, StateRequestForms};
 use super::error::{ApiError, ErrorBody};
 use super::extract::{ApiJson, ApiQuery};
 use super::AppState;
@@ -169,11 +169,16 @@ async fn respond(
 }
 
 /// Envelope of a state given in the body.
+///
+/// The state is exactly one of `invariants` (N, J, H) or `amplitudes` (A, B, C).
+/// Rules beyond the schema: `|j| ≤ n`, `j = 0` or `|j|/n ≥ 1e-300`, and
+/// `|h| ≤ h_max(n, j)` (the edge of the accessible domain, within 4 ulps);
+/// amplitudes must have some motion. Each is a 422 naming its field.
 #[utoipa::path(
     post,
     path = "/envelope", operation_id = "post_envelope",
     tag = "envelope",
-    request_body(content = StateRequest, examples(
+    request_body(content = StateRequestForms, examples(
         ("invariants" = (value = json!({"invariants": {"n": 1.0, "j": 0.3, "h": 0.05}}))),
         ("amplitudes" = (value = json!({"amplitudes": {"a": {"re": 0.6, "im": 0.0}, "b": {"re": 0.3, "im": 0.1}, "c": {"re": 0.2, "im": -0.1}}}))),
     )),
@@ -194,6 +199,10 @@ pub async fn envelope_post(
 }
 
 /// Envelope of a state given as query parameters.
+///
+/// The same answer as `POST /envelope` for `invariants` {n, j, h}. Rules beyond
+/// the schema: `|j| ≤ n`, `j = 0` or `|j|/n ≥ 1e-300`, `|h| ≤ h_max(n, j)`
+/// (422 naming the parameter).
 #[utoipa::path(
     get,
     path = "/envelope", operation_id = "get_envelope",

@@ -43,6 +43,8 @@ impl Readiness {
 }
 
 /// Liveness: the process is up and serving.
+///
+/// Always 200 while the process answers; for a liveness probe.
 #[utoipa::path(get, path = "/healthz", operation_id = "get_healthz", tag = "health", responses((status = 200, description = "The process is up and serving", body = Health)))]
 pub async fn healthz() -> Json<Health> {
     Json(Health { status: "ok" })

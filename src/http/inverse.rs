@@ -4,7 +4,7 @@
 // `minimum`/`maximum` take literals only.
 #![allow(clippy::approx_constant)]
 
-use super::dto::ComplexDto;
+use super::dto::{present, ComplexDto};
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiJson;
 use super::AppState;
@@ -29,7 +29,7 @@ pub enum InverseMethod {
 }
 
 /// The spring for which the bob's initial state is wanted.
-#[derive(Debug, Clone, Copy, Deserialize, ToSchema)]
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SpringDto {
     /// Gravity, > 0.
@@ -38,11 +38,44 @@ pub struct SpringDto {
     pub length: f64,
 }
 
-/// A target envelope. Exactly one of `precession_deg`, `precession_rad`.
-#[derive(Debug, Clone, Deserialize, ToSchema)]
+/// The body of `POST /inverse` as the service reads it: the keys of both
+/// forms of [`InverseRequestForms`], the precession keys optional (none or
+/// both get the service's own message) and never `null`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InverseRequest {
+    pub n: f64,
+    pub p: f64,
+    #[serde(default, deserialize_with = "present")]
+    pub precession_deg: Option<f64>,
+    #[serde(default, deserialize_with = "present")]
+    pub precession_rad: Option<f64>,
+    #[serde(default)]
+    pub method: Option<InverseMethod>,
+    #[serde(default)]
+    pub alpha: Option<f64>,
+    #[serde(default)]
+    pub pendulum: Option<SpringDto>,
+}
+
+/// A target envelope `P`, `Δφ`, with the precession in exactly one unit.
+/// Whether a target is reachable depends on both (`|Δφ|` shrinks as `P → 1`);
+/// an unreachable one is a 422 `unreachable_target`.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[serde(untagged)]
+#[schema(as = InverseRequest)]
+pub enum InverseRequestForms {
+    /// Precession in degrees.
+    Degrees(InverseInDegrees),
+    /// Precession in radians.
+    Radians(InverseInRadians),
+}
+
+/// A target envelope with the precession in degrees.
+#[derive(Debug, Clone, Serialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"n": 1.0, "p": 0.9, "precession_deg": 30.0}))]
-pub struct InverseRequest {
+pub struct InverseInDegrees {
     /// Scale `N` of the three-wave amplitudes, in `[1e-100, 1e100]`.
     #[schema(minimum = 1e-100, maximum = 1e100)]
     pub n: f64,
@@ -50,13 +83,37 @@ pub struct InverseRequest {
     #[schema(minimum = 0.0, maximum = 1.0)]
     pub p: f64,
     /// Precession per pulsation in degrees, `|Δφ| ≤ 90`; its sign is given to `J`.
-    #[serde(default)]
     #[schema(minimum = -90.0, maximum = 90.0)]
-    pub precession_deg: Option<f64>,
-    /// The same in radians, `|Δφ| ≤ π/2`.
+    pub precession_deg: f64,
+    /// `exact` (default) or `approximate`.
     #[serde(default)]
+    pub method: Option<InverseMethod>,
+    /// `α ∈ [0, 1]` of `Z0 = (N + α|J|)/2` in (InverseJH), and of the exact
+    /// solve's starting point; default 0.458.
+    #[serde(default)]
+    #[schema(minimum = 0.0, maximum = 1.0)]
+    pub alpha: Option<f64>,
+    /// Also return the bob's initial position and velocity for this spring
+    /// (ModSolA–C inverted). The amplitude scale is `√N/κ`: choose `n` small
+    /// for motion the three-wave equations describe well.
+    #[serde(default)]
+    pub pendulum: Option<SpringDto>,
+}
+
+/// A target envelope with the precession in radians.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"n": 1.0, "p": 0.9, "precession_rad": 0.5}))]
+pub struct InverseInRadians {
+    /// Scale `N` of the three-wave amplitudes, in `[1e-100, 1e100]`.
+    #[schema(minimum = 1e-100, maximum = 1e100)]
+    pub n: f64,
+    /// Pulsation amplitude `P ∈ [0, 1]` (P = 1 only with zero precession).
+    #[schema(minimum = 0.0, maximum = 1.0)]
+    pub p: f64,
+    /// Precession per pulsation in radians, `|Δφ| ≤ π/2`; its sign is given to `J`.
     #[schema(minimum = -1.5707963267948966, maximum = 1.5707963267948966)]
-    pub precession_rad: Option<f64>,
+    pub precession_rad: f64,
     /// `exact` (default) or `approximate`.
     #[serde(default)]
     pub method: Option<InverseMethod>,
@@ -182,11 +239,18 @@ fn inverse_error(e: InverseError) -> ApiError {
 }
 
 /// Invariants and initial conditions for a target envelope.
+///
+/// Given `n`, a pulsation amplitude `p` and a precession per pulsation (in
+/// exactly one of degrees or radians), the invariants J, H that give that
+/// envelope, exactly (default) or by (InverseJH), with the paper's initial
+/// amplitudes and, with `pendulum`, the bob's initial state. Not every pair is
+/// reachable (`|Δφ|` shrinks to 0 as `p → 1`): an unreachable target is a 422
+/// `unreachable_target`.
 #[utoipa::path(
     post,
     path = "/inverse", operation_id = "post_inverse",
     tag = "inverse",
-    request_body(content = InverseRequest, examples(
+    request_body(content = InverseRequestForms, examples(
         ("exact" = (value = json!({"n": 1.0, "p": 0.9, "precession_deg": 30.0}))),
         ("approximate, with the bob" = (value = json!({"n": 0.001, "p": 0.9, "precession_deg": 45.0, "method": "approximate", "pendulum": {"g": 9.81, "length": 1.0}}))),
     )),
@@ -297,4 +361,40 @@ pub async fn inverse_post(
             }))
         })
         .await
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Both alternatives of the schema read as the body the service parses.
+    #[test]
+    fn both_alternatives_read_as_the_request_the_service_parses() {
+        let bodies = [
+            InverseRequestForms::Degrees(InverseInDegrees {
+                n: 1.0,
+                p: 0.9,
+                precession_deg: 30.0,
+                method: Some(InverseMethod::Exact),
+                alpha: None,
+                pendulum: None,
+            }),
+            InverseRequestForms::Radians(InverseInRadians {
+                n: 1.0,
+                p: 0.9,
+                precession_rad: 0.5,
+                method: None,
+                alpha: Some(0.5),
+                pendulum: Some(SpringDto {
+                    g: 9.81,
+                    length: 1.0,
+                }),
+            }),
+        ];
+        for body in bodies {
+            let json = serde_json::to_string(&body).expect("serialisable");
+            let read: Result<InverseRequest, _> = serde_json::from_str(&json);
+            assert!(read.is_ok(), "{json}: {read:?}");
+        }
+    }
 }

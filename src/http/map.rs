@@ -232,8 +232,12 @@ impl MapResponse {
     }
 }
 
-/// The exact precession, pulsation and the approximations' errors on a grid
-/// over the accessible domain (Figs. NumAna, DgcAna, Pamp).
+/// The exact precession, pulsation and the approximations' errors on a grid.
+///
+/// The grid covers the accessible domain (Figs. NumAna, DgcAna, Pamp): `nj`
+/// values of `j` in `[0, n)` and, for each, `nh` values of `h` from 0 to
+/// `h_max(n, j)`. Rules beyond the schema: `nj × nh ≤ 250 000`, and a
+/// response predicted larger than the response budget is a 422 naming `nj`.
 #[utoipa::path(
     get,
     path = "/map", operation_id = "get_map",

@@ -18,6 +18,7 @@ pub mod page;
 pub mod plot;
 pub mod precession;
 pub mod trajectory;
+pub mod trajectory_forms;
 
 use crate::config::Config;
 use axum::http::{header, HeaderName, HeaderValue, Method, Request, StatusCode};

@@ -1,6 +1,6 @@
 //! `/precession`: the exact precession angle and every approximation, with errors.
 
-use super::dto::{InvariantsOut, StateQuery, StateRequest};
+use super::dto::{InvariantsOut, StateQuery, StateRequest, StateRequestForms};
 use super::error::{ApiError, ErrorBody};
 use super::extract::{ApiJson, ApiQuery};
 use super::AppState;
@@ -154,11 +154,16 @@ async fn respond(
 }
 
 /// Precession of a state given in the body.
+///
+/// The exact Δφ per pulsation, eq. (dphi), in its three forms, and every
+/// elementary approximation with its error. The state is exactly one of
+/// `invariants` or `amplitudes`; rules beyond the schema: `|j| ≤ n`,
+/// `|h| ≤ h_max(n, j)` (422 naming the field).
 #[utoipa::path(
     post,
     path = "/precession", operation_id = "post_precession",
     tag = "precession",
-    request_body(content = StateRequest, examples(
+    request_body(content = StateRequestForms, examples(
         ("invariants" = (value = json!({"invariants": {"n": 1.0, "j": 0.3, "h": 0.05}, "alpha": 0.458}))),
         ("amplitudes" = (value = json!({"amplitudes": {"a": {"re": 0.6, "im": 0.0}, "b": {"re": 0.3, "im": 0.1}, "c": {"re": 0.2, "im": -0.1}}}))),
     )),
@@ -179,6 +184,9 @@ pub async fn precession_post(
 }
 
 /// Precession of a state given as query parameters.
+///
+/// The same answer as `POST /precession` for invariants {n, j, h}. Rules beyond
+/// the schema: `|j| ≤ n`, `|h| ≤ h_max(n, j)` (422 naming the parameter).
 #[utoipa::path(
     get,
     path = "/precession", operation_id = "get_precession",

@@ -2,9 +2,10 @@
 //! JSON or CSV.
 
 use super::budget::MAX_JSON_NUMBER_BYTES;
-use super::dto::{AmplitudesDto, InvariantsDto, InvariantsOut};
+use super::dto::{present, AmplitudesDto, InvariantsDto, InvariantsOut};
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiJson;
+use super::trajectory_forms::TrajectoryRequestForms;
 use super::AppState;
 use crate::http::error_code::ErrorCode;
 use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
@@ -20,7 +21,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::{IntoParams, ToSchema};
 
 /// The physical bob: parameters and initial position and velocity.
-#[derive(Debug, Clone, Copy, Deserialize, ToSchema)]
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"g": 9.81, "length": 1.0, "x": 0.01, "y": 0.0, "z": 0.02, "vx": 0.0, "vy": 0.005, "vz": 0.0}))]
 pub struct PendulumDto {
@@ -53,7 +54,7 @@ pub struct PendulumDto {
 /// placed where those amplitudes put it (ModSolA–C), so every model runs and
 /// the series include the bob. Amplitudes are in units of `κ` × length, with
 /// `κ = 3√g / (4 ℓ^{3/2})` at resonance, and times in the units of `g`.
-#[derive(Debug, Clone, Copy, Deserialize, ToSchema)]
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SpringDto {
     /// Gravity (> 0), e.g. 9.81 m/s².
@@ -68,18 +69,17 @@ pub struct SpringDto {
     pub omega_z: Option<f64>,
 }
 
-/// The initial state, in exactly one form.
-#[derive(Debug, Clone, Deserialize, ToSchema)]
+/// The initial state as the service reads it: the keys of the three forms of
+/// [`TrajectoryStateForms`](super::trajectory_forms::TrajectoryStateForms), each optional (none or several get the service's
+/// own message), none of them `null`.
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrajectoryStateDto {
-    /// Invariants: the paper's initial condition is used (`|C(0)|² = C2²`, real phases).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "present")]
     pub invariants: Option<InvariantsDto>,
-    /// Three-wave amplitudes.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "present")]
     pub amplitudes: Option<AmplitudesDto>,
-    /// The physical bob.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "present")]
     pub pendulum: Option<PendulumDto>,
 }
 
@@ -105,45 +105,27 @@ pub enum MethodDto {
     Numerical,
 }
 
-/// A trajectory request. Sample times: exactly one of `times`,
-/// `t_end` + `samples`, or `periods` + `samples`.
-#[derive(Debug, Clone, Deserialize, ToSchema)]
+/// A trajectory request as the service reads it: the keys of the three forms
+/// of [`TrajectoryRequestForms`], the time keys optional (a body with none or
+/// a mix gets the service's own message), none of them `null`.
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[schema(example = json!({"state": {"amplitudes": {"a": {"re": 0.6, "im": 0.0}, "b": {"re": 0.3, "im": 0.1}, "c": {"re": 0.2, "im": -0.1}}}, "model": "three_wave", "method": "analytic", "t_end": 20.0, "samples": 5}))]
 pub struct TrajectoryRequestDto {
-    /// Initial state.
     pub state: TrajectoryStateDto,
-    /// Model; default `three_wave`.
     #[serde(default)]
     pub model: Option<ModelDto>,
-    /// Method; default `analytic` for `three_wave`, `numerical` otherwise.
     #[serde(default)]
     pub method: Option<MethodDto>,
-    /// Explicit sample times (≥ 0, strictly ascending; at most the sample limit).
-    #[serde(default)]
-    #[schema(max_items = 100000)]
+    #[serde(default, deserialize_with = "present")]
     pub times: Option<Vec<f64>>,
-    /// End time of uniform sampling on `[t_start, t_end]`.
-    #[serde(default)]
-    #[schema(minimum = 0.0)]
+    #[serde(default, deserialize_with = "present")]
     pub t_end: Option<f64>,
-    /// Length in pulsation periods of uniform sampling from `t_start`.
-    #[serde(default)]
-    #[schema(exclusive_minimum = 0.0)]
+    #[serde(default, deserialize_with = "present")]
     pub periods: Option<f64>,
-    /// Start of the sampled window (≥ 0, default 0) for `t_end` + `samples`
-    /// or `periods` + `samples`: the state given is the state at `t = 0`
-    /// whatever the window, so consecutive windows continue one motion.
-    #[serde(default)]
-    #[schema(minimum = 0.0)]
+    #[serde(default, deserialize_with = "present")]
     pub t_start: Option<f64>,
-    /// Number of uniform samples, both ends included (1 to the sample limit, 100 000 by default).
-    #[serde(default)]
-    #[schema(minimum = 1, maximum = 100000)]
+    #[serde(default, deserialize_with = "present")]
     pub samples: Option<u64>,
-    /// A spring for an `invariants` or `amplitudes` state: the state becomes
-    /// that spring's bob, so the `cubic` and `full` models run too and the
-    /// series include `x … vz`, `energy`, `lz`.
     #[serde(default)]
     pub spring: Option<SpringDto>,
 }
@@ -452,12 +434,25 @@ impl TrajectoryRequestDto {
 }
 
 /// Sample a trajectory.
+///
+/// The state at `t = 0` in exactly one form, and the sample times in exactly
+/// one form (explicit `times`; `t_end` + `samples`; `periods` + `samples`, the
+/// last two on a window from `t_start`). JSON by default, CSV with
+/// `Accept: text/csv` or `?format=csv` (for generated clients:
+/// `POST /trajectory.csv`). Rules beyond the schema: `|j| ≤ n`,
+/// `|h| ≤ h_max(n, j)`; `times` strictly ascending; `t_end > t_start` for more
+/// than one sample; `spring` only with an `invariants` or `amplitudes` state;
+/// `cubic` and `full` need a bob (a `pendulum` state or a `spring`) and the
+/// `numerical` method; at most 10 000 pulsation or
+/// 100 000 pendular periods; and the predicted cost within the request time
+/// limit (422 `out_of_range` naming `t_end`, `periods` or `times`, refused
+/// before any work).
 #[utoipa::path(
     post,
     path = "/trajectory", operation_id = "post_trajectory",
     tag = "trajectory",
     params(TrajectoryQuery),
-    request_body(content = TrajectoryRequestDto, examples(
+    request_body(content = TrajectoryRequestForms, examples(
         ("analytic three-wave" = (value = json!({"state": {"amplitudes": {"a": {"re": 0.6, "im": 0.0}, "b": {"re": 0.3, "im": 0.1}, "c": {"re": 0.2, "im": -0.1}}}, "t_end": 20.0, "samples": 5}))),
         ("full pendulum over 2 pulsation periods" = (value = json!({"state": {"pendulum": {"g": 9.81, "length": 1.0, "x": 0.02, "y": 0.0, "z": 0.03, "vx": 0.0, "vy": 0.01, "vz": 0.0}}, "model": "full", "periods": 2.0, "samples": 400}))),
     )),
@@ -491,14 +486,15 @@ pub async fn trajectory_post(
     series_response(state, request, csv).await
 }
 
-/// Sample a trajectory, as CSV only: the same request and columns as
-/// `POST /trajectory`, for clients (and generated clients) that want one
-/// media type per operation.
+/// Sample a trajectory, as CSV only.
+///
+/// The same request, rules and columns as `POST /trajectory`, for clients (and
+/// generated clients) that want one media type per operation.
 #[utoipa::path(
     post,
     path = "/trajectory.csv", operation_id = "post_trajectory_csv",
     tag = "trajectory",
-    request_body(content = TrajectoryRequestDto, examples(
+    request_body(content = TrajectoryRequestForms, examples(
         ("analytic three-wave" = (value = json!({"state": {"invariants": {"n": 1.0, "j": 0.3, "h": 0.05}}, "periods": 1.0, "samples": 3}))),
     )),
     responses(

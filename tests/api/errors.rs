@@ -299,3 +299,65 @@ async fn every_query_endpoint_names_the_bad_parameter() {
         );
     }
 }
+
+/// The key of a form in an "exactly one of" body may be left out but not
+/// sent as `null`: the schema's alternatives have no `null` for it, so a
+/// schema-valid client never sends one, and the service refuses it naming the
+/// key (it used to read `null` as absent).
+#[tokio::test]
+async fn a_form_key_sent_as_null_is_refused_naming_it() {
+    let inv = r#"{"n": 1.0, "j": 0.3, "h": 0.05}"#;
+    let cases = [
+        (
+            "/envelope",
+            format!(r#"{{"invariants": {inv}, "amplitudes": null}}"#),
+            "amplitudes",
+        ),
+        (
+            "/precession",
+            r#"{"invariants": null, "amplitudes": null, "alpha": 0.5}"#.to_string(),
+            "invariants",
+        ),
+        (
+            "/trajectory",
+            format!(
+                r#"{{"state": {{"invariants": {inv}, "pendulum": null}}, "periods": 1, "samples": 2}}"#
+            ),
+            "state.pendulum",
+        ),
+        (
+            "/trajectory",
+            format!(
+                r#"{{"state": {{"invariants": {inv}}}, "periods": 1, "samples": 2, "times": null}}"#
+            ),
+            "times",
+        ),
+        (
+            "/trajectory",
+            format!(
+                r#"{{"state": {{"invariants": {inv}}}, "t_end": 1, "samples": 2, "t_start": null}}"#
+            ),
+            "t_start",
+        ),
+        (
+            "/inverse",
+            r#"{"n": 1.0, "p": 0.9, "precession_deg": 30.0, "precession_rad": null}"#.to_string(),
+            "precession_rad",
+        ),
+    ];
+    for (uri, body, field) in cases {
+        assert_error(
+            &post_json(uri, &body).await,
+            StatusCode::UNPROCESSABLE_ENTITY,
+            "invalid_body",
+            Some(field),
+        );
+    }
+    // Optional keys that are not forms keep reading `null` as "default".
+    let reply = post_json(
+        "/envelope",
+        &format!(r#"{{"invariants": {inv}, "alpha": null}}"#),
+    )
+    .await;
+    assert_eq!(reply.status, StatusCode::OK, "{}", reply.json);
+}

@@ -102,3 +102,31 @@ fn every_reference_resolves() {
     }
     assert!(missing.is_empty(), "unresolvable references: {missing:?}");
 }
+
+/// Every operation has a one-line summary and a description (where the rules
+/// the schema cannot state are named), and every response a description.
+#[test]
+fn every_operation_and_response_is_described() {
+    let doc = committed();
+    let paths = doc["paths"].as_object().expect("paths");
+    for (path, item) in paths {
+        for (method, operation) in item.as_object().expect("path item") {
+            let text = |key: &str| operation[key].as_str().unwrap_or("").trim().to_string();
+            assert!(!text("summary").is_empty(), "{method} {path}: no summary");
+            assert!(
+                !text("summary").contains('\n'),
+                "{method} {path}: summary of several lines"
+            );
+            assert!(
+                !text("description").is_empty(),
+                "{method} {path}: no description"
+            );
+            for (status, response) in operation["responses"].as_object().expect("responses") {
+                let described = response["description"]
+                    .as_str()
+                    .is_some_and(|d| !d.trim().is_empty());
+                assert!(described, "{method} {path} {status}: no description");
+            }
+        }
+    }
+}

@@ -39,17 +39,25 @@ from swinging_spring_client.models import (
     EnvelopeResponse,
     ErrorBody,
     Health,
+    InitialAmplitudes,
+    InitialInvariants,
+    InitialPendulum,
     InvariantsDto,
-    InverseRequest,
+    InverseInDegrees,
+    InverseInRadians,
     InverseResponse,
     MapResponse,
     PlotMapSvgQuantity,
     PostTrajectoryFormat,
+    ModelDto,
+    PendulumDto,
     PrecessionResponse,
-    StateRequest,
-    TrajectoryRequestDto,
+    StateFromAmplitudes,
+    StateFromInvariants,
+    TrajectoryAtTimes,
+    TrajectoryOverPeriods,
     TrajectoryResponse,
-    TrajectoryStateDto,
+    TrajectoryUntilTime,
 )
 from swinging_spring_client.types import Unset
 
@@ -208,9 +216,9 @@ def _(api: Any, client: Client) -> None:
 
 @calls("post_envelope")
 def _(api: Any, client: Client) -> None:
-    expect_ok("post_envelope", api.sync_detailed(client=client, body=StateRequest(invariants=INV)), EnvelopeResponse)
-    expect_ok("post_envelope", api.sync_detailed(client=client, body=StateRequest(amplitudes=AMPS)), EnvelopeResponse)
-    bad = StateRequest(invariants=InvariantsDto(n=1.0, j=0.5, h=0.2))
+    expect_ok("post_envelope", api.sync_detailed(client=client, body=StateFromInvariants(invariants=INV)), EnvelopeResponse)
+    expect_ok("post_envelope", api.sync_detailed(client=client, body=StateFromAmplitudes(amplitudes=AMPS)), EnvelopeResponse)
+    bad = StateFromInvariants(invariants=InvariantsDto(n=1.0, j=0.5, h=0.2))
     expect_error("post_envelope", api.sync_detailed(client=client, body=bad), 422, "invariants.h")
 
 
@@ -224,19 +232,31 @@ def _(api: Any, client: Client) -> None:
 
 @calls("post_precession")
 def _(api: Any, client: Client) -> None:
-    ok = expect_ok("post_precession", api.sync_detailed(client=client, body=StateRequest(amplitudes=AMPS)), PrecessionResponse)
+    ok = expect_ok("post_precession", api.sync_detailed(client=client, body=StateFromAmplitudes(amplitudes=AMPS)), PrecessionResponse)
     if ok is not None and abs(ok.exact.deg - 68.0987177834817) > 1e-9:
         fail("post_precession", f"exact.deg = {ok.exact.deg}, README says 68.0987177834817")
-    bad = StateRequest(invariants=INV, alpha=7.0)
+    bad = StateFromInvariants(invariants=INV, alpha=7.0)
     expect_error("post_precession", api.sync_detailed(client=client, body=bad), 422, "alpha")
 
 
 @calls("post_trajectory")
 def _(api: Any, client: Client) -> None:
-    body = TrajectoryRequestDto(state=TrajectoryStateDto(invariants=INV), periods=1.0, samples=3)
+    body = TrajectoryOverPeriods(state=InitialInvariants(invariants=INV), periods=1.0, samples=3)
     ok = expect_ok("post_trajectory", api.sync_detailed(client=client, body=body), TrajectoryResponse)
     if ok is not None and len(ok.series.t) != 3:
         fail("post_trajectory", f"{len(ok.series.t)} samples, expected 3")
+    # The other forms of the state and of the sample times.
+    window = TrajectoryUntilTime(
+        state=InitialAmplitudes(amplitudes=AMPS), t_end=3.0, t_start=1.0, samples=5
+    )
+    ok = expect_ok("post_trajectory", api.sync_detailed(client=client, body=window), TrajectoryResponse)
+    if ok is not None and (ok.series.t[0], ok.series.t[-1]) != (1.0, 3.0):
+        fail("post_trajectory", f"window [1, 3] sampled on [{ok.series.t[0]}, {ok.series.t[-1]}]")
+    bob = PendulumDto(g=9.81, length=1.0, x=0.02, y=0.0, z=0.03, vx=0.0, vy=0.01, vz=0.0)
+    at = TrajectoryAtTimes(state=InitialPendulum(pendulum=bob), model=ModelDto.FULL, times=[0.5, 1.0, 4.0])
+    ok = expect_ok("post_trajectory", api.sync_detailed(client=client, body=at), TrajectoryResponse)
+    if ok is not None and ok.series.t != [0.5, 1.0, 4.0]:
+        fail("post_trajectory", f"times [0.5, 1, 4] sampled at {ok.series.t}")
     # CSV: `?format=csv`. The document lists application/json first for the 200, so
     # the generated parser reads every 200 as JSON; the request is built by the
     # generated client and the text checked here.
@@ -254,18 +274,18 @@ def _(api: Any, client: Client) -> None:
             "note post_trajectory: the generated client reads this operation's 200 as JSON"
             f" ({type(e).__name__}); generated clients get CSV from post_trajectory_csv"
         )
-    bad = TrajectoryRequestDto(state=TrajectoryStateDto(invariants=INV), periods=1.0, samples=0)
+    bad = TrajectoryOverPeriods(state=InitialInvariants(invariants=INV), periods=1.0, samples=0)
     expect_error("post_trajectory", api.sync_detailed(client=client, body=bad), 422, "samples")
 
 
 @calls("post_trajectory_csv")
 def _(api: Any, client: Client) -> None:
-    body = TrajectoryRequestDto(state=TrajectoryStateDto(invariants=INV), periods=1.0, samples=3)
+    body = TrajectoryOverPeriods(state=InitialInvariants(invariants=INV), periods=1.0, samples=3)
     response = api.sync_detailed(client=client, body=body)
     expect_text("post_trajectory_csv", response, "text/csv", "t,a_re,a_im")
     if isinstance(response.parsed, str) and len(response.parsed.splitlines()) != 4:
         fail("post_trajectory_csv", f"expected a header and 3 rows: {response.parsed[:120]!r}")
-    bad = TrajectoryRequestDto(state=TrajectoryStateDto(invariants=INV), periods=1.0, samples=0)
+    bad = TrajectoryOverPeriods(state=InitialInvariants(invariants=INV), periods=1.0, samples=0)
     expect_error("post_trajectory_csv", api.sync_detailed(client=client, body=bad), 422, "samples")
 
 
@@ -273,12 +293,19 @@ def _(api: Any, client: Client) -> None:
 def _(api: Any, client: Client) -> None:
     ok = expect_ok(
         "post_inverse",
-        api.sync_detailed(client=client, body=InverseRequest(n=1.0, p=0.9, precession_deg=30.0)),
+        api.sync_detailed(client=client, body=InverseInDegrees(n=1.0, p=0.9, precession_deg=30.0)),
         InverseResponse,
     )
     if ok is not None and abs(ok.achieved.precession_deg - 30.0) > 1e-9:
         fail("post_inverse", f"achieved.precession_deg = {ok.achieved.precession_deg}, asked 30")
-    bad = InverseRequest(n=1.0, p=1.5, precession_deg=30.0)
+    ok = expect_ok(
+        "post_inverse",
+        api.sync_detailed(client=client, body=InverseInRadians(n=1.0, p=0.9, precession_rad=0.5)),
+        InverseResponse,
+    )
+    if ok is not None and abs(ok.achieved.precession_rad - 0.5) > 1e-12:
+        fail("post_inverse", f"achieved.precession_rad = {ok.achieved.precession_rad}, asked 0.5")
+    bad = InverseInDegrees(n=1.0, p=1.5, precession_deg=30.0)
     expect_error("post_inverse", api.sync_detailed(client=client, body=bad), 422, "p")
 
 

@@ -105,6 +105,17 @@ const calls: Record<OperationId, () => Promise<void>> = {
       const t: number[] = ok.series.t;
       if (t.length !== 3 || !t.every(isNumber)) fail("post_trajectory", `series.t is ${JSON.stringify(t)}`);
     }
+    // The other forms of the state and of the sample times.
+    const bob = { g: 9.81, length: 1, x: 0.02, y: 0, z: 0.03, vx: 0, vy: 0.01, vz: 0 };
+    const windowed = await client.POST("/trajectory", {
+      body: { state: { pendulum: bob }, model: "full", t_end: 3, t_start: 1, samples: 5 },
+    });
+    const w = expectOk("post_trajectory", windowed);
+    if (typeof w !== "string" && w && (w.series.t[0] !== 1 || w.series.t[4] !== 3)) {
+      fail("post_trajectory", `window [1, 3] sampled at ${JSON.stringify(w.series.t)}`);
+    }
+    const at = expectOk("post_trajectory", await client.POST("/trajectory", { body: { state: { amplitudes: amps }, times: [0.5, 4] } }));
+    if (typeof at !== "string" && at && at.series.t.length !== 2) fail("post_trajectory", "times [0.5, 4] not sampled");
     const csv = await client.POST("/trajectory", { body, params: { query: { format: "csv" } }, parseAs: "text" });
     expectText("post_trajectory", csv, "text/csv", "t,a_re,a_im");
     const accept = await client.POST("/trajectory", { body, headers: { accept: "text/csv" }, parseAs: "text" });
@@ -122,6 +133,8 @@ const calls: Record<OperationId, () => Promise<void>> = {
   async post_inverse() {
     const ok = expectOk("post_inverse", await client.POST("/inverse", { body: { n: 1, p: 0.9, precession_deg: 30 } }));
     if (ok) near("post_inverse", "achieved.precession_deg", ok.achieved.precession_deg, 30);
+    const rad = expectOk("post_inverse", await client.POST("/inverse", { body: { n: 1, p: 0.9, precession_rad: 0.5 } }));
+    if (rad) near("post_inverse", "achieved.precession_rad", rad.achieved.precession_rad, 0.5);
     const bad = await client.POST("/inverse", { body: { n: 1, p: 1.5, precession_deg: 30 } });
     expectError("post_inverse", bad, 422, "p");
   },
