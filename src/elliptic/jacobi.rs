@@ -216,14 +216,17 @@ impl JacobiElliptic {
     /// knows `mc` more accurately than `1 − m` would give it.
     ///
     /// # Domain
-    /// `0 ≤ m < 1`, `0 < mc ≤ 1`, `m + mc = 1` to rounding.
+    /// `0 ≤ m ≤ 1`, `0 < mc ≤ 1`, `m + mc = 1` to rounding: `m = 1` is the
+    /// rounding of `1 − mc` for `mc < ε/2`, and the functions are those of
+    /// `mc` (next to the homoclinic orbit, where the roots give `mc` to full
+    /// relative precision).
     pub fn with_complement(m: f64, mc: f64) -> Result<Self, EllipticError> {
         Self::build(m, mc, DoubleDouble::from_f64(mc))
     }
 
     fn build(m: f64, mc: f64, mc_dd: DoubleDouble) -> Result<Self, EllipticError> {
-        if !((0.0..1.0).contains(&m) && mc > 0.0 && mc <= 1.0) {
-            return Err(EllipticError("jacobi: need 0 ≤ m < 1 and 0 < 1 − m ≤ 1"));
+        if !((0.0..=1.0).contains(&m) && mc > 0.0 && mc <= 1.0) {
+            return Err(EllipticError("jacobi: need 0 ≤ m ≤ 1 and 0 < 1 − m ≤ 1"));
         }
         let k_prime = mc.sqrt();
         let mut a = [0.0; AGM_MAX_STEPS + 1];

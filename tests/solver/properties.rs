@@ -9,6 +9,8 @@ use crate::tolerances::{
 use num_complex::Complex64;
 use proptest::prelude::*;
 use std::f64::consts::FRAC_PI_2;
+use swinging_spring::solver::trajectory::amplitudes_at_turning_point;
+use swinging_spring::solver::trajectory::analytic::AnalyticThreeWave;
 use swinging_spring::solver::{h_max, Alpha, Amplitudes, Envelope, Invariants};
 
 const CASES: u32 = 512;
@@ -324,5 +326,69 @@ proptest! {
             .map_err(|e| TestCaseError::fail(format!("invariants of ({a}, {b}, {c}): {e}")))?;
         let env = check_state(inv.n(), inv.j(), inv.h())?;
         prop_assert_eq!(env.invariants, inv);
+    }
+}
+
+/// Found by schema fuzzing (`POST /trajectory`, a 500): amplitudes whose `J/N`
+/// (3e-239) makes `m = 1 − 2|J|/N` round to 1 while `1 − m` is still known
+/// from the roots. The analytic solution must start from them, not refuse
+/// `m = 1`, and keep `|C|²` between the roots.
+#[test]
+fn analytic_solution_with_m_rounding_to_one() {
+    let amps = Amplitudes::new(
+        Complex64::new(-5.855847492541049e-263, 0.0),
+        Complex64::new(3.9962826996377366e-103, 0.0),
+        Complex64::new(5.0223996394000216e16, 0.0),
+    )
+    .expect("valid amplitudes");
+    let solution = AnalyticThreeWave::new(&amps).expect("analytic solution");
+    let n = amps.invariants().expect("invariants").n();
+    for t in [0.0, 1e-17, 1e-16, 3e-15] {
+        let point = solution.at(t).expect("a point");
+        let values = [point.a, point.b, point.c];
+        assert!(
+            values.iter().all(|z| z.re.is_finite() && z.im.is_finite()) && point.phi.is_finite(),
+            "t = {t}: {point:?}"
+        );
+        let c_sq = point.c.norm_sqr();
+        assert!(
+            c_sq <= 0.5 * n * (1.0 + 1e-15),
+            "t = {t}: |C|² = {c_sq:e} > N/2"
+        );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: CASES,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    /// The analytic solution from the paper's initial condition of any
+    /// accepted state (edges and corners at every scale) is finite over a
+    /// pulsation and conserves `N` to rounding.
+    #[test]
+    fn analytic_solutions_of_extreme_states_are_finite((n, j, h) in extreme_state()) {
+        let inv = Invariants::new(n, j, h).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let amps = amplitudes_at_turning_point(&inv)
+            .map_err(|e| TestCaseError::fail(format!("({n:e}, {j:e}, {h:e}): {e}")))?;
+        let solution = AnalyticThreeWave::new(&amps)
+            .map_err(|e| TestCaseError::fail(format!("({n:e}, {j:e}, {h:e}): {e}")))?;
+        let period = Envelope::new(&inv, Alpha::default())
+            .map_err(|e| TestCaseError::fail(e.to_string()))?
+            .period;
+        let span = period.filter(|p| p.is_finite()).unwrap_or(1.0 / n.sqrt());
+        for k in 0..=4 {
+            let t = span * f64::from(k) / 4.0;
+            let point = solution
+                .at(t)
+                .map_err(|e| TestCaseError::fail(format!("({n:e}, {j:e}, {h:e}) at {t:e}: {e}")))?;
+            let n_t = point.a.norm_sqr() + point.b.norm_sqr() + 2.0 * point.c.norm_sqr();
+            prop_assert!(
+                (n_t - n).abs() <= 1e-12 * n,
+                "({:e}, {:e}, {:e}) at t = {:e}: N = {:e}", n, j, h, t, n_t
+            );
+        }
     }
 }
