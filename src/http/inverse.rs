@@ -11,7 +11,7 @@ use super::AppState;
 use crate::http::error_code::ErrorCode;
 use crate::solver::inverse::{inverse_approximate, inverse_exact, Inverse, InverseError, Target};
 use crate::solver::trajectory::amplitudes_at_turning_point;
-use crate::solver::trajectory::pendulum::PendulumParams;
+use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
 use crate::solver::{Alpha, Envelope, InvalidInput};
 use axum::extract::State;
 use axum::Json;
@@ -327,19 +327,25 @@ pub async fn inverse_post(
                 .map_err(crate::solver::SolverError::from)?;
             let env = Envelope::new(&achieved, Alpha::default())?;
             let c = |z: num_complex::Complex64| ComplexDto { re: z.re, im: z.im };
-            let pendulum = spring.map(|params| {
-                let y = params.reconstruct(amps.a, amps.b, amps.c, 0.0);
-                BobOut {
-                    g: params.g,
-                    length: params.length,
-                    x: y[0],
-                    y: y[1],
-                    z: y[2],
-                    vx: y[3],
-                    vy: y[4],
-                    vz: y[5],
-                }
-            });
+            let pendulum = spring
+                .map(|params| {
+                    // Validated (finite) like any bob: an extreme spring and `n`
+                    // can put it beyond the doubles.
+                    let bob = PendulumState::from_amplitudes(params, &amps)
+                        .map_err(|e| ApiError::invalid("pendulum", e))?;
+                    let y = bob.y0;
+                    Ok::<_, ApiError>(BobOut {
+                        g: params.g,
+                        length: params.length,
+                        x: y[0],
+                        y: y[1],
+                        z: y[2],
+                        vx: y[3],
+                        vy: y[4],
+                        vz: y[5],
+                    })
+                })
+                .transpose()?;
             Ok(Json(InverseResponse {
                 method,
                 invariants: InverseInvariants {

@@ -158,3 +158,24 @@ async fn the_bob_is_returned_for_a_spring() {
     let got = traj.json["series"]["a_re"][0].as_f64().expect("a_re");
     assert!((got - a["re"].as_f64().expect("re")).abs() < 1e-12);
 }
+
+/// Found by schema fuzzing: a weak, very long spring (κ ≈ 4e-198) gave the
+/// bob `y: null, vy: null` in a 200 (dividing by `iκ` squared κ to zero). The
+/// bob is finite, and `y` is where `B = κ(a − i b)/2` puts it.
+#[tokio::test]
+async fn the_bob_of_an_extreme_spring_is_finite() {
+    let reply = post_json(
+        "/inverse",
+        r#"{"pendulum": {"length": 3.557909763705753e+116, "g": 1.401298464324817e-45}, "precession_deg": 89.0, "p": 0.5600994164874854, "n": 2.3358003734900972e+16}"#,
+    )
+    .await;
+    assert_eq!(reply.status, StatusCode::OK, "{}", reply.json);
+    let bob = &reply.json["initial_conditions"]["pendulum"];
+    for key in ["x", "y", "z", "vx", "vy", "vz"] {
+        assert!(bob[key].is_f64(), "{key}: {bob}");
+    }
+    // Real amplitudes put the bob at y = 0, x = (A + B)/κ ≈ 2.5e205, moving
+    // sideways at vy = ω_R (A − B)/κ.
+    assert_eq!(num(bob, "/y"), 0.0, "{bob}");
+    assert!(num(bob, "/x") > 1e205, "{bob}");
+}

@@ -114,7 +114,9 @@ impl PendulumParams {
         let w = self.omega_r;
         let i = Complex64::i();
         let a = (a_amp + b_amp) / self.kappa;
-        let b = (a_amp - b_amp) / (i * self.kappa);
+        // `/ (iκ)` as `× (−i) / κ`: a complex divisor's squared modulus
+        // underflows for κ below ~1e-154 (a weak or very long spring).
+        let b = (a_amp - b_amp) * (-i) / self.kappa;
         let c = c_amp / self.kappa;
         let e1 = Complex64::from_polar(1.0, w * t);
         let e2 = e1 * e1;
