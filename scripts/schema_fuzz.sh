@@ -1,7 +1,14 @@
 #!/usr/bin/env bash
 # Schema fuzzing with schemathesis against a release build: every response,
-# errors included, must be described by the served OpenAPI document, and no
-# input may produce a server error.
+# errors included, must be described by the served OpenAPI document, no input
+# may produce a server error, and every input the schema forbids must be
+# refused (negative_data_rejection).
+#
+# Not in CI: positive_data_acceptance (every schema-valid input accepted) fails
+# by design on the rules a schema cannot state (|j| <= n, |h| <= h_max(n, j),
+# cost limits, the plots' query pairs); run it to list what is refused:
+#
+#     CHECKS=positive_data_acceptance bash scripts/schema_fuzz.sh
 #
 #     bash scripts/schema_fuzz.sh      # about 6 minutes (300 s of fuzzing)
 #
@@ -21,7 +28,7 @@ pid=$!
 trap 'kill "$pid" 2>/dev/null || true' EXIT
 for _ in $(seq 1 60); do curl -fsS "http://127.0.0.1:${port}/healthz" >/dev/null 2>&1 && break; sleep 0.5; done
 "$venv/bin/schemathesis" run "http://127.0.0.1:${port}/openapi.json" \
-  -c not_a_server_error,response_schema_conformance \
+  -c "${CHECKS:-not_a_server_error,response_schema_conformance,negative_data_rejection}" \
   -n 100 --max-time 300 --seed 20261213
 if grep -q "ERROR" "$log"; then
   echo "the service logged errors during fuzzing:" >&2
