@@ -1,7 +1,14 @@
 //! Process configuration: command-line flags, each with an environment twin.
+//! Their defaults are the constants of the layers that use them
+//! ([`settings`], [`Limits::DEFAULT`], [`ServeSettings::DEFAULT`]); the flags
+//! become those layers' plain settings values here.
 
+use crate::http::settings::{self, Settings};
+use crate::solver::trajectory::Limits;
+use crate::startup::{ConnectionLimits, ServeSettings};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::net::SocketAddr;
+use std::time::Duration;
 
 /// The swinging-spring service.
 #[derive(Debug, Clone, Parser)]
@@ -41,7 +48,7 @@ pub enum LogFormat {
 #[derive(Debug, Clone, Parser)]
 pub struct Config {
     /// Address to listen on.
-    #[arg(long, env = "SPRING_BIND", default_value = "127.0.0.1:8080")]
+    #[arg(long, env = "SPRING_BIND", default_value_t = ServeSettings::DEFAULT.bind)]
     pub bind: SocketAddr,
     /// Log format.
     #[arg(long, env = "SPRING_LOG_FORMAT", value_enum, default_value = "text")]
@@ -50,35 +57,35 @@ pub struct Config {
     #[arg(long, env = "SPRING_LOG", default_value = "info")]
     pub log: String,
     /// Maximum number of solver computations running at once on the blocking pool.
-    #[arg(long, env = "SPRING_MAX_CONCURRENT_SOLVES", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=4096))]
+    #[arg(long, env = "SPRING_MAX_CONCURRENT_SOLVES", default_value_t = settings::DEFAULT_SOLVER_SLOTS, value_parser = clap::value_parser!(u32).range(1..=4096))]
     pub max_concurrent_solves: u32,
     /// Requests that may wait for a solver slot when all are busy; more are
     /// refused at once (503 `overloaded`, `Retry-After: 1`).
-    #[arg(long, env = "SPRING_MAX_QUEUED_SOLVES", default_value_t = 64, value_parser = clap::value_parser!(u32).range(0..=100_000))]
+    #[arg(long, env = "SPRING_MAX_QUEUED_SOLVES", default_value_t = settings::DEFAULT_SOLVER_QUEUE, value_parser = clap::value_parser!(u32).range(0..=100_000))]
     pub max_queued_solves: u32,
     /// Threads of tokio's blocking pool.
     #[arg(long, env = "SPRING_MAX_BLOCKING_THREADS", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=4096))]
     pub max_blocking_threads: u32,
     /// Largest accepted request body, in bytes (larger: 413).
-    #[arg(long, env = "SPRING_BODY_LIMIT", default_value_t = 64 * 1024)]
+    #[arg(long, env = "SPRING_BODY_LIMIT", default_value_t = settings::DEFAULT_BODY_LIMIT)]
     pub body_limit: usize,
     /// Time limit of a request, in milliseconds (exceeded: 503).
-    #[arg(long, env = "SPRING_REQUEST_TIMEOUT_MS", default_value_t = 10_000, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, env = "SPRING_REQUEST_TIMEOUT_MS", default_value_t = settings::DEFAULT_REQUEST_TIMEOUT_MS, value_parser = clap::value_parser!(u64).range(1..))]
     pub request_timeout_ms: u64,
     /// Origins allowed by CORS: `*` for any, or a comma-separated list.
-    #[arg(long, env = "SPRING_CORS_ORIGINS", default_value = "*")]
+    #[arg(long, env = "SPRING_CORS_ORIGINS", default_value = settings::DEFAULT_CORS_ORIGINS)]
     pub cors_origins: String,
     /// Also allow cross-origin POST (JSON bodies), not only GET/HEAD.
     #[arg(long, env = "SPRING_CORS_ALLOW_POST", default_value_t = false)]
     pub cors_allow_post: bool,
     /// Most samples of one trajectory request.
-    #[arg(long, env = "SPRING_MAX_SAMPLES", default_value_t = 100_000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    #[arg(long, env = "SPRING_MAX_SAMPLES", default_value_t = Limits::DEFAULT.max_samples, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
     pub max_samples: u64,
     /// Longest three-wave trajectory, in pulsation periods.
-    #[arg(long, env = "SPRING_MAX_PULSATION_PERIODS", default_value_t = 10_000.0)]
+    #[arg(long, env = "SPRING_MAX_PULSATION_PERIODS", default_value_t = Limits::DEFAULT.max_pulsation_periods)]
     pub max_pulsation_periods: f64,
     /// Longest cubic or full-model trajectory, in pendular periods 2π/ω_R.
-    #[arg(long, env = "SPRING_MAX_PENDULAR_PERIODS", default_value_t = 100_000.0)]
+    #[arg(long, env = "SPRING_MAX_PENDULAR_PERIODS", default_value_t = Limits::DEFAULT.max_pendular_periods)]
     pub max_pendular_periods: f64,
     /// Mount the fault-injection routes `/_fault/panic` and `/_fault/sleep`
     /// (for the robustness tests only; never enable in production).
@@ -94,64 +101,74 @@ pub struct Config {
     /// body's size until the body is sent; past it, 503 `overloaded` with
     /// `Retry-After`. Size it to the memory limit minus the baseline and the
     /// allocator's slack.
-    #[arg(long, env = "SPRING_RESPONSE_BUDGET_BYTES", default_value_t = 128 * 1024 * 1024, value_parser = clap::value_parser!(u64).range(1024..))]
+    #[arg(long, env = "SPRING_RESPONSE_BUDGET_BYTES", default_value_t = settings::DEFAULT_RESPONSE_BUDGET_BYTES, value_parser = clap::value_parser!(u64).range(1024..))]
     pub response_budget_bytes: u64,
     /// Grace period for in-flight requests after SIGTERM / Ctrl-C, in milliseconds.
-    #[arg(long, env = "SPRING_SHUTDOWN_GRACE_MS", default_value_t = 20_000)]
+    #[arg(long, env = "SPRING_SHUTDOWN_GRACE_MS", default_value_t = millis(ServeSettings::DEFAULT.shutdown_grace))]
     pub shutdown_grace_ms: u64,
     /// After SIGTERM / Ctrl-C, time to keep accepting and serving while
     /// `/readyz` answers 503 `draining` (so load balancers stop sending new
     /// traffic), in milliseconds; then the listener closes and the grace
     /// period begins.
-    #[arg(long, env = "SPRING_SHUTDOWN_DELAY_MS", default_value_t = 0)]
+    #[arg(long, env = "SPRING_SHUTDOWN_DELAY_MS", default_value_t = millis(ServeSettings::DEFAULT.shutdown_delay))]
     pub shutdown_delay_ms: u64,
     /// Time a client has to send a complete request head (request line and
     /// headers), in milliseconds: from the connection's accept, or from the
     /// first byte of a later request on a kept-alive connection. Exceeded:
     /// the connection is closed.
-    #[arg(long, env = "SPRING_HEADER_READ_TIMEOUT_MS", default_value_t = 5_000, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, env = "SPRING_HEADER_READ_TIMEOUT_MS", default_value_t = millis(ConnectionLimits::DEFAULT.header_read_timeout), value_parser = clap::value_parser!(u64).range(1..))]
     pub header_read_timeout_ms: u64,
     /// A kept-alive connection with no request for this long, in
     /// milliseconds, is closed.
-    #[arg(long, env = "SPRING_IDLE_TIMEOUT_MS", default_value_t = 60_000, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, env = "SPRING_IDLE_TIMEOUT_MS", default_value_t = millis(ConnectionLimits::DEFAULT.idle_timeout), value_parser = clap::value_parser!(u64).range(1..))]
     pub idle_timeout_ms: u64,
     /// Time a response may wait, in milliseconds, for a client that accepts
     /// none of its bytes (its socket stays full); exceeded: the connection is
     /// closed. A client reading slowly but steadily is never cut.
-    #[arg(long, env = "SPRING_WRITE_TIMEOUT_MS", default_value_t = 30_000, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, env = "SPRING_WRITE_TIMEOUT_MS", default_value_t = millis(ConnectionLimits::DEFAULT.write_timeout), value_parser = clap::value_parser!(u64).range(1..))]
     pub write_timeout_ms: u64,
     /// Most connections open at once; more are refused at once (a minimal
     /// 503 `overloaded` with `Retry-After: 1`, then closed). Keep it below the
     /// process's limit of open files (`ulimit -n`, often 1024).
-    #[arg(long, env = "SPRING_MAX_CONNECTIONS", default_value_t = 768, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    #[arg(long, env = "SPRING_MAX_CONNECTIONS", default_value_t = ConnectionLimits::DEFAULT.max_connections as u32, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
     pub max_connections: u32,
 }
 
-impl Default for Config {
-    /// The defaults of the flags (as if run with no arguments and no environment).
-    fn default() -> Self {
-        Config {
-            bind: SocketAddr::from(([127, 0, 0, 1], 8080)),
-            log_format: LogFormat::Text,
-            log: "info".to_string(),
-            max_concurrent_solves: 16,
-            max_queued_solves: 64,
-            max_blocking_threads: 16,
-            body_limit: 64 * 1024,
-            request_timeout_ms: 10_000,
-            cors_origins: "*".to_string(),
-            cors_allow_post: false,
-            max_samples: 100_000,
-            max_pulsation_periods: 10_000.0,
-            max_pendular_periods: 100_000.0,
-            enable_fault_routes: false,
-            response_budget_bytes: 128 * 1024 * 1024,
-            shutdown_grace_ms: 20_000,
-            shutdown_delay_ms: 0,
-            header_read_timeout_ms: 5_000,
-            idle_timeout_ms: 60_000,
-            write_timeout_ms: 30_000,
-            max_connections: 768,
+/// A duration in whole milliseconds, as the flags take it.
+fn millis(d: Duration) -> u64 {
+    d.as_millis() as u64
+}
+
+impl Config {
+    /// The HTTP layer's settings.
+    pub fn http_settings(&self) -> Settings {
+        Settings {
+            solver_slots: self.max_concurrent_solves as usize,
+            solver_queue: self.max_queued_solves as usize,
+            body_limit: self.body_limit,
+            request_timeout: Duration::from_millis(self.request_timeout_ms),
+            cors_origins: self.cors_origins.clone(),
+            cors_allow_post: self.cors_allow_post,
+            max_samples: self.max_samples,
+            max_pulsation_periods: self.max_pulsation_periods,
+            max_pendular_periods: self.max_pendular_periods,
+            response_budget_bytes: self.response_budget_bytes,
+            fault_routes: self.enable_fault_routes,
+        }
+    }
+
+    /// Where and how the process serves.
+    pub fn serve_settings(&self) -> ServeSettings {
+        ServeSettings {
+            bind: self.bind,
+            connections: ConnectionLimits {
+                header_read_timeout: Duration::from_millis(self.header_read_timeout_ms),
+                idle_timeout: Duration::from_millis(self.idle_timeout_ms),
+                write_timeout: Duration::from_millis(self.write_timeout_ms),
+                max_connections: self.max_connections as usize,
+            },
+            shutdown_delay: Duration::from_millis(self.shutdown_delay_ms),
+            shutdown_grace: Duration::from_millis(self.shutdown_grace_ms),
         }
     }
 }
@@ -160,18 +177,63 @@ impl Default for Config {
 mod tests {
     use super::*;
 
-    /// `Config::default()` lists the same defaults as the clap attributes
-    /// (when no `SPRING_*` variable is set).
+    /// With no flags (and no `SPRING_*` variable) the process runs with the
+    /// layers' default settings: the flags add no default of their own.
     #[test]
-    fn default_matches_the_flag_defaults() {
+    fn no_flags_give_the_default_settings() {
         if std::env::vars().any(|(k, _)| k.starts_with("SPRING_")) {
             eprintln!("SPRING_* set in the environment: not comparable");
             return;
         }
-        let parsed = Cli::try_parse_from(["swinging-spring"]).expect("no arguments");
+        let config = Cli::try_parse_from(["swinging-spring"])
+            .expect("no arguments")
+            .config;
+        assert_eq!(config.http_settings(), Settings::default());
+        assert_eq!(config.serve_settings(), ServeSettings::DEFAULT);
+    }
+
+    /// The README's configuration table lists every visible flag with its
+    /// environment twin and its default, and nothing else.
+    #[test]
+    fn the_readme_documents_every_flag_and_its_default() {
+        use clap::CommandFactory;
+        let readme = include_str!("../README.md");
+        let rows: Vec<Vec<String>> = readme
+            .lines()
+            .filter(|line| line.starts_with("| `--"))
+            .map(|line| {
+                line.split('|')
+                    .map(|cell| cell.trim().trim_matches('`').to_string())
+                    .filter(|cell| !cell.is_empty())
+                    .collect()
+            })
+            .collect();
+        let command = Cli::command();
+        let flags: Vec<_> = command
+            .get_arguments()
+            .filter(|arg| !arg.is_hide_set())
+            .filter_map(|arg| arg.get_long().map(|long| (long, arg)))
+            .filter(|(long, _)| *long != "help" && *long != "version")
+            .collect();
+        for (long, arg) in &flags {
+            let flag = format!("--{long}");
+            let row = rows
+                .iter()
+                .find(|row| row[0] == flag)
+                .unwrap_or_else(|| panic!("{flag} is not in the README's table"));
+            let env = arg.get_env().map(|e| e.to_string_lossy().into_owned());
+            assert_eq!(Some(&row[1]), env.as_ref(), "{flag}: environment twin");
+            let default: Vec<_> = arg
+                .get_default_values()
+                .iter()
+                .map(|v| v.to_string_lossy().into_owned())
+                .collect();
+            assert_eq!(vec![row[2].clone()], default, "{flag}: default");
+        }
         assert_eq!(
-            format!("{:?}", parsed.config),
-            format!("{:?}", Config::default())
+            rows.len(),
+            flags.len(),
+            "the README lists flags that do not exist"
         );
     }
 }

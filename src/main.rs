@@ -58,7 +58,7 @@ fn run(config: swinging_spring::config::Config) -> std::process::ExitCode {
         }
     };
     let result = runtime.block_on(async move {
-        let app = Application::bind(config).await?;
+        let app = Application::bind(config.serve_settings(), config.http_settings()).await?;
         tracing::info!(addr = %app.local_addr()?, "listening");
         app.serve().await
     });

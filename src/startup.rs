@@ -4,10 +4,42 @@ mod accept;
 
 pub use accept::{ConnectionLimits, REFUSAL_SLOTS};
 
-use crate::config::Config;
-use crate::http::{app, AppState};
+use crate::http::{app, AppState, Settings};
+use std::net::{IpAddr, Ipv4Addr, SocketAddr};
 use std::time::Duration;
 use tokio::net::TcpListener;
+
+/// How the process serves: where it listens, its connection limits, and how
+/// it shuts down. The flags take their defaults from [`ServeSettings::DEFAULT`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ServeSettings {
+    /// Address to listen on (port 0: a free port).
+    pub bind: SocketAddr,
+    /// Limits on connections.
+    pub connections: ConnectionLimits,
+    /// After the shutdown signal, time to keep serving while `/readyz`
+    /// answers 503 `draining`.
+    pub shutdown_delay: Duration,
+    /// Then, time in-flight requests have to finish.
+    pub shutdown_grace: Duration,
+}
+
+impl ServeSettings {
+    /// The flags' defaults: `127.0.0.1:8080`, [`ConnectionLimits::DEFAULT`],
+    /// no drain delay, 20 s of grace.
+    pub const DEFAULT: ServeSettings = ServeSettings {
+        bind: SocketAddr::new(IpAddr::V4(Ipv4Addr::new(127, 0, 0, 1)), 8080),
+        connections: ConnectionLimits::DEFAULT,
+        shutdown_delay: Duration::ZERO,
+        shutdown_grace: Duration::from_millis(20_000),
+    };
+}
+
+impl Default for ServeSettings {
+    fn default() -> Self {
+        ServeSettings::DEFAULT
+    }
+}
 
 /// Connections the kernel may hold complete but not yet accepted (capped by
 /// `net.core.somaxconn`). tokio's default, 1024, overflowed under a burst of
@@ -18,21 +50,27 @@ const LISTEN_BACKLOG: u32 = 4096;
 /// A bound, not yet serving, application.
 pub struct Application {
     listener: TcpListener,
-    config: Config,
+    serve: ServeSettings,
+    settings: Settings,
 }
 
 impl Application {
-    /// Bind `config.bind` (port 0 picks a free port).
-    pub async fn bind(config: Config) -> std::io::Result<Application> {
-        let socket = if config.bind.is_ipv4() {
+    /// Bind `serve.bind` (port 0 picks a free port) for the HTTP layer with
+    /// `settings`.
+    pub async fn bind(serve: ServeSettings, settings: Settings) -> std::io::Result<Application> {
+        let socket = if serve.bind.is_ipv4() {
             tokio::net::TcpSocket::new_v4()?
         } else {
             tokio::net::TcpSocket::new_v6()?
         };
         socket.set_reuseaddr(true)?;
-        socket.bind(config.bind)?;
+        socket.bind(serve.bind)?;
         let listener = socket.listen(LISTEN_BACKLOG)?;
-        Ok(Application { listener, config })
+        Ok(Application {
+            listener,
+            serve,
+            settings,
+        })
     }
 
     /// The address actually bound.
@@ -48,15 +86,13 @@ impl Application {
     where
         F: std::future::Future<Output = ()> + Send + 'static,
     {
-        let grace = Duration::from_millis(self.config.shutdown_grace_ms);
-        let limits = ConnectionLimits {
-            header_read_timeout: Duration::from_millis(self.config.header_read_timeout_ms),
-            idle_timeout: Duration::from_millis(self.config.idle_timeout_ms),
-            write_timeout: Duration::from_millis(self.config.write_timeout_ms),
-            max_connections: self.config.max_connections as usize,
-        };
-        let delay = Duration::from_millis(self.config.shutdown_delay_ms);
-        let state = AppState::new(&self.config);
+        let ServeSettings {
+            connections: limits,
+            shutdown_delay: delay,
+            shutdown_grace: grace,
+            ..
+        } = self.serve;
+        let state = AppState::new(&self.settings);
         let readiness = state.readiness.clone();
         let router = app(state);
         let stop = async move {

@@ -17,15 +17,16 @@ pub mod metrics;
 pub mod page;
 pub mod plot;
 pub mod precession;
+pub mod settings;
 pub mod trajectory;
 pub mod trajectory_forms;
 
-use crate::config::Config;
 use axum::http::{header, HeaderName, HeaderValue, Method, Request, StatusCode};
 use axum::response::{IntoResponse, Response};
 use axum::Router;
 use blocking::SolverPool;
 use doc_conventions::ResponseConventions;
+pub use settings::Settings;
 use std::time::Duration;
 use tower::ServiceBuilder;
 use tower_http::catch_panic::CatchPanicLayer;
@@ -60,25 +61,17 @@ pub struct AppState {
 
 impl AppState {
     /// State for the given settings.
-    pub fn new(config: &Config) -> Self {
+    pub fn new(settings: &Settings) -> Self {
         AppState {
-            solver: SolverPool::new(
-                config.max_concurrent_solves as usize,
-                config.max_queued_solves as usize,
-            ),
-            limits: crate::solver::trajectory::Limits {
-                max_samples: config.max_samples,
-                max_pulsation_periods: config.max_pulsation_periods,
-                max_pendular_periods: config.max_pendular_periods,
-                time_budget_s: config.request_timeout_ms as f64 / 1000.0,
-            },
+            solver: SolverPool::new(settings.solver_slots, settings.solver_queue),
+            limits: settings.trajectory_limits(),
             readiness: health::Readiness::new(),
-            responses: budget::ResponseBudget::new(config.response_budget_bytes),
-            body_limit: config.body_limit,
-            request_timeout: Duration::from_millis(config.request_timeout_ms),
-            cors_origins: config.cors_origins.clone(),
-            cors_allow_post: config.cors_allow_post,
-            fault_routes: config.enable_fault_routes,
+            responses: budget::ResponseBudget::new(settings.response_budget_bytes),
+            body_limit: settings.body_limit,
+            request_timeout: settings.request_timeout,
+            cors_origins: settings.cors_origins.clone(),
+            cors_allow_post: settings.cors_allow_post,
+            fault_routes: settings.fault_routes,
         }
     }
 }

@@ -45,7 +45,7 @@ use tokio::sync::{Notify, Semaphore};
 use tokio::time::Instant;
 
 /// Limits on connections.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ConnectionLimits {
     /// Time to send a complete request head.
     pub header_read_timeout: Duration,
@@ -55,6 +55,18 @@ pub struct ConnectionLimits {
     pub write_timeout: Duration,
     /// Most connections served at once.
     pub max_connections: usize,
+}
+
+impl ConnectionLimits {
+    /// The flags' defaults: 5 s for a request head, 60 s idle, 30 s with no
+    /// byte written, 768 connections (below the common limit of 1 024 open
+    /// files, with room for the refusals and the process's own files).
+    pub const DEFAULT: ConnectionLimits = ConnectionLimits {
+        header_read_timeout: Duration::from_millis(5_000),
+        idle_timeout: Duration::from_millis(60_000),
+        write_timeout: Duration::from_millis(30_000),
+        max_connections: 768,
+    };
 }
 
 /// Connections past the cap that are being answered the 503 at once (each

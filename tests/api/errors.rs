@@ -3,7 +3,7 @@
 use crate::helpers::{assert_error, get, post_json, send, send_with};
 use axum::body::Body;
 use axum::http::{Request, StatusCode};
-use swinging_spring::config::Config;
+use swinging_spring::http::Settings;
 
 #[tokio::test]
 async fn h_above_h_max_is_422_naming_the_field_and_bound() {
@@ -168,9 +168,9 @@ async fn wrong_content_type_is_415() {
 
 #[tokio::test]
 async fn oversized_body_is_413() {
-    let config = Config {
+    let config = Settings {
         body_limit: 1024,
-        ..Config::default()
+        ..Settings::default()
     };
     let padding = " ".repeat(4096);
     let reply = send_with(

@@ -4,9 +4,8 @@ use axum::body::Body;
 use axum::http::{Request, StatusCode};
 use http_body_util::BodyExt;
 use serde_json::Value;
-use swinging_spring::config::Config;
-use swinging_spring::http::{app, AppState};
-use swinging_spring::startup::Application;
+use swinging_spring::http::{app, AppState, Settings};
+use swinging_spring::startup::{Application, ServeSettings};
 use tower::ServiceExt;
 
 /// A response: status, content type, JSON body (or `Value::Null` if not JSON).
@@ -21,12 +20,12 @@ pub struct Reply {
 
 /// Send `request` through a fresh router.
 pub async fn send(request: Request<Body>) -> Reply {
-    send_with(Config::default(), request).await
+    send_with(Settings::default(), request).await
 }
 
-/// Send `request` through a router built with `config`.
-pub async fn send_with(config: Config, request: Request<Body>) -> Reply {
-    let response = app(AppState::new(&config))
+/// Send `request` through a router built with `settings`.
+pub async fn send_with(settings: Settings, request: Request<Body>) -> Reply {
+    let response = app(AppState::new(&settings))
         .oneshot(request)
         .await
         .expect("infallible");
@@ -56,7 +55,7 @@ pub async fn get(uri: &str) -> Reply {
 /// `GET uri` through a fresh router, expecting 200: the headers and the body
 /// as text (for SVG, HTML, scripts).
 pub async fn get_text(uri: &str) -> (axum::http::HeaderMap, String) {
-    let response = app(AppState::new(&Config::default()))
+    let response = app(AppState::new(&Settings::default()))
         .oneshot(Request::get(uri).body(Body::empty()).expect("request"))
         .await
         .expect("infallible");
@@ -114,16 +113,16 @@ pub fn assert_error(reply: &Reply, status: StatusCode, code: &str, field: Option
 
 /// A server on a free port of 127.0.0.1; returns its base URL.
 pub async fn spawn_app() -> String {
-    spawn_app_with(Config::default()).await
+    spawn_app_with(Settings::default()).await
 }
 
-/// A server with `config` (its `bind` replaced by a free port of 127.0.0.1).
-pub async fn spawn_app_with(config: Config) -> String {
-    let config = Config {
+/// A server on a free port of 127.0.0.1 with `settings`.
+pub async fn spawn_app_with(settings: Settings) -> String {
+    let serve = ServeSettings {
         bind: "127.0.0.1:0".parse().expect("address"),
-        ..config
+        ..ServeSettings::DEFAULT
     };
-    let application = Application::bind(config).await.expect("bind");
+    let application = Application::bind(serve, settings).await.expect("bind");
     let addr = application.local_addr().expect("address");
     tokio::spawn(application.serve_until(std::future::pending()));
     format!("http://{addr}")

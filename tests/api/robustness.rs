@@ -5,12 +5,12 @@
 use crate::helpers::{get, spawn_app_with};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
-use swinging_spring::config::Config;
+use swinging_spring::http::Settings;
 
-fn with_faults() -> Config {
-    Config {
-        enable_fault_routes: true,
-        ..Config::default()
+fn with_faults() -> Settings {
+    Settings {
+        fault_routes: true,
+        ..Settings::default()
     }
 }
 
@@ -51,11 +51,11 @@ const HEAVY: &str = r#"{"state": {"pendulum": {"g": 9.81, "length": 1, "x": 0.05
 #[tokio::test(flavor = "multi_thread", worker_threads = 4)]
 async fn a_flood_gets_200_or_a_fast_503_and_health_answers_throughout() {
     let timeout = Duration::from_millis(4_000);
-    let base = spawn_app_with(Config {
-        max_concurrent_solves: 2,
-        max_queued_solves: 8,
-        request_timeout_ms: timeout.as_millis() as u64,
-        ..Config::default()
+    let base = spawn_app_with(Settings {
+        solver_slots: 2,
+        solver_queue: 8,
+        request_timeout: timeout,
+        ..Settings::default()
     })
     .await;
     let client = reqwest::Client::new();
@@ -318,7 +318,7 @@ async fn readyz_follows_the_readiness_flag_and_healthz_does_not() {
     use axum::body::Body;
     use axum::http::Request;
     use tower::ServiceExt;
-    let state = swinging_spring::http::AppState::new(&Config::default());
+    let state = swinging_spring::http::AppState::new(&Settings::default());
     let readiness = state.readiness.clone();
     let router = swinging_spring::http::app(state);
     let status_of = |uri: &'static str| {

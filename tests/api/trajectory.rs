@@ -241,8 +241,8 @@ async fn wrong_method_on_trajectory_is_405() {
 
 #[tokio::test]
 async fn work_predicted_past_the_time_limit_is_refused_up_front() {
-    let config = swinging_spring::config::Config {
-        request_timeout_ms: 200,
+    let config = swinging_spring::http::Settings {
+        request_timeout: std::time::Duration::from_millis(200),
         ..Default::default()
     };
     // 50 000 pendular periods (2π/ω_R ≈ 2 s) of the full model: seconds of work.

@@ -98,14 +98,20 @@ pub struct Limits {
     pub time_budget_s: f64,
 }
 
+impl Limits {
+    /// The service's default limits (its flags' defaults): 100 000 samples,
+    /// 10 000 pulsation periods, 100 000 pendular periods, 10 s.
+    pub const DEFAULT: Limits = Limits {
+        max_samples: 100_000,
+        max_pulsation_periods: 10_000.0,
+        max_pendular_periods: 100_000.0,
+        time_budget_s: 10.0,
+    };
+}
+
 impl Default for Limits {
     fn default() -> Self {
-        Limits {
-            max_samples: 100_000,
-            max_pulsation_periods: 10_000.0,
-            max_pendular_periods: 100_000.0,
-            time_budget_s: 10.0,
-        }
+        Limits::DEFAULT
     }
 }
 
