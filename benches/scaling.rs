@@ -17,11 +17,7 @@ fn bench(c: &mut Criterion) {
         state: InitialState::Invariants(invariants),
         model: Model::ThreeWave,
         method: Some(method),
-        times: TimeSpec::Periods {
-            t_start: 0.0,
-            periods,
-            samples,
-        },
+        times: TimeSpec::periods(0.0, periods, samples).expect("valid times"),
     };
     let mut group = c.benchmark_group("analytic trajectory, 10 periods, by samples");
     group.sample_size(10);

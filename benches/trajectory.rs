@@ -18,11 +18,7 @@ fn bench(c: &mut Criterion) {
         state: InitialState::Invariants(invariants),
         model: Model::ThreeWave,
         method: Some(method),
-        times: TimeSpec::Periods {
-            t_start: 0.0,
-            periods: 10.0,
-            samples,
-        },
+        times: TimeSpec::periods(0.0, 10.0, samples).expect("valid times"),
     };
     let params = PendulumParams::new(9.81, 1.0, None).expect("valid");
     let bob = PendulumState::new(params, [0.05, -0.02, 0.01, 0.03, 0.12, -0.02]).expect("valid");
@@ -30,11 +26,8 @@ fn bench(c: &mut Criterion) {
         state: InitialState::Pendulum(bob),
         model: Model::Full,
         method: None,
-        times: TimeSpec::Uniform {
-            t_start: 0.0,
-            t_end: 100.0 * 2.0 * PI / params.omega_r,
-            samples: 1000,
-        },
+        times: TimeSpec::uniform(0.0, 100.0 * 2.0 * PI / params.omega_r, 1000)
+            .expect("valid times"),
     };
     let cases = [
         (

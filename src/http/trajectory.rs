@@ -13,7 +13,7 @@ use crate::solver::trajectory::{
     amplitudes_at_turning_point, compute, InitialState, Limits, Method, Model, TimeSpec,
     Trajectory, TrajectoryRequest,
 };
-use crate::solver::{Amplitudes, InvalidInput, Invariants};
+use crate::solver::{Amplitudes, InvalidInput, Invariants, SolverError};
 use axum::extract::{Query, State};
 use axum::http::{header, HeaderMap};
 use axum::response::{IntoResponse, Response};
@@ -399,24 +399,19 @@ impl TrajectoryRequestDto {
         };
         let t_start = self.t_start.unwrap_or(0.0);
         let times = match (&self.times, self.t_end, self.periods, self.samples) {
-            (Some(t), None, None, None) if self.t_start.is_none() => TimeSpec::Times(t.clone()),
-            (None, Some(t_end), None, Some(samples)) => TimeSpec::Uniform {
-                t_start,
-                t_end,
-                samples,
-            },
-            (None, None, Some(periods), Some(samples)) => TimeSpec::Periods {
-                t_start,
-                periods,
-                samples,
-            },
+            (Some(t), None, None, None) if self.t_start.is_none() => TimeSpec::times(t.clone()),
+            (None, Some(t_end), None, Some(samples)) => TimeSpec::uniform(t_start, t_end, samples),
+            (None, None, Some(periods), Some(samples)) => {
+                TimeSpec::periods(t_start, periods, samples)
+            }
             _ => {
                 return Err(ApiError::new(
                     ErrorCode::InvalidTimes,
                     "give the sample times as exactly one of: `times`, `t_end` + `samples`, `periods` + `samples` (the last two with an optional `t_start`)",
                 ))
             }
-        };
+        }
+        .map_err(|e| ApiError::invalid("", e))?;
         Ok(TrajectoryRequest {
             state,
             model: match self.model.unwrap_or(ModelDto::ThreeWave) {
@@ -513,6 +508,21 @@ pub async fn trajectory_csv_post(
     series_response(state, request, true).await
 }
 
+/// A solver error with its field as a path in the request body: the bob's
+/// `omega_z` is `state.pendulum.omega_z`; the other inputs of
+/// [`compute`] are keys at the top of the body already.
+fn at_request_path(e: SolverError) -> ApiError {
+    match e {
+        SolverError::Invalid(mut invalid) => {
+            if invalid.field == "omega_z" {
+                invalid.field = "state.pendulum.omega_z";
+            }
+            ApiError::invalid("", invalid)
+        }
+        other => other.into(),
+    }
+}
+
 /// Compute the series of `request` within the limits and the response
 /// budget, and render it as CSV or JSON.
 async fn series_response(
@@ -528,7 +538,7 @@ async fn series_response(
     let (body, content_type) = state
         .solver
         .run(move || {
-            let trajectory = compute(&request, &limits)?;
+            let trajectory = compute(&request, &limits).map_err(at_request_path)?;
             let env = &trajectory.envelope;
             let response = TrajectoryResponse {
                 model: model_of(trajectory.model),
@@ -608,7 +618,7 @@ mod tests {
                 state,
                 model: Model::ThreeWave,
                 method: None,
-                times: TimeSpec::Times(vec![0.0, 1.0]),
+                times: TimeSpec::times(vec![0.0, 1.0]).expect("times"),
             };
             let trajectory = compute(&request, &Limits::default()).expect("trajectory");
             assert_eq!(SeriesDto::new(&trajectory).columns().len() as u64, expected);

@@ -200,6 +200,12 @@ async fn invalid_requests_are_422_naming_the_field() {
         (format!(r#"{{"state": {AMPLITUDES}, "t_end": 1e12, "samples": 10}}"#), "out_of_range", Some("t_end")),
         (format!(r#"{{"state": {AMPLITUDES}, "times": [0, 2, 1]}}"#), "out_of_range", Some("times")),
         (format!(r#"{{"state": {AMPLITUDES}, "times": [-1, 2]}}"#), "out_of_range", Some("times")),
+        // A span or a count set by explicit times names `times` (they used to
+        // name `t_end` and `samples`, keys the request did not have).
+        (format!(r#"{{"state": {AMPLITUDES}, "times": [0, 1e12]}}"#), "out_of_range", Some("times")),
+        (format!(r#"{{"state": {AMPLITUDES}, "times": []}}"#), "out_of_range", Some("times")),
+        (r#"{"state": {"invariants": {"n": 1, "j": 0.3, "h": 0.05}}, "periods": 1e12, "samples": 4}"#.to_string(), "out_of_range", Some("periods")),
+        (r#"{"state": {"pendulum": {"g": 9.81, "length": 1, "x": 0.02, "y": 0, "z": 0.03, "vx": 0, "vy": 0.01, "vz": 0, "omega_z": 7}}, "t_end": 1, "samples": 4}"#.to_string(), "out_of_range", Some("state.pendulum.omega_z")),
         (format!(r#"{{"state": {AMPLITUDES}, "times": [0, 1], "t_end": 3, "samples": 4}}"#), "invalid_times", None),
         (format!(r#"{{"state": {AMPLITUDES}, "model": "cubic", "t_end": 1, "samples": 4}}"#), "out_of_range", Some("model")),
         (format!(r#"{{"state": {PENDULUM}, "model": "full", "method": "analytic", "t_end": 1, "samples": 4}}"#), "out_of_range", Some("method")),

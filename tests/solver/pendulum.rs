@@ -59,11 +59,7 @@ fn simulate(
             state: InitialState::Pendulum(state),
             model,
             method: None,
-            times: TimeSpec::Uniform {
-                t_start: 0.0,
-                t_end,
-                samples,
-            },
+            times: TimeSpec::uniform(0.0, t_end, samples).expect("valid times"),
         },
         limits,
     )
@@ -279,11 +275,7 @@ fn measure_precession(eps: f64, j: f64, h_frac: f64) -> Measured {
             state: InitialState::Amplitudes(scaled),
             model: Model::ThreeWave,
             method: None,
-            times: TimeSpec::Uniform {
-                t_start: 0.0,
-                t_end,
-                samples,
-            },
+            times: TimeSpec::uniform(0.0, t_end, samples).expect("valid times"),
         },
         &limits,
     )
@@ -403,11 +395,7 @@ fn three_wave_model_reconstructs_the_given_bob() {
             state: InitialState::Pendulum(state),
             model: Model::ThreeWave,
             method: None,
-            times: TimeSpec::Uniform {
-                t_start: 0.0,
-                t_end: 10.0 * pendular_period(&p),
-                samples: 101,
-            },
+            times: TimeSpec::uniform(0.0, 10.0 * pendular_period(&p), 101).expect("valid times"),
         },
         &Limits::default(),
     )
@@ -450,20 +438,15 @@ fn three_wave_model_reconstructs_the_given_bob() {
         state: InitialState::Pendulum(detuned_state),
         model,
         method: None,
-        times: TimeSpec::Uniform {
-            t_start: 0.0,
-            t_end: 10.0,
-            samples: 11,
-        },
+        times: TimeSpec::uniform(0.0, 10.0, 11).expect("valid times"),
     };
     let err = compute(&request(Model::ThreeWave), &Limits::default())
         .expect_err("the three-wave model assumes resonance");
     println!("detuned three-wave: {err}");
     match err {
-        SolverError::Invalid(e) => assert_eq!(
-            (e.field, e.kind),
-            ("state.pendulum.omega_z", InvalidKind::OutOfRange)
-        ),
+        SolverError::Invalid(e) => {
+            assert_eq!((e.field, e.kind), ("omega_z", InvalidKind::OutOfRange))
+        }
         other => panic!("unexpected error {other:?}"),
     }
     // The cubic and full models accept the detuning.

@@ -29,11 +29,7 @@ fn three_wave(
             state: InitialState::Amplitudes(state),
             model: Model::ThreeWave,
             method: Some(method),
-            times: TimeSpec::Uniform {
-                t_start: 0.0,
-                t_end,
-                samples,
-            },
+            times: TimeSpec::uniform(0.0, t_end, samples).expect("valid times"),
         },
         &Limits::default(),
     )
@@ -96,7 +92,7 @@ fn analytic_and_numerical_match_the_mpmath_reference() {
                     state: InitialState::Amplitudes(state),
                     model: Model::ThreeWave,
                     method: Some(method),
-                    times: TimeSpec::Times(times.clone()),
+                    times: TimeSpec::times(times.clone()).expect("valid times"),
                 },
                 &Limits::default(),
             )
@@ -320,8 +316,18 @@ mod windows {
                 let window: Vec<f64> = [0.0, 0.25, 1.0, 3.3].iter().map(|d| start + d).collect();
                 let mut from_zero = vec![0.0];
                 from_zero.extend(&window);
-                let whole = run(&state, model, method, TimeSpec::Times(from_zero));
-                let part = run(&state, model, method, TimeSpec::Times(window));
+                let whole = run(
+                    &state,
+                    model,
+                    method,
+                    TimeSpec::times(from_zero).expect("valid times"),
+                );
+                let part = run(
+                    &state,
+                    model,
+                    method,
+                    TimeSpec::times(window).expect("valid times"),
+                );
                 assert_same_samples(&format!("{label}, window at {start}"), &whole, 1, &part);
             }
         }
@@ -335,33 +341,35 @@ mod windows {
                     &state,
                     model,
                     method,
-                    TimeSpec::Uniform {
-                        t_start,
-                        t_end,
-                        samples,
-                    },
+                    TimeSpec::uniform(t_start, t_end, samples).expect("valid times"),
                 );
                 assert_eq!(part.t.first(), Some(&t_start), "{label}: first sample");
                 assert_eq!(part.t.last(), Some(&t_end), "{label}: last sample");
                 let mut from_zero = vec![0.0];
                 from_zero.extend(&part.t);
-                let whole = run(&state, model, method, TimeSpec::Times(from_zero));
+                let whole = run(
+                    &state,
+                    model,
+                    method,
+                    TimeSpec::times(from_zero).expect("valid times"),
+                );
                 assert_same_samples(&format!("{label}, t_start {t_start}"), &whole, 1, &part);
             }
             let part = run(
                 &state,
                 model,
                 method,
-                TimeSpec::Periods {
-                    t_start: 7.5,
-                    periods: 1.5,
-                    samples: 5,
-                },
+                TimeSpec::periods(7.5, 1.5, 5).expect("valid times"),
             );
             assert_eq!(part.t.first(), Some(&7.5), "{label}: periods window start");
             let mut from_zero = vec![0.0];
             from_zero.extend(&part.t);
-            let whole = run(&state, model, method, TimeSpec::Times(from_zero));
+            let whole = run(
+                &state,
+                model,
+                method,
+                TimeSpec::times(from_zero).expect("valid times"),
+            );
             assert_same_samples(&format!("{label}, periods from 7.5"), &whole, 1, &part);
         }
     }
@@ -379,11 +387,7 @@ mod windows {
         for amplitudes in states {
             let state = InitialState::Amplitudes(amplitudes);
             for start in [0.0, 0.5, 7.5, 20.0] {
-                let window = || TimeSpec::Uniform {
-                    t_start: start,
-                    t_end: start + 10.0,
-                    samples: 41,
-                };
+                let window = || TimeSpec::uniform(start, start + 10.0, 41).expect("valid times");
                 let an = run(&state, Model::ThreeWave, Method::Analytic, window());
                 let nu = run(&state, Model::ThreeWave, Method::Numerical, window());
                 for i in 0..an.t.len() {

@@ -2,8 +2,13 @@
 //! analytic solution, by DOP853, or from the cubic and exact equations of motion.
 
 pub mod analytic;
+mod limits;
 pub mod numerical;
 pub mod pendulum;
+mod times;
+
+pub use limits::{predicted_seconds, Limits};
+pub use times::TimeSpec;
 
 use crate::solver::error::{InvalidInput, InvalidKind, SolverError};
 use crate::solver::state::{Amplitudes, Invariants};
@@ -46,101 +51,12 @@ pub enum InitialState {
     Pendulum(PendulumState),
 }
 
-/// When to sample. The initial state is the state at `t = 0` whatever the
-/// times: a window that starts later samples the same motion.
-#[derive(Debug, Clone, PartialEq)]
-pub enum TimeSpec {
-    /// Explicit times, `≥ 0`, strictly ascending.
-    Times(Vec<f64>),
-    /// `samples` times uniform on `[t_start, t_end]`.
-    Uniform {
-        /// Start of the window (`0` for a run from the initial state).
-        t_start: f64,
-        /// End time.
-        t_end: f64,
-        /// Number of samples (both ends included; `1`: `t_start` alone).
-        samples: u64,
-    },
-    /// `samples` times uniform on `[t_start, t_start + periods · T]`, `T` the
-    /// pulsation period.
-    Periods {
-        /// Start of the window, a time (not a number of periods).
-        t_start: f64,
-        /// Length of the window in pulsation periods, whole or fractional.
-        periods: f64,
-        /// Number of samples.
-        samples: u64,
-    },
-}
-
-impl TimeSpec {
-    /// How many samples are asked for (before any check).
-    pub fn sample_count(&self) -> u64 {
-        match self {
-            TimeSpec::Times(times) => times.len() as u64,
-            TimeSpec::Uniform { samples, .. } | TimeSpec::Periods { samples, .. } => *samples,
-        }
-    }
-}
-
-/// Limits on the work of one request.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Limits {
-    /// Most samples per request.
-    pub max_samples: u64,
-    /// Longest three-wave time span, in pulsation periods (the EP period
-    /// `2π/ω_P` stands in at the homoclinic point).
-    pub max_pulsation_periods: f64,
-    /// Longest span of the cubic and full models, in pendular periods `2π/ω_R`.
-    pub max_pendular_periods: f64,
-    /// Time a request may take, in seconds: requests whose predicted cost
-    /// ([`predicted_seconds`]) exceeds it are refused before any work.
-    pub time_budget_s: f64,
-}
-
-impl Limits {
-    /// The service's default limits (its flags' defaults): 100 000 samples,
-    /// 10 000 pulsation periods, 100 000 pendular periods, 10 s.
-    pub const DEFAULT: Limits = Limits {
-        max_samples: 100_000,
-        max_pulsation_periods: 10_000.0,
-        max_pendular_periods: 100_000.0,
-        time_budget_s: 10.0,
-    };
-}
-
-impl Default for Limits {
-    fn default() -> Self {
-        Limits::DEFAULT
-    }
-}
-
-/// Conservative cost per unit of work, in seconds, twice what
-/// `cargo bench --bench trajectory` measured on the 2-core development VM
-/// (see BENCHMARKS.md): per sample (analytic solution and output), per
-/// pulsation period of DOP853 on the three-wave equations, per pendular
-/// period of DOP853 on the cubic and full models.
-const COST_PER_SAMPLE_S: f64 = 2.0e-6;
-const COST_PER_PULSATION_PERIOD_S: f64 = 25e-6;
-const COST_PER_PENDULAR_PERIOD_S: f64 = 40e-6;
-
 /// DOP853 intervals are cut at multiples of this many periods (pulsation
 /// periods for the three-wave equations, pendular periods `2π/ω_R` for the
 /// cubic and full models): a few hundred steps each, so the steps held per
 /// interval stay few and far below the integrator's step limit.
 const CHUNK_PULSATION_PERIODS: f64 = 4.0;
 const CHUNK_PENDULAR_PERIODS: f64 = 16.0;
-
-/// Predicted run time of a request: samples, plus integration span for the
-/// numerical methods.
-pub fn predicted_seconds(samples: usize, method: Method, model: Model, span_periods: f64) -> f64 {
-    let integration = match (model, method) {
-        (Model::ThreeWave, Method::Analytic) => 0.0,
-        (Model::ThreeWave, Method::Numerical) => span_periods * COST_PER_PULSATION_PERIOD_S,
-        (Model::Cubic | Model::Full, _) => span_periods * COST_PER_PENDULAR_PERIOD_S,
-    };
-    samples as f64 * COST_PER_SAMPLE_S + integration
-}
 
 /// The columns of a trajectory, one entry per sample time.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -198,7 +114,8 @@ pub struct Trajectory {
     pub series: Series,
 }
 
-/// A trajectory request, validated piecewise by [`compute`].
+/// A trajectory request. Its parts are valid on their own; [`compute`]
+/// checks how they combine (model and method, model and state) and the limits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrajectoryRequest {
     /// Initial state.
@@ -231,186 +148,237 @@ pub fn amplitudes_at_turning_point(inv: &Invariants) -> Result<Amplitudes, Solve
     )?)
 }
 
-/// Compute a trajectory within `limits`.
+/// Compute a trajectory within `limits`: resolve the request into a plan,
+/// admit it (limits and predicted cost, before any work), integrate, and add
+/// the bob's columns.
+///
+/// Errors name the solver's inputs: `model`, `method`, `omega_z` (of the
+/// bob), `times`, `t_end`, `periods` (whichever set the span), `samples`.
 pub fn compute(request: &TrajectoryRequest, limits: &Limits) -> Result<Trajectory, SolverError> {
-    let model = request.model;
-    let method =
-        match (model, request.method) {
+    let plan = Plan::resolve(request)?;
+    limits::admit_samples(
+        limits,
+        request.times.sample_count(),
+        request.times.count_field(),
+    )?;
+    let times = request.times.resolve(plan.envelope.period)?;
+    let t_end = times.last().copied().unwrap_or(0.0);
+    limits::admit(
+        limits,
+        (plan.model, plan.method),
+        times.len(),
+        (t_end, plan.span_unit()),
+        request.times.span_field(),
+    )?;
+    let mut series = plan.integrate(&times)?;
+    if let Some(params) = plan.reconstructed_bob {
+        series.physical = Some(reconstruct_bob(&params, &series));
+    }
+    Ok(Trajectory {
+        model: plan.model,
+        method: plan.method,
+        envelope: plan.envelope,
+        series,
+    })
+}
+
+/// What is integrated, and how.
+#[derive(Debug, Clone, Copy)]
+enum Integration {
+    /// The closed-form three-wave solution from these amplitudes.
+    Analytic(Amplitudes),
+    /// DOP853 on the three-wave equations from these amplitudes.
+    ThreeWave(Amplitudes),
+    /// DOP853 on the cubic equations of motion of this bob.
+    Cubic(PendulumState),
+    /// DOP853 on the exact equations of motion of this bob.
+    Full(PendulumState),
+}
+
+/// A request resolved into what to integrate, with the envelope of its
+/// initial three-wave state.
+#[derive(Debug, Clone)]
+struct Plan {
+    model: Model,
+    method: Method,
+    integration: Integration,
+    /// The spring whose bob is reconstructed from a three-wave solution
+    /// (ModSolA–C), when the state was a bob.
+    reconstructed_bob: Option<pendulum::PendulumParams>,
+    envelope: Envelope,
+}
+
+impl Plan {
+    fn resolve(request: &TrajectoryRequest) -> Result<Plan, SolverError> {
+        let model = request.model;
+        let method = match (model, request.method) {
             (Model::ThreeWave, m) => m.unwrap_or(Method::Analytic),
             (_, None | Some(Method::Numerical)) => Method::Numerical,
             (_, Some(Method::Analytic)) => return Err(invalid(
                 "method",
-                "the cubic and full models have no closed-form solution: use method \"numerical\""
+                "the cubic and full models have no closed-form solution: use the numerical method"
                     .to_string(),
             )),
         };
-    let (amplitudes, pendulum, given) = match &request.state {
-        InitialState::Amplitudes(a) => (*a, None, None),
-        InitialState::Invariants(i) => (amplitudes_at_turning_point(i)?, None, Some(*i)),
-        InitialState::Pendulum(p) => (p.amplitudes()?, Some(*p), None),
-    };
-    if model != Model::ThreeWave && pendulum.is_none() {
-        return Err(invalid(
-            "model",
-            "the cubic and full models need a physical state: give `state.pendulum`".to_string(),
-        ));
-    }
-    if let (Model::ThreeWave, Some(p)) = (model, &pendulum) {
-        if !p.params.is_resonant() {
-            return Err(invalid(
-                "state.pendulum.omega_z",
-                "the three-wave model assumes exact resonance ω_Z = 2ω_R: omega_z detunes only the cubic and full models".to_string(),
-            ));
-        }
-    }
-    let invariants = match given {
-        Some(i) => i,
-        None => amplitudes.invariants()?,
-    };
-    let envelope = Envelope::new(&invariants, Alpha::default())?;
-    let times = sample_times(&request.times, &envelope, limits)?;
-    let t_end = times.last().copied().unwrap_or(0.0);
-    let span_periods = match model {
-        Model::ThreeWave => {
-            let reference = reference_period(&envelope);
-            if t_end > limits.max_pulsation_periods * reference {
+        let (amplitudes, bob, given) = match &request.state {
+            InitialState::Amplitudes(a) => (*a, None, None),
+            InitialState::Invariants(i) => (amplitudes_at_turning_point(i)?, None, Some(*i)),
+            InitialState::Pendulum(p) => (p.amplitudes()?, Some(*p), None),
+        };
+        let integration = match (model, method, bob) {
+            (Model::ThreeWave, _, Some(p)) if !p.params.is_resonant() => {
                 return Err(invalid(
-                    "t_end",
-                    format!(
-                        "the time span {t_end} exceeds the limit of {} pulsation periods (period {reference})",
-                        limits.max_pulsation_periods
-                    ),
-                ));
+                    "omega_z",
+                    "the three-wave model assumes exact resonance ω_Z = 2ω_R: omega_z detunes only the cubic and full models".to_string(),
+                ))
             }
-            t_end / reference
-        }
-        Model::Cubic | Model::Full => {
-            let p = pendulum
-                .map(|p| p.params)
-                .ok_or_else(|| invalid("model", String::new()))?;
-            let pendular = 2.0 * PI / p.omega_r;
-            if t_end > limits.max_pendular_periods * pendular {
+            (Model::ThreeWave, Method::Analytic, _) => Integration::Analytic(amplitudes),
+            (Model::ThreeWave, Method::Numerical, _) => Integration::ThreeWave(amplitudes),
+            (Model::Cubic, _, Some(p)) => Integration::Cubic(p),
+            (Model::Full, _, Some(p)) => Integration::Full(p),
+            (Model::Cubic | Model::Full, _, None) => {
                 return Err(invalid(
-                    "t_end",
-                    format!(
-                        "the time span {t_end} exceeds the limit of {} pendular periods (2π/ω_R = {pendular})",
-                        limits.max_pendular_periods
-                    ),
-                ));
+                    "model",
+                    "the cubic and full models integrate the bob's equations of motion: they need the bob's state (or a spring for the amplitudes)".to_string(),
+                ))
             }
-            t_end / pendular
-        }
-    };
-    let predicted = predicted_seconds(times.len(), method, model, span_periods);
-    if predicted > limits.time_budget_s {
-        return Err(invalid(
-            "t_end",
-            format!(
-                "this request is predicted to take about {predicted:.1} s, over the request time limit of {} s: ask for fewer samples or a shorter span",
-                limits.time_budget_s
-            ),
-        ));
+        };
+        let invariants = match given {
+            Some(i) => i,
+            None => amplitudes.invariants()?,
+        };
+        Ok(Plan {
+            model,
+            method,
+            integration,
+            reconstructed_bob: bob.filter(|_| model == Model::ThreeWave).map(|p| p.params),
+            envelope: Envelope::new(&invariants, Alpha::default())?,
+        })
     }
-    let series = match (model, method) {
-        (Model::ThreeWave, Method::Analytic) => {
-            let solution = AnalyticThreeWave::new(&amplitudes)?;
-            let mut series = Series::with_capacity(times.len());
-            for &t in &times {
-                let p = solution.at(t)?;
-                series.t.push(t);
-                series.a.push(p.a);
-                series.b.push(p.b);
-                series.c.push(p.c);
-                series.phi.push(p.phi);
+
+    /// The unit in which the span is limited: the pulsation period (the EP
+    /// period at the homoclinic orbit) for the three-wave model, the pendular
+    /// period `2π/ω_R` for the bob's equations.
+    fn span_unit(&self) -> f64 {
+        match self.integration {
+            Integration::Analytic(_) | Integration::ThreeWave(_) => {
+                reference_period(&self.envelope)
             }
-            series
+            Integration::Cubic(p) | Integration::Full(p) => 2.0 * PI / p.params.omega_r,
         }
-        (Model::ThreeWave, Method::Numerical) => {
-            let y0 = PhaseState::from([
-                amplitudes.a.re,
-                amplitudes.a.im,
-                amplitudes.b.re,
-                amplitudes.b.im,
-                amplitudes.c.re,
-                amplitudes.c.im,
-            ]);
-            let chunk = CHUNK_PULSATION_PERIODS * reference_period(&envelope);
-            let mut swing_plane = ContinuousArg::default();
-            let samples = integrate_sampled(&ThreeWaveModel, y0, 0.0, &times, chunk, |_, y| {
-                swing_plane.follow(Complex64::new(y[0], y[1]) * Complex64::new(y[2], -y[3]))
-            })?;
-            let mut series = Series::with_capacity(times.len());
-            for (t, (y, psi)) in times.iter().zip(&samples) {
-                series.t.push(*t);
-                series.a.push(Complex64::new(y[0], y[1]));
-                series.b.push(Complex64::new(y[2], y[3]));
-                series.c.push(Complex64::new(y[4], y[5]));
-                series.phi.push(0.5 * psi);
-            }
-            series
-        }
-        (Model::Cubic | Model::Full, _) => {
-            let p = pendulum.ok_or_else(|| invalid("model", String::new()))?;
-            let chunk = CHUNK_PENDULAR_PERIODS * 2.0 * PI / p.params.omega_r;
-            let mut swing_plane = ContinuousArg::default();
-            let mut follow = |t: f64, y: &PhaseState| {
-                let (a, b, _) = p.params.demodulate(y, t);
-                swing_plane.follow(a * b.conj())
-            };
-            let samples = if model == Model::Cubic {
-                integrate_sampled(&CubicModel(p.params), p.y0, 0.0, &times, chunk, &mut follow)?
-            } else {
-                integrate_sampled(&FullModel(p.params), p.y0, 0.0, &times, chunk, &mut follow)?
-            };
-            let mut series = Series::with_capacity(times.len());
-            for (t, (y, psi)) in times.iter().zip(&samples) {
-                let (a, b, c) = p.params.demodulate(y, *t);
-                series.t.push(*t);
-                series.a.push(a);
-                series.b.push(b);
-                series.c.push(c);
-                series.phi.push(0.5 * psi);
-            }
-            let states: Vec<PhaseState> = samples.into_iter().map(|(y, _)| y).collect();
-            let energy = states
-                .iter()
-                .map(|y| {
-                    if model == Model::Cubic {
-                        p.params.energy_cubic(y)
-                    } else {
-                        p.params.energy_full(y)
-                    }
-                })
-                .collect();
-            series.physical = Some(Physical {
-                energy,
-                lz: states.iter().map(lz).collect(),
-                states,
-            });
-            series
-        }
-    };
-    let mut series = series;
-    if let (Model::ThreeWave, Some(p)) = (model, &pendulum) {
-        // The bob reconstructed from the envelope (ModSolA–C).
-        let states: Vec<PhaseState> = (0..series.t.len())
-            .map(|i| {
-                p.params
-                    .reconstruct(series.a[i], series.b[i], series.c[i], series.t[i])
-            })
-            .collect();
-        series.physical = Some(Physical {
-            energy: states.iter().map(|y| p.params.energy_cubic(y)).collect(),
-            lz: states.iter().map(lz).collect(),
-            states,
-        });
     }
-    Ok(Trajectory {
-        model,
-        method,
-        envelope,
-        series,
-    })
+
+    fn integrate(&self, times: &[f64]) -> Result<Series, SolverError> {
+        match self.integration {
+            Integration::Analytic(a) => analytic_series(&a, times),
+            Integration::ThreeWave(a) => {
+                three_wave_series(&a, CHUNK_PULSATION_PERIODS * self.span_unit(), times)
+            }
+            Integration::Cubic(p) => bob_series(&CubicModel(p.params), &p, Model::Cubic, times),
+            Integration::Full(p) => bob_series(&FullModel(p.params), &p, Model::Full, times),
+        }
+    }
+}
+
+/// Samples of the closed-form solution.
+fn analytic_series(amplitudes: &Amplitudes, times: &[f64]) -> Result<Series, SolverError> {
+    let solution = AnalyticThreeWave::new(amplitudes)?;
+    let mut series = Series::with_capacity(times.len());
+    for &t in times {
+        let p = solution.at(t)?;
+        series.t.push(t);
+        series.a.push(p.a);
+        series.b.push(p.b);
+        series.c.push(p.c);
+        series.phi.push(p.phi);
+    }
+    Ok(series)
+}
+
+/// Samples of DOP853 on the three-wave equations, in intervals of `chunk`.
+fn three_wave_series(
+    amplitudes: &Amplitudes,
+    chunk: f64,
+    times: &[f64],
+) -> Result<Series, SolverError> {
+    let y0 = PhaseState::from([
+        amplitudes.a.re,
+        amplitudes.a.im,
+        amplitudes.b.re,
+        amplitudes.b.im,
+        amplitudes.c.re,
+        amplitudes.c.im,
+    ]);
+    let mut swing_plane = ContinuousArg::default();
+    let samples = integrate_sampled(&ThreeWaveModel, y0, 0.0, times, chunk, |_, y| {
+        swing_plane.follow(Complex64::new(y[0], y[1]) * Complex64::new(y[2], -y[3]))
+    })?;
+    let mut series = Series::with_capacity(times.len());
+    for (t, (y, psi)) in times.iter().zip(&samples) {
+        series.t.push(*t);
+        series.a.push(Complex64::new(y[0], y[1]));
+        series.b.push(Complex64::new(y[2], y[3]));
+        series.c.push(Complex64::new(y[4], y[5]));
+        series.phi.push(0.5 * psi);
+    }
+    Ok(series)
+}
+
+/// Samples of DOP853 on the bob's equations of motion (`model`: cubic or
+/// full), with the amplitudes demodulated from the bob and its energy of
+/// that model.
+fn bob_series<S>(
+    system: &S,
+    bob: &PendulumState,
+    model: Model,
+    times: &[f64],
+) -> Result<Series, SolverError>
+where
+    S: ode_solvers::System<f64, PhaseState> + Clone,
+{
+    let params = bob.params;
+    let chunk = CHUNK_PENDULAR_PERIODS * 2.0 * PI / params.omega_r;
+    let mut swing_plane = ContinuousArg::default();
+    let samples = integrate_sampled(system, bob.y0, 0.0, times, chunk, |t, y| {
+        let (a, b, _) = params.demodulate(y, t);
+        swing_plane.follow(a * b.conj())
+    })?;
+    let mut series = Series::with_capacity(times.len());
+    for (t, (y, psi)) in times.iter().zip(&samples) {
+        let (a, b, c) = params.demodulate(y, *t);
+        series.t.push(*t);
+        series.a.push(a);
+        series.b.push(b);
+        series.c.push(c);
+        series.phi.push(0.5 * psi);
+    }
+    let states: Vec<PhaseState> = samples.into_iter().map(|(y, _)| y).collect();
+    let energy = states
+        .iter()
+        .map(|y| match model {
+            Model::Cubic => params.energy_cubic(y),
+            _ => params.energy_full(y),
+        })
+        .collect();
+    series.physical = Some(Physical {
+        energy,
+        lz: states.iter().map(lz).collect(),
+        states,
+    });
+    Ok(series)
+}
+
+/// The bob reconstructed from a three-wave series (ModSolA–C), with its
+/// cubic energy.
+fn reconstruct_bob(params: &pendulum::PendulumParams, series: &Series) -> Physical {
+    let states: Vec<PhaseState> = (0..series.t.len())
+        .map(|i| params.reconstruct(series.a[i], series.b[i], series.c[i], series.t[i]))
+        .collect();
+    Physical {
+        energy: states.iter().map(|y| params.energy_cubic(y)).collect(),
+        lz: states.iter().map(lz).collect(),
+        states,
+    }
 }
 
 /// `φ = ½ arg(A B*)`, unwrapped sample to sample (each step taken in `(−π, π]`
@@ -446,118 +414,4 @@ impl ContinuousArg {
 /// homoclinic orbit).
 fn reference_period(envelope: &Envelope) -> f64 {
     envelope.period.unwrap_or(2.0 * PI / envelope.ep_frequency)
-}
-
-/// The sample times of a request, validated against the limits.
-fn sample_times(
-    spec: &TimeSpec,
-    envelope: &Envelope,
-    limits: &Limits,
-) -> Result<Vec<f64>, SolverError> {
-    let uniform = |t_start: f64,
-                   t_end: f64,
-                   samples: u64,
-                   field: &'static str|
-     -> Result<Vec<f64>, SolverError> {
-        if !(t_start.is_finite() && t_start >= 0.0) {
-            return Err(invalid(
-                "t_start",
-                format!("t_start = {t_start} must be a finite number ≥ 0"),
-            ));
-        }
-        if !(t_end.is_finite() && t_end >= 0.0) {
-            return Err(invalid(
-                field,
-                format!("{field} = {t_end} must be a finite number ≥ 0"),
-            ));
-        }
-        check_samples(samples, limits)?;
-        if samples == 1 {
-            return Ok(vec![t_start]);
-        }
-        if t_end <= t_start {
-            return Err(invalid(
-                field,
-                format!("{samples} samples need a window of positive length: the end {t_end} must exceed the start {t_start}"),
-            ));
-        }
-        let last = (samples - 1) as f64;
-        let span = t_end - t_start;
-        let times: Vec<f64> = (0..samples)
-            .map(|k| {
-                if k == samples - 1 {
-                    t_end
-                } else {
-                    t_start + span * (k as f64) / last
-                }
-            })
-            .collect();
-        if times.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(invalid(
-                field,
-                format!("{samples} samples on [{t_start}, {t_end}] are closer than the resolution of the times: ask for fewer samples or a wider window"),
-            ));
-        }
-        Ok(times)
-    };
-    match spec {
-        TimeSpec::Times(times) => {
-            check_samples(times.len() as u64, limits)?;
-            let mut previous = -1.0;
-            for &t in times {
-                if !t.is_finite() || t < 0.0 {
-                    return Err(invalid(
-                        "times",
-                        format!("times must be finite and ≥ 0, got {t}"),
-                    ));
-                }
-                if t <= previous {
-                    return Err(invalid(
-                        "times",
-                        format!("times must be strictly ascending: {t} follows {previous}"),
-                    ));
-                }
-                previous = t;
-            }
-            Ok(times.clone())
-        }
-        TimeSpec::Uniform {
-            t_start,
-            t_end,
-            samples,
-        } => uniform(*t_start, *t_end, *samples, "t_end"),
-        TimeSpec::Periods {
-            t_start,
-            periods,
-            samples,
-        } => {
-            let Some(period) = envelope.period else {
-                return Err(invalid(
-                    "periods",
-                    "the period is infinite at the homoclinic point: give t_end or times"
-                        .to_string(),
-                ));
-            };
-            if !(periods.is_finite() && *periods > 0.0) {
-                return Err(invalid(
-                    "periods",
-                    format!("periods = {periods} must be a finite number > 0"),
-                ));
-            }
-            uniform(*t_start, t_start + periods * period, *samples, "periods")
-        }
-    }
-}
-
-fn check_samples(samples: u64, limits: &Limits) -> Result<(), SolverError> {
-    if samples == 0 || samples > limits.max_samples {
-        return Err(invalid(
-            "samples",
-            format!(
-                "{samples} samples requested: between 1 and {} are allowed",
-                limits.max_samples
-            ),
-        ));
-    }
-    Ok(())
 }

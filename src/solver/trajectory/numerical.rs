@@ -132,7 +132,7 @@ where
     stepper.set_output(OutputType::Sparse);
     stepper.integrate().map_err(|e| NumericalError::Failed {
         t: t0,
-        detail: describe(&e),
+        detail: e.to_string(),
     })?;
     let mut last = None;
     for (&x, y) in stepper.x_out().iter().zip(stepper.y_out()).skip(1) {
@@ -155,10 +155,6 @@ where
             ),
         }),
     }
-}
-
-fn describe(e: &IntegrationError) -> String {
-    e.to_string()
 }
 
 #[cfg(test)]
