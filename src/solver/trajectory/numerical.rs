@@ -15,7 +15,7 @@
 //! long the interval, and the cuts do not depend on which samples are asked for.
 
 use nalgebra::SVector;
-use ode_solvers::dop_shared::{IntegrationError, OutputType};
+use ode_solvers::dop_shared::OutputType;
 use ode_solvers::{Dop853, System};
 
 /// Relative and absolute tolerance of the numerical method.
