@@ -26,12 +26,12 @@ impl From<ComplexDto> for Complex64 {
 }
 
 /// The invariants of the three-wave equations.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema, IntoParams)]
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"n": 1.0, "j": 0.3, "h": 0.05}))]
 pub struct InvariantsDto {
     /// `N = |A|²+|B|²+2|C|²`, in `[1e-100, 1e100]`.
-    #[param(minimum = 1e-100, maximum = 1e100)]
+    #[schema(minimum = 1e-100, maximum = 1e100)]
     pub n: f64,
     /// `J = |A|²−|B|²` (angular momentum), `|j| ≤ n`.
     pub j: f64,
