@@ -223,7 +223,10 @@ fn inverse_error(e: InverseError) -> ApiError {
     match e {
         InverseError::OutsideDomain { j, h, h_max } => ApiError::new(
             ErrorCode::OutsideAccessibleDomain,
-            InverseError::OutsideDomain { j, h, h_max }.to_string(),
+            format!(
+                "{} (method \"exact\")",
+                InverseError::OutsideDomain { j, h, h_max }
+            ),
         )
         .with_field("p")
         .with_details(serde_json::json!({"j": j, "h": h, "h_max": h_max, "hint": "method \"exact\" reaches this target"})),

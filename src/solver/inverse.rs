@@ -71,7 +71,7 @@ impl Target {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum InverseError {
     /// The approximate formulas land outside the accessible domain.
-    #[error("the approximate inverse (InverseJH) gives h = {h}, beyond h_max(n, j = {j}) = {h_max}: outside the accessible domain; method \"exact\" reaches this target")]
+    #[error("the approximate inverse (InverseJH) gives h = {h}, beyond h_max(n, j = {j}) = {h_max}: outside the accessible domain; the exact inverse reaches this target")]
     OutsideDomain {
         /// `J` of the approximate formula.
         j: f64,
