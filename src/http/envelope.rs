@@ -3,6 +3,7 @@
 use super::dto::{InvariantsOut, StateQuery, StateRequest, StateRequestForms};
 use super::error::{ApiError, ErrorBody};
 use super::extract::{ApiJson, ApiQuery};
+use super::responses::{JsonBodyRejections, QueryRejections, Unavailable};
 use super::AppState;
 use crate::solver::{Alpha, Envelope, Invariants, Regime};
 use axum::extract::State;
@@ -184,10 +185,9 @@ async fn respond(
     )),
     responses(
         (status = 200, description = "The envelope", body = EnvelopeResponse),
-        (status = 400, description = "Malformed JSON", body = ErrorBody),
-        (status = 413, description = "Body too large", body = ErrorBody),
-        (status = 415, description = "Not JSON", body = ErrorBody),
         (status = 422, description = "Invalid state", body = ErrorBody),
+        JsonBodyRejections,
+        Unavailable,
     )
 )]
 pub async fn envelope_post(
@@ -210,8 +210,9 @@ pub async fn envelope_post(
     params(StateQuery),
     responses(
         (status = 200, description = "The envelope", body = EnvelopeResponse),
-        (status = 400, description = "Missing, unknown or non-numeric parameter", body = ErrorBody),
         (status = 422, description = "Invalid state", body = ErrorBody),
+        QueryRejections,
+        Unavailable,
     )
 )]
 pub async fn envelope_get(

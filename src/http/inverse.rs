@@ -7,6 +7,7 @@
 use super::dto::{present, ComplexDto};
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiJson;
+use super::responses::{JsonBodyRejections, Unavailable};
 use super::AppState;
 use crate::http::error_code::ErrorCode;
 use crate::solver::inverse::{inverse_approximate, inverse_exact, Inverse, InverseError, Target};
@@ -259,10 +260,9 @@ fn inverse_error(e: InverseError) -> ApiError {
     )),
     responses(
         (status = 200, description = "Invariants, initial conditions, and the envelope they achieve", body = InverseResponse),
-        (status = 400, description = "Malformed JSON", body = ErrorBody),
-        (status = 415, description = "Not JSON", body = ErrorBody),
         (status = 422, description = "Invalid or unreachable target; approximate inverse outside the domain (with `details.h`, `details.h_max`)", body = ErrorBody),
-        (status = 503, description = "Overloaded (`overloaded`, with `Retry-After`) or over the request time limit (`timeout`)", body = ErrorBody),
+        JsonBodyRejections,
+        Unavailable,
     )
 )]
 pub async fn inverse_post(

@@ -3,6 +3,7 @@
 use super::budget::MAX_JSON_NUMBER_BYTES;
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiQuery;
+use super::responses::{QueryRejections, Unavailable};
 use super::AppState;
 use crate::solver::map::{map, Map, MapPoint, Worst};
 use crate::solver::Alpha;
@@ -245,9 +246,9 @@ impl MapResponse {
     params(MapQuery),
     responses(
         (status = 200, description = "The grid", body = MapResponse),
-        (status = 400, description = "Missing, unknown or non-numeric parameter", body = ErrorBody),
         (status = 422, description = "Grid too large or parameters out of range", body = ErrorBody),
-        (status = 503, description = "Overloaded (`overloaded`, with `Retry-After`) or over the request time limit (`timeout`)", body = ErrorBody),
+        QueryRejections,
+        Unavailable,
     )
 )]
 pub async fn map_get(

@@ -17,6 +17,7 @@ pub mod metrics;
 pub mod page;
 pub mod plot;
 pub mod precession;
+pub mod responses;
 pub mod settings;
 pub mod trajectory;
 pub mod trajectory_forms;

@@ -2,6 +2,7 @@
 
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiQuery;
+use super::responses::{QueryRejections, Unavailable};
 use super::AppState;
 use crate::http::error_code::ErrorCode;
 use crate::plot::{bloom::bloom_svg, map::map_svg, trajectory::trajectory_svg};
@@ -177,9 +178,9 @@ fn series(inv: &Invariants, t_end: f64, samples: usize) -> Result<Samples, Solve
 #[utoipa::path(get, path = "/plot/bloom.svg", operation_id = "plot_bloom_svg", tag = "plot", params(PlotStateQuery),
     responses(
         (status = 200, description = "SVG picture", content_type = "image/svg+xml", body = String),
-        (status = 400, description = "Bad query", body = ErrorBody),
         (status = 422, description = "Invalid state or target", body = ErrorBody),
-        (status = 503, description = "Overloaded (`overloaded`, with `Retry-After`) or over the request time limit (`timeout`)", body = ErrorBody),
+        QueryRejections,
+        Unavailable,
     ))]
 pub async fn bloom_get(
     State(state): State<AppState>,
@@ -231,9 +232,9 @@ pub async fn bloom_get(
 #[utoipa::path(get, path = "/plot/trajectory.svg", operation_id = "plot_trajectory_svg", tag = "plot", params(PlotStateQuery),
     responses(
         (status = 200, description = "SVG picture", content_type = "image/svg+xml", body = String),
-        (status = 400, description = "Bad query", body = ErrorBody),
         (status = 422, description = "Invalid state", body = ErrorBody),
-        (status = 503, description = "Overloaded (`overloaded`, with `Retry-After`) or over the request time limit (`timeout`)", body = ErrorBody),
+        QueryRejections,
+        Unavailable,
     ))]
 pub async fn trajectory_get(
     State(state): State<AppState>,
@@ -268,9 +269,9 @@ pub async fn trajectory_get(
 #[utoipa::path(get, path = "/plot/map.svg", operation_id = "plot_map_svg", tag = "plot", params(PlotMapQuery),
     responses(
         (status = 200, description = "SVG picture", content_type = "image/svg+xml", body = String),
-        (status = 400, description = "Bad query", body = ErrorBody),
         (status = 422, description = "Out-of-range parameter", body = ErrorBody),
-        (status = 503, description = "Overloaded (`overloaded`, with `Retry-After`) or over the request time limit (`timeout`)", body = ErrorBody),
+        QueryRejections,
+        Unavailable,
     ))]
 pub async fn map_get(
     State(state): State<AppState>,

@@ -3,6 +3,7 @@
 use super::dto::{InvariantsOut, StateQuery, StateRequest, StateRequestForms};
 use super::error::{ApiError, ErrorBody};
 use super::extract::{ApiJson, ApiQuery};
+use super::responses::{JsonBodyRejections, QueryRejections, Unavailable};
 use super::AppState;
 use crate::solver::{Alpha, Envelope, ExactForms, FormValue, Invariants};
 use axum::extract::State;
@@ -169,10 +170,9 @@ async fn respond(
     )),
     responses(
         (status = 200, description = "Exact and approximate precession", body = PrecessionResponse),
-        (status = 400, description = "Malformed JSON", body = ErrorBody),
-        (status = 413, description = "Body too large", body = ErrorBody),
-        (status = 415, description = "Not JSON", body = ErrorBody),
         (status = 422, description = "Invalid state or alpha", body = ErrorBody),
+        JsonBodyRejections,
+        Unavailable,
     )
 )]
 pub async fn precession_post(
@@ -194,8 +194,9 @@ pub async fn precession_post(
     params(StateQuery),
     responses(
         (status = 200, description = "Exact and approximate precession", body = PrecessionResponse),
-        (status = 400, description = "Missing, unknown or non-numeric parameter", body = ErrorBody),
         (status = 422, description = "Invalid state or alpha", body = ErrorBody),
+        QueryRejections,
+        Unavailable,
     )
 )]
 pub async fn precession_get(

@@ -5,6 +5,7 @@ use super::budget::MAX_JSON_NUMBER_BYTES;
 use super::dto::{present, AmplitudesDto, InvariantsDto, InvariantsOut};
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiJson;
+use super::responses::{JsonBodyRejections, Unavailable};
 use super::trajectory_forms::TrajectoryRequestForms;
 use super::AppState;
 use crate::http::error_code::ErrorCode;
@@ -456,11 +457,9 @@ impl TrajectoryRequestDto {
             (TrajectoryResponse = "application/json"),
             (String = "text/csv"),
         )),
-        (status = 400, description = "Malformed JSON or query", body = ErrorBody),
-        (status = 413, description = "Body too large", body = ErrorBody),
-        (status = 415, description = "Not JSON", body = ErrorBody),
         (status = 422, description = "Invalid state, times or limits", body = ErrorBody),
-        (status = 503, description = "Overloaded (`overloaded`, with `Retry-After`) or over the request time limit (`timeout`)", body = ErrorBody),
+        JsonBodyRejections,
+        Unavailable,
     )
 )]
 pub async fn trajectory_post(
@@ -494,11 +493,9 @@ pub async fn trajectory_post(
     )),
     responses(
         (status = 200, description = "The series as CSV: a header row of column names (those of `SeriesDto`), then one row per sample", content_type = "text/csv", body = String),
-        (status = 400, description = "Malformed JSON", body = ErrorBody),
-        (status = 413, description = "Body too large", body = ErrorBody),
-        (status = 415, description = "Not JSON", body = ErrorBody),
         (status = 422, description = "Invalid state, times or limits", body = ErrorBody),
-        (status = 503, description = "Overloaded (`overloaded`, with `Retry-After`) or over the request time limit (`timeout`)", body = ErrorBody),
+        JsonBodyRejections,
+        Unavailable,
     )
 )]
 pub async fn trajectory_csv_post(
