@@ -8,7 +8,7 @@ use swinging_spring::solver::map::map;
 use swinging_spring::solver::trajectory::{
     compute, InitialState, Limits, Method, Model, TimeSpec, TrajectoryRequest,
 };
-use swinging_spring::solver::{h_max, Alpha, Invariants};
+use swinging_spring::solver::{h_max, Alpha, Invariants, Scale};
 
 fn bench(c: &mut Criterion) {
     let limits = Limits::default();
@@ -41,7 +41,7 @@ fn bench(c: &mut Criterion) {
     group.sample_size(10);
     for side in [50u64, 100, 200, 400] {
         group.bench_with_input(BenchmarkId::from_parameter(side), &side, |b, &side| {
-            b.iter(|| black_box(map(1.0, side, side, Alpha::default()).expect("map")))
+            b.iter(|| black_box(map(Scale::ONE, side, side, Alpha::default()).expect("map")))
         });
     }
     group.finish();

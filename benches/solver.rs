@@ -103,7 +103,7 @@ fn bench(c: &mut Criterion) {
         |b| {
             b.iter(|| {
                 black_box(swinging_spring::solver::map::map(
-                    1.0,
+                    swinging_spring::solver::Scale::ONE,
                     200,
                     200,
                     Alpha::default(),

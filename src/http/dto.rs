@@ -3,7 +3,7 @@
 
 use super::error::ApiError;
 use crate::http::error_code::ErrorCode;
-use crate::solver::{Alpha, Amplitudes, Envelope, Invariants};
+use crate::solver::{Alpha, Amplitudes, Envelope, Invariants, Scale};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 use utoipa::{IntoParams, ToSchema};
@@ -175,11 +175,19 @@ impl StateQuery {
     }
 }
 
-fn parse_alpha(alpha: Option<f64>) -> Result<Alpha, ApiError> {
+/// The optional `alpha` of a request: absent is the paper's 0.458. The one
+/// parser of `alpha` for every resource (errors name `alpha`).
+pub fn parse_alpha(alpha: Option<f64>) -> Result<Alpha, ApiError> {
     alpha
         .map(Alpha::new)
         .transpose()
         .map(Option::unwrap_or_default)
+        .map_err(|e| ApiError::invalid("", e))
+}
+
+/// The optional scale `n` of a request (absent: `N = 1`; errors name `n`).
+pub fn parse_scale(n: Option<f64>) -> Result<Scale, ApiError> {
+    n.map_or(Ok(Scale::ONE), Scale::new)
         .map_err(|e| ApiError::invalid("", e))
 }
 

@@ -4,7 +4,7 @@
 // `minimum`/`maximum` take literals only.
 #![allow(clippy::approx_constant)]
 
-use super::dto::{present, ComplexDto};
+use super::dto::{parse_alpha, parse_scale, present, ComplexDto};
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiJson;
 use super::responses::{JsonBodyRejections, Unavailable};
@@ -291,14 +291,8 @@ pub async fn inverse_post(
         }
         ApiError::invalid("", e)
     })?;
-    let alpha = request
-        .alpha
-        .map(Alpha::new)
-        .transpose()
-        .map_err(|e| ApiError::invalid("", e))?
-        .unwrap_or_default();
-    let n = request.n;
-    crate::solver::Invariants::new(n, 0.0, 0.0).map_err(|e| ApiError::invalid("", e))?;
+    let alpha = parse_alpha(request.alpha)?;
+    let n = parse_scale(Some(request.n))?;
     let spring = request
         .pendulum
         .map(|s| PendulumParams::new(s.g, s.length, None))
@@ -307,11 +301,11 @@ pub async fn inverse_post(
     let method = request.method.unwrap_or(InverseMethod::Exact);
     // The target as requested (degrees echoed exactly when given in degrees).
     let target_out = EnvelopeTarget {
-        p: target.p,
-        precession_rad: target.precession_rad,
+        p: target.p(),
+        precession_rad: target.precession_rad(),
         precession_deg: request
             .precession_deg
-            .unwrap_or(target.precession_rad.to_degrees()),
+            .unwrap_or(target.precession_rad().to_degrees()),
     };
     state
         .solver

@@ -1,12 +1,12 @@
 //! `/map`: the grid of the paper's contour figures, as data.
 
 use super::budget::MAX_JSON_NUMBER_BYTES;
+use super::dto::{parse_alpha, parse_scale};
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiQuery;
 use super::responses::{QueryRejections, Unavailable};
 use super::AppState;
 use crate::solver::map::{map, Map, MapPoint, Worst};
-use crate::solver::Alpha;
 use axum::extract::State;
 use axum::http::header;
 use axum::response::{IntoResponse, Response};
@@ -255,14 +255,9 @@ pub async fn map_get(
     State(state): State<AppState>,
     ApiQuery(query): ApiQuery<MapQuery>,
 ) -> Result<Response, ApiError> {
-    let alpha = query
-        .alpha
-        .map(Alpha::new)
-        .transpose()
-        .map_err(|e| ApiError::invalid("", e))?
-        .unwrap_or_default();
+    let alpha = parse_alpha(query.alpha)?;
+    let n = parse_scale(query.n)?;
     crate::solver::map::check_grid(query.nj, query.nh).map_err(|e| ApiError::invalid("", e))?;
-    let n = query.n.unwrap_or(1.0);
     let reservation = state
         .responses
         .reserve(predicted_bytes(query.nj * query.nh), "nj")?;

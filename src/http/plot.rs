@@ -1,5 +1,6 @@
 //! `/plot/*.svg`: the paper's pictures, recomputed on demand.
 
+use super::dto::{parse_alpha, parse_scale};
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiQuery;
 use super::responses::{QueryRejections, Unavailable};
@@ -47,7 +48,8 @@ pub struct PlotStateQuery {
 
 impl PlotStateQuery {
     fn invariants(&self) -> Result<Invariants, ApiError> {
-        let n = self.n.unwrap_or(1.0);
+        let scale = parse_scale(self.n)?;
+        let n = scale.n();
         match (self.j, self.h, self.p, self.precession_deg) {
             (Some(j), Some(h), None, None) => {
                 Invariants::new(n, j, h).map_err(|e| ApiError::invalid("", e))
@@ -60,7 +62,7 @@ impl PlotStateQuery {
                         .to_radians(),
                 )
                 .map_err(|e| ApiError::invalid("", e))?;
-                let inverse = inverse_exact(n, target, Alpha::default()).map_err(|e| {
+                let inverse = inverse_exact(scale, target, Alpha::default()).map_err(|e| {
                     ApiError::new(ErrorCode::UnreachableTarget, e.to_string()).with_field("p")
                 })?;
                 Ok(inverse.invariants)
@@ -290,14 +292,8 @@ pub async fn map_get(
             ));
         }
     }
-    let alpha = q
-        .alpha
-        .map(Alpha::new)
-        .transpose()
-        .map_err(|e| ApiError::invalid("", e))?
-        .unwrap_or_default();
-    let n = q.n.unwrap_or(1.0);
-    Invariants::new(n, 0.0, 0.0).map_err(|e| ApiError::invalid("", e))?;
+    let alpha = parse_alpha(q.alpha)?;
+    let n = parse_scale(q.n)?;
     // Every parameter is checked, even those the regimes diagram does not use.
     if q.quantity == Quantity::Regimes {
         return Ok(svg(
@@ -340,7 +336,7 @@ pub async fn map_get(
                 .iter()
                 .map(|row| row.iter().map(pick).collect())
                 .collect();
-            map_svg(n, &m.j, &m.h_max, &m.u, &values, title, unit).map_err(plot_failed)
+            map_svg(n.n(), &m.j, &m.h_max, &m.u, &values, title, unit).map_err(plot_failed)
         })
         .await?;
     Ok(svg(body))

@@ -19,7 +19,7 @@
 //! refused (every such `Δφ` is approached as `P → 1`).
 
 use super::error::{InvalidInput, InvalidKind, SolverError};
-use super::state::{h_max, Invariants};
+use super::state::{h_max, Invariants, Scale};
 use super::tol::H_MAX_ACCEPT_REL;
 use super::{Alpha, Envelope};
 use std::f64::consts::FRAC_PI_2;
@@ -29,13 +29,11 @@ pub const INVERSE_TOL: f64 = 1e-13;
 /// Iteration cap of the Newton and bracketing solves.
 pub const INVERSE_MAX_ITER: u32 = 80;
 
-/// A validated target envelope.
+/// A validated target envelope: `P ∈ [0, 1]`, `|Δφ| ≤ π/2`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Target {
-    /// Pulsation amplitude `P ∈ [0, 1]`.
-    pub p: f64,
-    /// Precession per pulsation, `|Δφ| ≤ π/2`.
-    pub precession_rad: f64,
+    p: f64,
+    precession_rad: f64,
 }
 
 impl Target {
@@ -64,6 +62,16 @@ impl Target {
             p,
             precession_rad: d,
         })
+    }
+
+    /// Pulsation amplitude `P`.
+    pub fn p(&self) -> f64 {
+        self.p
+    }
+
+    /// Precession per pulsation `Δφ`, radians.
+    pub fn precession_rad(&self) -> f64 {
+        self.precession_rad
     }
 }
 
@@ -107,7 +115,12 @@ pub struct Inverse {
 }
 
 /// eq. (InverseJH).
-pub fn inverse_approximate(n: f64, target: Target, alpha: Alpha) -> Result<Inverse, InverseError> {
+pub fn inverse_approximate(
+    scale: Scale,
+    target: Target,
+    alpha: Alpha,
+) -> Result<Inverse, InverseError> {
+    let n = scale.n();
     let (p, d) = (target.p, target.precession_rad);
     let j = n * (1.0 - p) * d.sin();
     let z0 = 0.5 * (n + alpha.value() * j.abs());
@@ -130,7 +143,8 @@ fn forward(j: f64, theta: f64) -> Result<(f64, f64), InverseError> {
 }
 
 /// The exact inverse.
-pub fn inverse_exact(n: f64, target: Target, alpha: Alpha) -> Result<Inverse, InverseError> {
+pub fn inverse_exact(scale: Scale, target: Target, alpha: Alpha) -> Result<Inverse, InverseError> {
+    let n = scale.n();
     let sign = if target.precession_rad < 0.0 {
         -1.0
     } else {

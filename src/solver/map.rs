@@ -4,7 +4,7 @@
 //! best (the paper found 0.458 by experiment).
 
 use super::error::{InvalidInput, InvalidKind, SolverError};
-use super::state::{h_max, Invariants};
+use super::state::{h_max, Invariants, Scale};
 use super::{Alpha, Envelope};
 use rayon::prelude::*;
 use std::f64::consts::SQRT_2;
@@ -102,9 +102,9 @@ pub fn check_grid(nj: u64, nh: u64) -> Result<(), InvalidInput> {
 }
 
 /// Compute the map (rows in parallel with rayon).
-pub fn map(n: f64, nj: u64, nh: u64, alpha: Alpha) -> Result<Map, SolverError> {
+pub fn map(scale: Scale, nj: u64, nh: u64, alpha: Alpha) -> Result<Map, SolverError> {
     check_grid(nj, nh)?;
-    Invariants::new(n, 0.0, 0.0)?;
+    let n = scale.n();
     let (nj, nh) = (nj as usize, nh as usize);
     let j: Vec<f64> = (0..nj)
         .map(|i| n * (i + 1) as f64 / (nj + 1) as f64)
@@ -310,7 +310,7 @@ mod tests {
     #[test]
     fn certified_search_matches_the_full_search() {
         for (nj, nh) in [(2, 2), (3, 50), (50, 3), (40, 40), (97, 61)] {
-            let m = map(1.0, nj, nh, Alpha::default()).expect("map");
+            let m = map(Scale::ONE, nj, nh, Alpha::default()).expect("map");
             let all: Vec<Candidate> = m
                 .points
                 .iter()

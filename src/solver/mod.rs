@@ -20,4 +20,4 @@ pub use envelope::Envelope;
 pub use error::{InvalidInput, InvalidKind, SolverError};
 pub use precession::{Approximations, ExactForms, FormValue};
 pub use regime::Regime;
-pub use state::{h_max, Amplitudes, Invariants};
+pub use state::{h_max, Amplitudes, Invariants, Scale};

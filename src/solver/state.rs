@@ -94,6 +94,38 @@ impl Invariants {
     }
 }
 
+/// The scale `N` of a state on its own, validated: what the inverse and the
+/// map start from before `J` and `H` are known.
+///
+/// # Domain
+/// `n ∈ [N_MIN, N_MAX] = [1e-100, 1e100]`, finite. Errors name `n`.
+///
+/// # Examples
+/// ```
+/// use swinging_spring::solver::Scale;
+/// assert_eq!(Scale::new(2.0).unwrap().n(), 2.0);
+/// assert_eq!(Scale::new(0.0).unwrap_err().field, "n");
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scale(f64);
+
+impl Scale {
+    /// `N = 1`, the paper's normalisation.
+    pub const ONE: Scale = Scale(1.0);
+
+    /// Validate `n`.
+    pub fn new(n: f64) -> Result<Scale, InvalidInput> {
+        let n = InvalidInput::finite("n", n)?;
+        check_n_range("n", n)?;
+        Ok(Scale(n))
+    }
+
+    /// `N`.
+    pub fn n(self) -> f64 {
+        self.0
+    }
+}
+
 fn check_n_range(field: &'static str, n: f64) -> Result<(), InvalidInput> {
     if !(N_MIN..=N_MAX).contains(&n) {
         return Err(InvalidInput::new(

@@ -3,7 +3,7 @@
 
 use swinging_spring::solver::inverse::{inverse_approximate, inverse_exact, InverseError, Target};
 use swinging_spring::solver::trajectory::amplitudes_at_turning_point;
-use swinging_spring::solver::{Alpha, Envelope};
+use swinging_spring::solver::{Alpha, Envelope, Scale};
 
 /// The exact forward solve from the initial amplitudes the service returns
 /// (`|C(0)|² = C2²`, real phases): `(P, Δφ)`.
@@ -18,10 +18,11 @@ fn achieved(inv: &swinging_spring::solver::Invariants) -> (f64, f64) {
 fn fig_blooms_targets() {
     for deg in [10.0f64, 20.0, 30.0, 45.0, 60.0, 90.0] {
         let target = Target::new(0.9, deg.to_radians()).expect("target");
-        let approx = inverse_approximate(1.0, target, Alpha::default()).expect("inside the domain");
+        let approx =
+            inverse_approximate(Scale::ONE, target, Alpha::default()).expect("inside the domain");
         let (p, _) = achieved(&approx.invariants);
         assert!((p - 0.9).abs() <= 0.02 * 0.9, "{deg}°: approximate P = {p}");
-        let exact = inverse_exact(1.0, target, Alpha::default()).expect("exact");
+        let exact = inverse_exact(Scale::ONE, target, Alpha::default()).expect("exact");
         let (p, d) = achieved(&exact.invariants);
         assert!(
             (p - 0.9).abs() <= 1e-10 && (d - deg.to_radians()).abs() <= 1e-10,
@@ -48,10 +49,10 @@ fn exact_inverse_round_trips_over_a_grid() {
             0.5, 1.0, 5.0, 10.0, 20.0, 30.0, 45.0, 60.0, 75.0, 85.0, 89.0, 89.9, -30.0,
         ] {
             let target = Target::new(p, f64::to_radians(deg)).expect("target");
-            let exact = inverse_exact(1.0, target, Alpha::default())
+            let exact = inverse_exact(Scale::ONE, target, Alpha::default())
                 .unwrap_or_else(|e| panic!("P={p} Δφ={deg}°: {e}"));
             let (ap, ad) = achieved(&exact.invariants);
-            let err = (ap - p).abs().max((ad - target.precession_rad).abs());
+            let err = (ap - p).abs().max((ad - target.precession_rad()).abs());
             if err > worst {
                 worst_at = format!("P={p} Δφ={deg}°");
             }
@@ -60,7 +61,7 @@ fn exact_inverse_round_trips_over_a_grid() {
             let env = Envelope::new(&exact.invariants, Alpha::default()).expect("envelope");
             let direct = (env.p - p)
                 .abs()
-                .max((env.precession_rad - target.precession_rad).abs());
+                .max((env.precession_rad - target.precession_rad()).abs());
             worst_direct = worst_direct.max(direct);
             assert!(direct <= 1e-12, "P={p} Δφ={deg}°: residual {direct:e}");
             most_iterations = most_iterations.max(exact.iterations);
@@ -69,13 +70,13 @@ fn exact_inverse_round_trips_over_a_grid() {
                 "P={p} Δφ={deg}°: achieved ({ap}, {ad}), error {err:e}"
             );
             approx_total += 1;
-            match inverse_approximate(1.0, target, Alpha::default()) {
+            match inverse_approximate(Scale::ONE, target, Alpha::default()) {
                 Ok(a) => {
                     let (ap, ad) = achieved(&a.invariants);
                     approx_dp = approx_dp.max((ap - p).abs());
-                    approx_dphi = approx_dphi.max((ad - target.precession_rad).abs());
+                    approx_dphi = approx_dphi.max((ad - target.precession_rad()).abs());
                     row_dp = row_dp.max((ap - p).abs());
-                    row_dphi = row_dphi.max((ad - target.precession_rad).abs());
+                    row_dphi = row_dphi.max((ad - target.precession_rad()).abs());
                 }
                 Err(InverseError::OutsideDomain { .. }) => {
                     approx_outside += 1;
@@ -102,7 +103,7 @@ fn edges_of_the_target_set() {
     use std::f64::consts::FRAC_PI_2;
     // Δφ = 90°: H = 0, J = N(1 − P), exactly.
     let e = inverse_exact(
-        2.0,
+        Scale::new(2.0).expect("n"),
         Target::new(0.3, FRAC_PI_2).expect("t"),
         Alpha::default(),
     )
@@ -110,7 +111,7 @@ fn edges_of_the_target_set() {
     assert_eq!((e.invariants.j(), e.invariants.h()), (2.0 * 0.7, 0.0));
     // Δφ = −90°: the sign goes to J.
     let e = inverse_exact(
-        1.0,
+        Scale::ONE,
         Target::new(0.3, -FRAC_PI_2).expect("t"),
         Alpha::default(),
     )
@@ -119,7 +120,7 @@ fn edges_of_the_target_set() {
     // P = 0: the elliptic-parabolic edge with the EP precession.
     for deg in [5.0f64, 40.0, 80.0] {
         let e = inverse_exact(
-            1.0,
+            Scale::ONE,
             Target::new(0.0, deg.to_radians()).expect("t"),
             Alpha::default(),
         )
@@ -133,21 +134,35 @@ fn edges_of_the_target_set() {
         );
     }
     // Δφ = 0: planar.
-    let e = inverse_exact(1.0, Target::new(0.4, 0.0).expect("t"), Alpha::default()).expect("ok");
+    let e = inverse_exact(
+        Scale::ONE,
+        Target::new(0.4, 0.0).expect("t"),
+        Alpha::default(),
+    )
+    .expect("ok");
     let env = Envelope::new(&e.invariants, Alpha::default()).expect("env");
     assert_eq!(e.invariants.j(), 0.0);
     assert!((env.p - 0.4).abs() < 1e-10);
     // P = 1: the homoclinic orbit, only without precession.
-    let e = inverse_exact(1.0, Target::new(1.0, 0.0).expect("t"), Alpha::default()).expect("ok");
+    let e = inverse_exact(
+        Scale::ONE,
+        Target::new(1.0, 0.0).expect("t"),
+        Alpha::default(),
+    )
+    .expect("ok");
     assert_eq!((e.invariants.j(), e.invariants.h()), (0.0, 0.0));
     assert!(matches!(
-        inverse_exact(1.0, Target::new(1.0, 0.5).expect("t"), Alpha::default()),
+        inverse_exact(
+            Scale::ONE,
+            Target::new(1.0, 0.5).expect("t"),
+            Alpha::default()
+        ),
         Err(InverseError::Unreachable(_))
     ));
     // The paper's weak-pulsation failures of the approximate formula.
     for (p, deg) in [(0.6, 10.0f64), (0.3, 10.0), (0.3, 60.0)] {
         let r = inverse_approximate(
-            1.0,
+            Scale::ONE,
             Target::new(p, deg.to_radians()).expect("t"),
             Alpha::default(),
         );

@@ -3,11 +3,11 @@
 //! which the reference tables pin down independently.
 
 use swinging_spring::solver::map::{check_grid, map};
-use swinging_spring::solver::Alpha;
+use swinging_spring::solver::{Alpha, Scale};
 
 #[test]
 fn the_papers_numbers() {
-    let m = map(1.0, 200, 200, Alpha::default()).expect("map");
+    let m = map(Scale::ONE, 200, 200, Alpha::default()).expect("map");
     let [dgc, alternative, optimal, ep, appendix_c, p_approx] = m.worst;
     println!(
         "max errors: DGC {:.3}° at (j={:.3}, h/h_max={:.3}); alternative {:.3}° at j={:.3}; optimal {:.3}°; EP {:.1}°; Appendix C {:.3}°; p_approx {:.3}; best α {:.4} ({:.3}°)",
@@ -66,10 +66,10 @@ fn grid_limits() {
 /// only makes the worst point worse.
 #[test]
 fn best_alpha_is_a_true_minimax() {
-    let m = map(1.0, 120, 90, Alpha::default()).expect("map");
+    let m = map(Scale::ONE, 120, 90, Alpha::default()).expect("map");
     let (best, best_error_deg) = m.best_alpha;
     let worst_optimal_at = |alpha: f64| {
-        let at = map(1.0, 120, 90, Alpha::new(alpha).expect("alpha")).expect("map");
+        let at = map(Scale::ONE, 120, 90, Alpha::new(alpha).expect("alpha")).expect("map");
         at.worst[2].error.abs()
     };
     let at_best = worst_optimal_at(best);
