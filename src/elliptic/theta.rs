@@ -224,43 +224,207 @@ fn log_derivs(th: [Complex64; 4]) -> [Complex64; 3] {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    //! The public functions of both branches (direct for `t ≥ 1`, transformed
+    //! for `t < 1`) against values computed without theta functions, through
+    //! identities that hold exactly: Jacobi's `sn, cn, dn` ([`JacobiElliptic`],
+    //! itself checked against mpmath in `tests/elliptic/jacobi_table.rs`) and
+    //! `ellip`'s Carlson integrals.
 
-    /// Both branches describe the same function: at the switch they agree.
-    #[test]
-    fn direct_and_transformed_series_agree() {
-        for &t in &[0.6, 0.9, 1.0, 1.3] {
-            let z = Complex64::new(0.37, 0.41 * t);
-            let direct = log_derivs(theta1_series(z, t));
-            let tau_p = Complex64::new(0.0, 1.0 / t);
-            let [l, l1, l2] = log_derivs(theta1_series(tau_p * z, 1.0 / t));
-            let a = 2.0 * Complex64::i() * tau_p / PI;
-            let transformed = [
-                a * z + tau_p * l,
-                a + tau_p * tau_p * l1,
-                tau_p * tau_p * tau_p * l2,
-            ];
-            for k in 0..3 {
-                assert!(
-                    (direct[k] - transformed[k]).norm() < 1e-12 * direct[k].norm().max(1.0),
-                    "t={t} k={k}"
-                );
+    use super::*;
+    use crate::elliptic::{complete_e, complete_k, JacobiElliptic, JacobiValues};
+    use std::f64::consts::FRAC_PI_2;
+
+    /// Parameters `m` with exact complements `1 − m`, from `t = K′/K ≈ 5.3`
+    /// (direct series) through `t = 1` (the switch) to `t ≈ 0.10` (transformed).
+    const PARAMETERS: [f64; 9] = [
+        1.0 / 1048576.0, // 2⁻²⁰
+        0.125,
+        0.25,
+        0.375,
+        0.5,
+        0.625,
+        0.875,
+        0.99609375,                  // 1 − 2⁻⁸
+        1.0 - 1.0 / 1099511627776.0, // 1 − 2⁻⁴⁰
+    ];
+
+    /// Largest residual accepted, in units of ε relative to the scale of each
+    /// check (measured: at most 33 ε, `L′` at `z + πτ` for `t ≈ 0.10`).
+    const TOL_EPS: f64 = 128.0;
+
+    /// The same for `L″ = (θ1′/θ1)″`: the transformed branch forms it as
+    /// `θ‴/θ − 3 (θ″/θ) L + 2 L³` at `τ′z`, far off the real axis, where it is
+    /// exponentially small beside its terms (measured at `t ≈ 0.10`: 2060 ε on
+    /// the real axis, 3700 ε between `z` and `z + πτ`, relative to
+    /// `max(1, |L″|)`; `Weierstrass::wp_prime` inherits it).
+    const TOL_L2_EPS: f64 = 8192.0;
+
+    /// `K`, `E` and the functions of one parameter `m`.
+    struct OneParameter {
+        m: f64,
+        k: f64,
+        e: f64,
+        theta: Theta,
+        jacobi: JacobiElliptic,
+    }
+
+    fn parameters() -> impl Iterator<Item = OneParameter> {
+        PARAMETERS.iter().map(|&m| {
+            let (k, k_prime) = (complete_k(1.0 - m).unwrap(), complete_k(m).unwrap());
+            OneParameter {
+                m,
+                k,
+                e: complete_e(1.0 - m).unwrap(),
+                theta: Theta::new(k_prime / k),
+                jacobi: JacobiElliptic::new(m).unwrap(),
             }
-            let d4 = {
-                let [v, d] = theta4_series(z, t);
-                d / v
-            };
-            let [v2, d2] = theta2_series(tau_p * z, 1.0 / t);
-            let t4 = 2.0 * Complex64::i() * tau_p * z / PI + tau_p * d2 / v2;
-            assert!((d4 - t4).norm() < 1e-12 * d4.norm().max(1.0), "θ4 t={t}");
-            let th0 = theta1_series(Complex64::new(0.0, 0.0), t);
-            let direct3 = (th0[3] / th0[1]).re;
-            let th0p = theta1_series(Complex64::new(0.0, 0.0), 1.0 / t);
-            let trans3 = (tau_p * tau_p * th0p[3] / th0p[1] + 6.0 * Complex64::i() * tau_p / PI).re;
-            assert!(
-                (direct3 - trans3).abs() < 1e-12 * direct3.abs().max(1.0),
-                "θ1‴ t={t}"
-            );
+        })
+    }
+
+    /// Assert `|got − want| ≤ tol_eps · ε · scale` for the functions `theta`.
+    fn check_within(
+        what: &str,
+        theta: &Theta,
+        (got, want): (Complex64, Complex64),
+        scale: f64,
+        tol_eps: f64,
+    ) {
+        let err = (got - want).norm() / (f64::EPSILON * scale);
+        let branch = if theta.t() >= TRANSFORM_BELOW {
+            "direct"
+        } else {
+            "transformed"
+        };
+        assert!(
+            err <= tol_eps,
+            "{what}, t = {} ({branch}): {got} vs {want}, {err:.1} ε",
+            theta.t()
+        );
+    }
+
+    /// [`check_within`] relative to `max(1, |want|)`, within [`TOL_EPS`].
+    fn check(what: &str, theta: &Theta, got: Complex64, want: Complex64) {
+        check_within(what, theta, (got, want), want.norm().max(1.0), TOL_EPS);
+    }
+
+    fn real(x: f64) -> Complex64 {
+        Complex64::new(x, 0.0)
+    }
+
+    /// `E(am u | m)` for `0 < am u < π` from `sn, cn, dn` by Carlson's
+    /// `R_F`, `R_D` (DLMF 19.25.9), reflected through `E(π − φ) = 2E − E(φ)`.
+    fn incomplete_e(f: &JacobiValues, m: f64, e: f64) -> f64 {
+        let (c, d) = (f.cn * f.cn, f.dn * f.dn);
+        let rf = ellip::elliprf(c, d, 1.0).unwrap();
+        let rd = ellip::elliprd(c, d, 1.0).unwrap();
+        let part = f.sn * rf - m / 3.0 * f.sn * f.sn * f.sn * rd;
+        if f.cn >= 0.0 {
+            part
+        } else {
+            2.0 * e - part
         }
+    }
+
+    /// On the real axis, with `v = πu/(2K)` and `s = 2K/π`:
+    /// `L − θ4′/θ4 = s cn dn/sn` (from `sn = (θ3/θ2) θ1/θ4`, DLMF 22.2.4);
+    /// `θ4′/θ4 = s Z(u)` with `Z(u) = E(am u | m) − (E/K) u` (DLMF 22.16.32),
+    /// a difference of terms as large as `u`, so its residual is measured
+    /// relative to `s max(1, u)`; `L′ = −s² (1/sn² + E/K − 1)` and
+    /// `L″ = 2 s³ cn dn/sn³` (`℘ = e3 + (e1 − e3)/sn²` with `e1 − e3 = 1`,
+    /// DLMF 23.6.16, and `℘`, `℘′` by `L′`, `L″` as in `Weierstrass`).
+    #[test]
+    fn real_axis_matches_jacobi_functions() {
+        for p in parameters() {
+            let s = 2.0 * p.k / PI;
+            for x in [0.03, 0.2, 0.5, 0.77, 1.0, 1.6] {
+                let u = x * p.k;
+                let v = real(u / s);
+                let f = p.jacobi.eval(u);
+                let [l, l1, l2] = p.theta.log_deriv1(v);
+                let l4 = p.theta.log_deriv4(v);
+                let z = incomplete_e(&f, p.m, p.e) - p.e / p.k * u;
+                let scale = s * u.max(1.0);
+                check_within("θ4′/θ4", &p.theta, (l4, real(s * z)), scale, TOL_EPS);
+                check("L − θ4′/θ4", &p.theta, l - l4, real(s * f.cn * f.dn / f.sn));
+                let want = -s * s * (1.0 / (f.sn * f.sn) + p.e / p.k - 1.0);
+                check("L′", &p.theta, l1, real(want));
+                let want = real(2.0 * s * s * s * f.cn * f.dn / (f.sn * f.sn * f.sn));
+                check_within("L″", &p.theta, (l2, want), want.norm().max(1.0), TOL_L2_EPS);
+            }
+        }
+    }
+
+    /// `θ1‴(0)/θ1′(0) = −12 K (E − e1 K)/π²` with `e1 = (2 − m)/3`, i.e.
+    /// `η1 = E − e1 ω1` for `e1 − e3 = 1` (DLMF 23.6.13, 23.6.19 with 19.2);
+    /// `θ1(π/2)/θ1′(0) = 1/(θ3 θ4) = (π/(2K)) (1 − m)^{−1/4}` (DLMF 20.4.6,
+    /// 22.2.2).
+    #[test]
+    fn values_at_zero_and_half_period() {
+        for p in parameters() {
+            let e1 = (2.0 - p.m) / 3.0;
+            let want = -12.0 * p.k * (p.e - e1 * p.k) / (PI * PI);
+            let got = p.theta.third_over_first_at_zero();
+            check("θ1‴/θ1′", &p.theta, real(got), real(want));
+            let want = PI / (2.0 * p.k) * (1.0 - p.m).powf(-0.25);
+            let got = p.theta.ratio1(real(FRAC_PI_2));
+            check("θ1(π/2)/θ1′(0)", &p.theta, got, real(want));
+        }
+    }
+
+    /// Off the real axis, across the period strip `|Im z| ≲ πt/2`, Jacobi's
+    /// quasi-periodicity (DLMF 20.2.9, 20.2.12, with `πτ = iπt`, `q = e^{−πt}`):
+    /// `θ1(z + πτ) = −q⁻¹ e^{−2iz} θ1(z)`, likewise `θ4`, so `L` and `θ4′/θ4`
+    /// gain `−2i` and `L′`, `L″` are periodic; and
+    /// `θ4(z + πτ/2) = i q^{−1/4} e^{−iz} θ1(z)` links `θ4′/θ4` to `L`.
+    #[test]
+    fn quasi_periods_off_the_real_axis() {
+        let i = Complex64::i();
+        for p in parameters() {
+            let th = &p.theta;
+            let t = th.t();
+            let shift = Complex64::new(0.0, PI * t);
+            for (x, y) in [(0.37, 0.13), (1.1, -0.2), (-0.6, 0.31)] {
+                let z = Complex64::new(x, (y - FRAC_PI_2) * t);
+                let [l, l1, l2] = th.log_deriv1(z);
+                let [ls, l1s, l2s] = th.log_deriv1(z + shift);
+                check("L(z + πτ)", th, ls, l - 2.0 * i);
+                check("L′(z + πτ)", th, l1s, l1);
+                check_within("L″(z + πτ)", th, (l2s, l2), l2.norm().max(1.0), TOL_L2_EPS);
+                let l4 = th.log_deriv4(z);
+                check("θ4′/θ4(z + πτ)", th, th.log_deriv4(z + shift), l4 - 2.0 * i);
+                let w = z + 0.5 * shift;
+                check(
+                    "θ4′/θ4(w + πτ/2)",
+                    th,
+                    th.log_deriv4(w + 0.5 * shift),
+                    th.log_deriv1(w)[0] - i,
+                );
+                let want = -(PI * t - 2.0 * i * z).exp() * th.ratio1(z);
+                let pair = (th.ratio1(z + shift), want);
+                check_within("θ1(z + πτ)/θ1′(0)", th, pair, want.norm(), TOL_EPS);
+            }
+        }
+    }
+
+    /// At the switch `t = 1` the two branches give the same values.
+    #[test]
+    fn branches_agree_at_the_switch() {
+        let d = Theta::new(TRANSFORM_BELOW);
+        let t = Theta::new(TRANSFORM_BELOW * (1.0 - f64::EPSILON));
+        for z in [Complex64::new(0.37, 0.41), Complex64::new(1.2, -0.2)] {
+            let (a, b) = (d.log_deriv1(z), t.log_deriv1(z));
+            for k in 0..3 {
+                check("log_deriv1 at the switch", &t, b[k], a[k]);
+            }
+            check(
+                "log_deriv4 at the switch",
+                &t,
+                t.log_deriv4(z),
+                d.log_deriv4(z),
+            );
+            check("ratio1 at the switch", &t, t.ratio1(z), d.ratio1(z));
+        }
+        let (a, b) = (d.third_over_first_at_zero(), t.third_over_first_at_zero());
+        check("θ1‴/θ1′ at the switch", &t, real(b), real(a));
     }
 }
