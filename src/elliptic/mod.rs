@@ -6,9 +6,8 @@
 //! ([`Theta`]), Jacobi's zeta of complex argument ([`jacobi_zeta`]) and the
 //! Weierstrass functions ([`Weierstrass`]).
 //!
-//! The wrappers over `ellip`:
-//! function here takes the *complements* (`1 − m`, `1 − n`) as arguments
-//! instead of forming them internally: near the edges of the swinging
+//! Each wrapper over `ellip` takes the *complements* (`1 − m`, `1 − n`) as
+//! arguments instead of forming them internally: near the edges of the swinging
 //! spring's domain those complements are tiny and are known accurately from
 //! identities of the cubic, while `1 − m` formed from a rounded `m` would
 //! lose most of its digits. Accuracy is therefore that of `ellip`'s Carlson

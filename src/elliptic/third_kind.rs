@@ -7,10 +7,13 @@
 //! * [`lambda_pi_bulirsch`]: Bulirsch's general complete integral
 //!   `λ Π(n, m) = cel(kc, p, λ, λ)` with `kc = √mc`, `p = 1 − n` (DLMF 19.2.11),
 //!   `ellip::cel`: its inputs are exactly the accurate complements, and its
-//!   Gauss transformation needs about half the time of `R_J`. The production form.
+//!   Gauss transformation needs about half the time of `R_J`. The production
+//!   form wherever `mc ≥ BULIRSCH_MIN_MC`.
 //! * [`lambda_pi_carlson`]: `Π(n, m) = K + (n/3) R_J(0, mc, 1, 1 − n)`
 //!   (DLMF 19.25.2), the form `ellip::ellippi` uses, but fed with accurate
-//!   complements `mc = 1 − m` and `nc = 1 − n`.
+//!   complements `mc = 1 − m` and `nc = 1 − n`. The production form below
+//!   `BULIRSCH_MIN_MC`, where `cel` would not converge ([`lambda_pi`]
+//!   chooses), and an independent check of Bulirsch's above it.
 //! * [`lambda_pi_heuman`]: Heuman's form (A&S 17.7.14, Byrd & Friedman 410)
 //!   `Π(n, m) = K + (π/2) δ (1 − Λ0(ε, m))`, with
 //!   `δ = √(n / ((1 − n)(n − m)))`, `sin²ε = (1 − n)/mc`. In the swinging spring
@@ -23,8 +26,10 @@ use super::EllipticError;
 use ellip::{cel, elliprd, elliprf, elliprj};
 use std::f64::consts::FRAC_PI_2;
 
-/// Below this `mc = 1 − m` (`kc < 1e-30`) `ellip::cel` stops converging
-/// (measured: it fails from `kc ≈ 1e-60`); [`lambda_pi`] then uses Carlson's form.
+/// Below this `mc = 1 − m` (`kc = √mc < 1e-30`) [`lambda_pi`] uses Carlson's
+/// form. `ellip::cel` (at most ten Gauss steps) stops converging from
+/// `kc ≈ 1e-53`, i.e. `mc ≈ 1e-106` (measured with ellip 1.2.4 for `p` from
+/// 1e-300 to 1), so the switch sits well inside the range where it converges.
 pub const BULIRSCH_MIN_MC: f64 = 1e-60;
 
 /// `λ · Π(n, m)` for `nc > 0`: Bulirsch's form, or Carlson's where `m` is
@@ -79,8 +84,9 @@ pub fn lambda_pi_bulirsch(lambda: f64, nc: f64, mc: f64) -> Result<f64, Elliptic
     Ok(cel(mc.sqrt(), nc, lambda, lambda)?)
 }
 
-/// `λ · Π(n, m)` by Carlson's `R_J` (the form of `ellip::ellippi`); kept as an
-/// independent check of [`lambda_pi_bulirsch`].
+/// `λ · Π(n, m)` by Carlson's `R_J` (the form of `ellip::ellippi`): what
+/// [`lambda_pi`] uses below [`BULIRSCH_MIN_MC`], and an independent check of
+/// [`lambda_pi_bulirsch`] above it.
 ///
 /// # Parameters
 /// - `lambda`: the coefficient λ± of eq. (dphi).
