@@ -69,7 +69,9 @@ impl Envelope {
         let precession_rad = sign_factor(j, h) * precession_abs;
         let time_scale = pow2(-reduced.q); // T = T′ · 2^{−q}
         let root_scale = pow2(2 * reduced.q);
-        let period = modulus.k.map(|k| 2.0 * k / r.d13.sqrt() * time_scale);
+        let period = modulus
+            .k_complete
+            .map(|k| 2.0 * k / r.d13.sqrt() * time_scale);
         let (frequency, precession_rate) = match period {
             Some(t) => (2.0 * PI / t, precession_rad / t),
             None => (0.0, 0.0),
@@ -91,7 +93,7 @@ impl Envelope {
             precession_rad,
             precession_rate,
             m: modulus.m,
-            k_complete: modulus.k,
+            k_complete: modulus.k_complete,
             approximations: Approximations::new(
                 reduced.n,
                 sign_j(j) * reduced.j,

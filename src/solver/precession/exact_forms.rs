@@ -51,7 +51,7 @@ impl ExactForms {
         let reduced = Reduced::new(n, j, h);
         let r = roots(&reduced);
         let modulus = Modulus::new(&r)?;
-        if modulus.k.is_none() {
+        if modulus.k_complete.is_none() {
             return Ok(ExactForms {
                 weierstrass: Err(DEGENERATE_HOMOCLINIC),
                 theta: Err(DEGENERATE_HOMOCLINIC),

@@ -14,20 +14,21 @@ pub struct Modulus {
     pub m: f64,
     /// `mc = 1 − m = (C1²−C2²)/(C1²−C3²)`, from the accurate difference.
     pub mc: f64,
-    /// `K(k)`; `None` at the homoclinic point (`mc = 0`, `K = ∞`).
-    pub k: Option<f64>,
+    /// The complete integral `K(m)`; `None` at the homoclinic point (`mc = 0`,
+    /// `K = ∞`).
+    pub k_complete: Option<f64>,
 }
 
 impl Modulus {
     pub fn new(roots: &Roots) -> Result<Modulus, EllipticError> {
         let m = roots.d21 / roots.d13;
         let mc = roots.d12 / roots.d13;
-        let k = if mc > 0.0 {
+        let k_complete = if mc > 0.0 {
             Some(complete_k(mc)?)
         } else {
             None
         };
-        Ok(Modulus { m, mc, k })
+        Ok(Modulus { m, mc, k_complete })
     }
 }
 
@@ -153,7 +154,7 @@ pub fn precession_reduced(
     if n - j == 0.0 {
         return Ok(FRAC_PI_2);
     }
-    let k = modulus.k.ok_or(EllipticError(
+    let k = modulus.k_complete.ok_or(EllipticError(
         "precession: K infinite off the homoclinic point",
     ))?;
     let [plus, minus] = sides(state, roots);
@@ -186,7 +187,7 @@ mod tests {
         for &j in &[0.05, 0.2, 0.5, 0.8, 0.97] {
             for &f in &[1e-150, 1e-60, 1e-20, 1e-4, 0.01, 0.1, 0.4, 0.8, 0.99] {
                 let (_, modulus, plus, minus) = state_sides(j, f * h_max(1.0, j));
-                let k = modulus.k.expect("K");
+                let k = modulus.k_complete.expect("K");
                 let e = complete_e(modulus.mc).expect("E");
                 for side in [&plus, &minus] {
                     smallest_nc = smallest_nc.min(side.nc);

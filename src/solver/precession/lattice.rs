@@ -31,7 +31,7 @@ impl Lattice {
         roots: &Roots,
         modulus: &Modulus,
     ) -> Result<Option<Lattice>, EllipticError> {
-        let Some(k) = modulus.k else {
+        let Some(k) = modulus.k_complete else {
             return Ok(None);
         };
         if modulus.m == 0.0 {
