@@ -262,8 +262,8 @@ mod tests {
     /// `K`, `E` and the functions of one parameter `m`.
     struct OneParameter {
         m: f64,
-        k: f64,
-        e: f64,
+        k_complete: f64,
+        e_complete: f64,
         theta: Theta,
         jacobi: JacobiElliptic,
     }
@@ -273,8 +273,8 @@ mod tests {
             let (k, k_prime) = (complete_k(1.0 - m).unwrap(), complete_k(m).unwrap());
             OneParameter {
                 m,
-                k,
-                e: complete_e(1.0 - m).unwrap(),
+                k_complete: k,
+                e_complete: complete_e(1.0 - m).unwrap(),
                 theta: Theta::new(k_prime / k),
                 jacobi: JacobiElliptic::new(m).unwrap(),
             }
@@ -335,18 +335,18 @@ mod tests {
     #[test]
     fn real_axis_matches_jacobi_functions() {
         for p in parameters() {
-            let s = 2.0 * p.k / PI;
+            let s = 2.0 * p.k_complete / PI;
             for x in [0.03, 0.2, 0.5, 0.77, 1.0, 1.6] {
-                let u = x * p.k;
+                let u = x * p.k_complete;
                 let v = real(u / s);
                 let f = p.jacobi.eval(u);
                 let [l, l1, l2] = p.theta.log_deriv1(v);
                 let l4 = p.theta.log_deriv4(v);
-                let z = incomplete_e(&f, p.m, p.e) - p.e / p.k * u;
+                let z = incomplete_e(&f, p.m, p.e_complete) - p.e_complete / p.k_complete * u;
                 let scale = s * u.max(1.0);
                 check_within("θ4′/θ4", &p.theta, (l4, real(s * z)), scale, TOL_EPS);
                 check("L − θ4′/θ4", &p.theta, l - l4, real(s * f.cn * f.dn / f.sn));
-                let want = -s * s * (1.0 / (f.sn * f.sn) + p.e / p.k - 1.0);
+                let want = -s * s * (1.0 / (f.sn * f.sn) + p.e_complete / p.k_complete - 1.0);
                 check("L′", &p.theta, l1, real(want));
                 let want = real(2.0 * s * s * s * f.cn * f.dn / (f.sn * f.sn * f.sn));
                 check_within("L″", &p.theta, (l2, want), want.norm().max(1.0), TOL_L2_EPS);
@@ -362,10 +362,10 @@ mod tests {
     fn values_at_zero_and_half_period() {
         for p in parameters() {
             let e1 = (2.0 - p.m) / 3.0;
-            let want = -12.0 * p.k * (p.e - e1 * p.k) / (PI * PI);
+            let want = -12.0 * p.k_complete * (p.e_complete - e1 * p.k_complete) / (PI * PI);
             let got = p.theta.third_over_first_at_zero();
             check("θ1‴/θ1′", &p.theta, real(got), real(want));
-            let want = PI / (2.0 * p.k) * (1.0 - p.m).powf(-0.25);
+            let want = PI / (2.0 * p.k_complete) * (1.0 - p.m).powf(-0.25);
             let got = p.theta.ratio1(real(FRAC_PI_2));
             check("θ1(π/2)/θ1′(0)", &p.theta, got, real(want));
         }
