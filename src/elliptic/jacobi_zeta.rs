@@ -26,9 +26,10 @@ use super::Theta;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
-/// `Z(u | m)` for complex `u`, given `K` and `K′`.
-pub fn jacobi_zeta(u: Complex64, k: f64, k_prime: f64) -> Complex64 {
-    let theta = Theta::new(k_prime / k);
-    let s = PI / (2.0 * k);
+/// `Z(u | m)` for complex `u`, given `K = K(m)` (`k_complete`) and
+/// `K′ = K(1 − m)` (`k_complementary`).
+pub fn jacobi_zeta(u: Complex64, k_complete: f64, k_complementary: f64) -> Complex64 {
+    let theta = Theta::new(k_complementary / k_complete);
+    let s = PI / (2.0 * k_complete);
     theta.log_deriv4(u * s) * s
 }

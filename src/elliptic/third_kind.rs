@@ -42,11 +42,17 @@ pub const BULIRSCH_MIN_MC: f64 = 1e-60;
 /// let v = lambda_pi(1.0, 0.75, 0.25, 1.0, k).unwrap();
 /// assert!((v - std::f64::consts::PI).abs() < 1e-14);
 /// ```
-pub fn lambda_pi(lambda: f64, n: f64, nc: f64, mc: f64, k: f64) -> Result<f64, EllipticError> {
+pub fn lambda_pi(
+    lambda: f64,
+    n: f64,
+    nc: f64,
+    mc: f64,
+    k_complete: f64,
+) -> Result<f64, EllipticError> {
     if mc >= BULIRSCH_MIN_MC {
         lambda_pi_bulirsch(lambda, nc, mc)
     } else {
-        lambda_pi_carlson(lambda, n, nc, mc, k)
+        lambda_pi_carlson(lambda, n, nc, mc, k_complete)
     }
 }
 
@@ -92,7 +98,8 @@ pub fn lambda_pi_bulirsch(lambda: f64, nc: f64, mc: f64) -> Result<f64, Elliptic
 /// - `lambda`: the coefficient λ± of eq. (dphi).
 /// - `n`, `nc`: characteristic `n = γ²` and its complement `nc = 1 − n`.
 /// - `mc`: complementary parameter `1 − m`.
-/// - `k`: `K(m)`, already computed by the caller (it is shared by both terms).
+/// - `k_complete`: `K(m)`, already computed by the caller (it is shared by
+///   both terms).
 ///
 /// # Domain
 /// `0 ≤ n < 1`, `nc > 0`, `0 < mc ≤ 1`.
@@ -110,14 +117,14 @@ pub fn lambda_pi_carlson(
     n: f64,
     nc: f64,
     mc: f64,
-    k: f64,
+    k_complete: f64,
 ) -> Result<f64, EllipticError> {
     if !(nc > 0.0 && mc > 0.0) {
         return Err(EllipticError(
             "lambda_pi_carlson: nc and mc must be positive",
         ));
     }
-    Ok(lambda * (k + n / 3.0 * elliprj(0.0, mc, 1.0, nc)?))
+    Ok(lambda * (k_complete + n / 3.0 * elliprj(0.0, mc, 1.0, nc)?))
 }
 
 /// `λ · Π(n, m)` by Heuman's Lambda function, using `λ δ = 1`.
@@ -128,7 +135,7 @@ pub fn lambda_pi_carlson(
 /// - `sin_eps`: `sin ε = √((1 − n)/mc)` in `[0, 1]`, computed by the caller
 ///   without squaring small numbers.
 /// - `cos2_eps`: `cos²ε = (n − m)/mc` in `[0, 1]`.
-/// - `mc`: `1 − m`; `k`, `e`: `K(m)` and `E(m)`.
+/// - `mc`: `1 − m`; `k_complete`, `e_complete`: `K(m)` and `E(m)`.
 ///
 /// # Special cases
 /// `sin ε = 0` (`h = 0`): the value is exactly `π/2`, the limit of eq. (dphi).
@@ -151,11 +158,12 @@ pub fn lambda_pi_heuman(
     sin_eps: f64,
     cos2_eps: f64,
     mc: f64,
-    k: f64,
-    e: f64,
+    k_complete: f64,
+    e_complete: f64,
 ) -> Result<f64, EllipticError> {
     let rf = elliprf(cos2_eps, n, 1.0)?;
     let rd = elliprd(cos2_eps, n, 1.0)?;
     let f_inc = sin_eps * rf;
+    let (k, e) = (k_complete, e_complete);
     Ok(lambda * k + FRAC_PI_2 - e * f_inc + k * (mc / 3.0) * sin_eps.powi(3) * rd)
 }

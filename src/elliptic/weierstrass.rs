@@ -47,15 +47,16 @@ pub struct Weierstrass {
 }
 
 impl Weierstrass {
-    /// The lattice with `e1 − e3`, `K`, `K′`.
-    pub fn new(e1_minus_e3: f64, k: f64, k_prime: f64) -> Weierstrass {
+    /// The lattice with `e1 − e3`, `K = K(m)` (`k_complete`) and
+    /// `K′ = K(1 − m)` (`k_complementary`).
+    pub fn new(e1_minus_e3: f64, k_complete: f64, k_complementary: f64) -> Weierstrass {
         let root = e1_minus_e3.sqrt();
-        let omega1 = k / root;
-        let theta = Theta::new(k_prime / k);
+        let omega1 = k_complete / root;
+        let theta = Theta::new(k_complementary / k_complete);
         let eta1 = -(PI * PI / (12.0 * omega1)) * theta.third_over_first_at_zero();
         Weierstrass {
             omega1,
-            omega3_im: k_prime / root,
+            omega3_im: k_complementary / root,
             eta1,
             theta,
         }

@@ -10,10 +10,10 @@ use crate::solver::cubic::{Reduced, Roots};
 /// `K′ = ∞`).
 #[derive(Debug, Clone, Copy)]
 pub struct Lattice {
-    /// `K(m)`.
-    pub k: f64,
-    /// `K′ = K(1 − m)`.
-    pub k_prime: f64,
+    /// The complete integral `K(m)`.
+    pub k_complete: f64,
+    /// The complementary complete integral `K′ = K(1 − m)`.
+    pub k_complementary: f64,
     /// The Weierstrass functions, `ω1 = K/√(e1−e3)`, `ω3 = iK′/√(e1−e3)`.
     pub weierstrass: Weierstrass,
     /// `Im κ±`: `κ± = ω1 + i t±` on the segment from `ω1` to `ω1 + ω3`, `℘(κ±) = e±`.
@@ -31,17 +31,17 @@ impl Lattice {
         roots: &Roots,
         modulus: &Modulus,
     ) -> Result<Option<Lattice>, EllipticError> {
-        let Some(k) = modulus.k_complete else {
+        let Some(k_complete) = modulus.k_complete else {
             return Ok(None);
         };
         if modulus.m == 0.0 {
             return Ok(None);
         }
-        let k_prime = complete_k(modulus.m)?;
+        let k_complementary = complete_k(modulus.m)?;
         let n = state.n;
         let e1_minus_e3 = roots.d13 / n;
         let nu = e1_minus_e3.sqrt();
-        let weierstrass = Weierstrass::new(e1_minus_e3, k, k_prime);
+        let weierstrass = Weierstrass::new(e1_minus_e3, k_complete, k_complementary);
         let sides: [Side; 2] = sides(state, roots);
         let mut kappa_im = [0.0; 2];
         let mut d_im = [0.0; 2];
@@ -59,8 +59,8 @@ impl Lattice {
             )?;
         }
         Ok(Some(Lattice {
-            k,
-            k_prime,
+            k_complete,
+            k_complementary,
             weierstrass,
             kappa_im,
             d_im,
