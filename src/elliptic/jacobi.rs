@@ -16,8 +16,8 @@
 //! `u = r + 2kK` with `|r| ≤ K` (`K` known to about 32 digits), then, for
 //! `|r| > K/2`, the quarter-period reflection `t = K − |r|`,
 //! `sn r = cn t / dn t`, `cn r = k′ sn t / dn t`, `dn r = k′ / dn t`
-//! (DLMF 22.4.3), so the AGM only ever sees `|t| ≤ K/2`, where `cn` and `dn`
-//! are bounded away from zero. This keeps `cn` accurate to a few ulps near its
+//! (DLMF 22.4.3), so the AGM or the series only ever sees `|t| ≤ K/2`, where
+//! `cn` and `dn` are bounded away from zero. This keeps `cn` accurate to a few ulps near its
 //! zeros and `sn, cn, dn` accurate to a few ulps for `|u|` up to about
 //! `10¹⁵ K`.
 //!
@@ -317,10 +317,10 @@ impl JacobiElliptic {
         let negative = r.hi < 0.0;
         let r_abs = if negative { -r } else { r };
         let (mut sn, cn, dn) = if r_abs.hi <= 0.5 * self.quarter.hi {
-            self.agm(r_abs.to_f64())
+            self.sn_cn_dn_reduced(r_abs.to_f64())
         } else {
             let t = (self.quarter - r_abs).to_f64();
-            let (sn_t, cn_t, dn_t) = self.agm(t);
+            let (sn_t, cn_t, dn_t) = self.sn_cn_dn_reduced(t);
             (cn_t / dn_t, self.k_prime * sn_t / dn_t, self.k_prime / dn_t)
         };
         let mut cn = cn;
@@ -337,16 +337,18 @@ impl JacobiElliptic {
         JacobiValues { sn, cn, dn, am }
     }
 
-    /// `(sn, cn, dn)` at `0 ≤ x ≤ K/2`.
-    fn agm(&self, x: f64) -> (f64, f64, f64) {
+    /// `(sn, cn, dn)` at a reduced argument `0 ≤ x ≤ K/2`: by the
+    /// complementary-nome theta series for `m > 1/2`, by the AGM descent
+    /// otherwise.
+    fn sn_cn_dn_reduced(&self, x: f64) -> (f64, f64, f64) {
         match &self.complementary {
             Some(series) => series.eval(x),
-            None => self.descend(x),
+            None => self.agm_descent(x),
         }
     }
 
     /// The AGM descent for `0 ≤ x ≤ K/2` (DLMF 22.20.4–6).
-    fn descend(&self, x: f64) -> (f64, f64, f64) {
+    fn agm_descent(&self, x: f64) -> (f64, f64, f64) {
         let n = self.steps;
         let mut phi = (2f64).powi(n as i32) * self.a[n] * x;
         let mut phi_prev = phi;
