@@ -133,6 +133,33 @@ pub(crate) fn sides(state: &Reduced, roots: &Roots) -> [Side; 2] {
     ]
 }
 
+/// What the analytic solution needs of one of `|A|` (the `+` side for
+/// `J ≥ 0`) and `|B|` (the `−` side): its modulus, eq. (Jsoln),
+/// `|X|² = (N± − C3²)(1 − γ² sn² s) = (N± − C3²)((1 − γ²) + γ² cn² s)`, and the
+/// rate of its phase, eq. (xixi01), `−λ dΠ(s; γ²)/ds`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct WaveConstants {
+    /// `λ = |H| / (ν√N (N± − C3²))`.
+    pub lambda: f64,
+    /// The characteristic `γ² = (C2²−C3²)/(N± − C3²)`.
+    pub gamma_sq: f64,
+    /// `1 − γ² = (N± − C2²)/(N± − C3²)`, from the accurate difference.
+    pub nc: f64,
+    /// `N± − C3²`, the largest value of `|X|²`.
+    pub to_c3: f64,
+}
+
+/// The [`WaveConstants`] of the `+` and `−` sides of a reduced state with
+/// `0 ≤ J < N`, the same numbers eq. (dphi) uses.
+pub(crate) fn wave_constants(state: &Reduced, roots: &Roots) -> [WaveConstants; 2] {
+    sides(state, roots).map(|side| WaveConstants {
+        lambda: side.lambda,
+        gamma_sq: side.gamma_sq,
+        nc: side.nc,
+        to_c3: side.to_c3,
+    })
+}
+
 /// `Δφ ≥ 0` of a reduced state (`J ≥ 0`, `H ≥ 0`), eq. (dphi).
 ///
 /// # Special cases

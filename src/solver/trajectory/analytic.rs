@@ -27,9 +27,10 @@
 //! - `|J| = N` (conical): `B = C = 0` (or `A = C = 0`), `A` constant.
 
 use crate::elliptic::{lambda_pi, EllipticError, JacobiElliptic, JacobiValues};
-use crate::solver::cubic::{pow2, roots, Reduced};
-use crate::solver::precession::jacobi::{sides, Modulus, Side};
+use crate::solver::cubic::{pow2, roots, Reduced, Roots};
+use crate::solver::precession::jacobi::{wave_constants, Modulus, WaveConstants};
 use crate::solver::state::Amplitudes;
+use crate::solver::SolverError;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -66,10 +67,61 @@ enum Kind {
     Stationary(Amplitudes),
 }
 
+/// The initial condition in the units of [`Reduced`] (`N ∈ [1, 4)`), and what
+/// every variant derives from it.
+struct Start {
+    /// `2^q`: amplitudes scale as `√N = 2^q`, time as `2^{−q}`.
+    scale: f64,
+    reduced: Reduced,
+    roots: Roots,
+    /// `J` and `H` as given (their signs and zeros choose the variant).
+    j: f64,
+    h: f64,
+    /// `A(0)`, `B(0)`, `C(0)` divided by `scale`.
+    a: Complex64,
+    b: Complex64,
+    c: Complex64,
+    /// `ds/dt = ν√N = √(C1² − C3²)`.
+    omega: f64,
+    /// `|C(0)|²`.
+    c_sq: f64,
+    /// `q = Im(A B C*) = ½ d|C|²/dt` at `t = 0`.
+    q: f64,
+}
+
+impl Start {
+    fn new(initial: &Amplitudes) -> Result<Start, SolverError> {
+        let inv = initial.invariants()?;
+        let (j, h) = (inv.j(), inv.h());
+        let reduced = Reduced::new(inv.n(), j, h);
+        let scale = pow2(reduced.q);
+        let (a, b, c) = (initial.a / scale, initial.b / scale, initial.c / scale);
+        let roots = roots(&reduced);
+        Ok(Start {
+            scale,
+            omega: roots.d13.sqrt(),
+            reduced,
+            roots,
+            j,
+            h,
+            a,
+            b,
+            c,
+            c_sq: c.norm_sqr(),
+            q: (a * b * c.conj()).im,
+        })
+    }
+
+    /// `A` is the larger of `|A|`, `|B|` (`J ≥ 0`): the `+` side of eq. (dphi).
+    fn a_is_big(&self) -> bool {
+        self.j >= 0.0
+    }
+}
+
 /// One of `|A|`, `|B|` in the regular case.
 #[derive(Debug, Clone, Copy)]
 struct Wave {
-    side: Side,
+    constants: WaveConstants,
     /// `2 Π(γ² | m)`, the increment of `Π` over a period `2K`.
     pi_period: f64,
     /// `Π(s₀; γ²)`.
@@ -78,6 +130,7 @@ struct Wave {
     phase0: f64,
 }
 
+/// `H ≠ 0`: `|C|²` from eq. (Jsoln), the phases from eq. (xixi01).
 #[derive(Debug, Clone)]
 struct Regular {
     jacobi: JacobiElliptic,
@@ -89,6 +142,7 @@ struct Regular {
     waves: [Wave; 2],
 }
 
+/// `H = 0`, `J ≠ 0`: signed Jacobi functions, constant phasors.
 #[derive(Debug, Clone)]
 struct ZeroH {
     jacobi: JacobiElliptic,
@@ -105,6 +159,7 @@ struct ZeroH {
     a_is_big: bool,
 }
 
+/// `J = H = 0` off the stationary point: `tanh` and `sech`.
 #[derive(Debug, Clone, Copy)]
 struct Homoclinic {
     omega: f64,
@@ -116,117 +171,24 @@ struct Homoclinic {
 
 impl AnalyticThreeWave {
     /// Prepare the solution from validated amplitudes.
-    pub fn new(initial: &Amplitudes) -> Result<AnalyticThreeWave, crate::solver::SolverError> {
-        let inv = initial.invariants()?;
-        let (n, j, h) = (inv.n(), inv.j(), inv.h());
-        let reduced = Reduced::new(n, j, h);
-        let scale = pow2(reduced.q);
-        // Amplitudes scale as √N = 2^q, time as 2^{−q}.
-        let a0 = initial.a / scale;
-        let b0 = initial.b / scale;
-        let c0 = initial.c / scale;
-        let r = roots(&reduced);
-        let omega = r.d13.sqrt();
-        let c_sq0 = c0.norm_sqr();
-        let q0 = (a0 * b0 * c0.conj()).im; // ½ d|C|²/dt at t = 0
-        let a_is_big = j >= 0.0;
-        let [plus, minus] = sides(&reduced, &r);
+    pub fn new(initial: &Amplitudes) -> Result<AnalyticThreeWave, SolverError> {
+        let start = Start::new(initial)?;
+        let waves = wave_constants(&start.reduced, &start.roots);
         // H so small that 1 − γ² underflows behaves as H = 0 to all digits.
-        let regular = h != 0.0 && plus.nc > 0.0 && minus.nc > 0.0;
-        let kind = if regular {
-            let modulus = Modulus::new(&r)?;
-            let jacobi = JacobiElliptic::with_complement(modulus.m, modulus.mc)?;
-            let k = jacobi.quarter_period();
-            let s_init = initial_argument(&jacobi, c_sq0 - r.c3_sq, r.d21, q0, omega, modulus.mc)?;
-            let (side_a, side_b) = if a_is_big {
-                (plus, minus)
-            } else {
-                (minus, plus)
-            };
-            let wave = |side: Side, phase0: f64| -> Result<Wave, EllipticError> {
-                let pi_period = 2.0 * lambda_pi(1.0, side.gamma_sq, side.nc, modulus.mc, k)?;
-                let mut w = Wave {
-                    side,
-                    pi_period,
-                    pi_init: 0.0,
-                    phase0,
-                };
-                w.pi_init = pi_at(&jacobi, &w, s_init)?;
-                Ok(w)
-            };
-            Kind::Regular(Box::new(Regular {
-                omega,
-                s_init,
-                d21: r.d21,
-                h: h / (scale * scale * scale),
-                waves: [wave(side_a, a0.arg())?, wave(side_b, b0.arg())?],
-                jacobi,
-            }))
-        } else if j == 0.0 {
-            // H = 0 and J = 0. Homoclinic: |C|² = (N/2) tanh² s.
-            let root = (0.5 * reduced.n).sqrt();
-            let s0 = (c0.norm() / root).min(1.0);
-            if s0 >= 1.0 || (a0.norm() == 0.0 && b0.norm() == 0.0) {
-                Kind::Stationary(*initial)
-            } else {
-                let base = s0.atanh();
-                let s_init = if q0 >= 0.0 { base } else { -base };
-                let sech = 1.0 / s_init.cosh();
-                let u_a = a0 / (root * sech);
-                let u_b = b0 / (root * sech);
-                Kind::Homoclinic(Homoclinic {
-                    omega,
-                    s_init,
-                    root,
-                    u_a: u_a / u_a.norm(),
-                    u_b: u_b / u_b.norm(),
-                })
+        let kind = if start.h != 0.0 && waves.iter().all(|w| w.nc > 0.0) {
+            Kind::Regular(Box::new(Regular::new(&start, waves)?))
+        } else if start.j == 0.0 {
+            match Homoclinic::new(&start) {
+                Some(homoclinic) => Kind::Homoclinic(homoclinic),
+                None => Kind::Stationary(*initial),
             }
         } else {
-            let modulus = Modulus::new(&r)?;
-            let jacobi = JacobiElliptic::with_complement(modulus.m, modulus.mc)?;
-            let k = jacobi.quarter_period();
-            let n_small = 0.5 * (reduced.n - reduced.j); // C2² when H = 0
-            let n_big = 0.5 * (reduced.n + reduced.j);
-            let (big0, small0) = if a_is_big { (a0, b0) } else { (b0, a0) };
-            let root_small = n_small.sqrt();
-            let s_init = if n_small == 0.0 {
-                0.0
-            } else {
-                // C3² = 0, C2² = N_small, ν√N = √N_big.
-                let x2 = c_sq0 / n_small;
-                let base =
-                    amplitude_argument(x2, q0, n_small * omega, modulus.m, modulus.mc)?.min(k);
-                if q0 >= 0.0 {
-                    base
-                } else {
-                    -base
-                }
-            };
-            let v = jacobi.eval(s_init);
-            let u_big = unit(big0);
-            // The small amplitude's phasor from whichever of it or C is larger.
-            let u_small = if root_small == 0.0 {
-                Complex64::new(1.0, 0.0)
-            } else if small0.norm() >= c0.norm() {
-                unit(small0 / v.cn)
-            } else {
-                // C = u_C √N_small sn, u_C = −i u_big u_small.
-                unit(Complex64::i() * c0 / (v.sn * u_big))
-            };
-            Kind::ZeroH(Box::new(ZeroH {
-                jacobi,
-                k,
-                omega,
-                s_init,
-                root_big: n_big.sqrt(),
-                root_small,
-                u_big,
-                u_small,
-                a_is_big,
-            }))
+            Kind::ZeroH(Box::new(ZeroH::new(&start)?))
         };
-        Ok(AnalyticThreeWave { scale, kind })
+        Ok(AnalyticThreeWave {
+            scale: start.scale,
+            kind,
+        })
     }
 
     /// The amplitudes at time `t` (the user's units).
@@ -337,15 +299,15 @@ impl Reduction {
     /// (DLMF 19.25.14).
     fn pi(&self, wave: &Wave) -> Result<f64, EllipticError> {
         let v = &self.at_r;
-        let side = &wave.side;
+        let constants = &wave.constants;
         let inc = if v.sn == 0.0 {
             0.0
         } else {
-            let p = side.nc + side.gamma_sq * v.cn * v.cn;
-            let third = if side.gamma_sq == 0.0 {
+            let p = constants.nc + constants.gamma_sq * v.cn * v.cn;
+            let third = if constants.gamma_sq == 0.0 {
                 0.0
             } else {
-                side.gamma_sq / 3.0
+                constants.gamma_sq / 3.0
                     * v.sn
                     * v.sn
                     * v.sn
@@ -362,7 +324,56 @@ fn pi_at(jacobi: &JacobiElliptic, wave: &Wave, s: f64) -> Result<f64, EllipticEr
     Reduction::new(jacobi, s)?.pi(wave)
 }
 
+impl Wave {
+    /// The wave with `constants` and initial phase `phase0`, its `Π` counted
+    /// from `s_init`.
+    fn new(
+        jacobi: &JacobiElliptic,
+        constants: WaveConstants,
+        phase0: f64,
+        mc: f64,
+        s_init: f64,
+    ) -> Result<Wave, EllipticError> {
+        let k = jacobi.quarter_period();
+        let pi_period = 2.0 * lambda_pi(1.0, constants.gamma_sq, constants.nc, mc, k)?;
+        let mut wave = Wave {
+            constants,
+            pi_period,
+            pi_init: 0.0,
+            phase0,
+        };
+        wave.pi_init = pi_at(jacobi, &wave, s_init)?;
+        Ok(wave)
+    }
+}
+
 impl Regular {
+    /// `H ≠ 0`, with `1 − γ² > 0` on both sides (`waves`, `+` then `−`).
+    fn new(start: &Start, waves: [WaveConstants; 2]) -> Result<Regular, EllipticError> {
+        let r = &start.roots;
+        let modulus = Modulus::new(r)?;
+        let jacobi = JacobiElliptic::with_complement(modulus.m, modulus.mc)?;
+        let above_c3 = start.c_sq - r.c3_sq;
+        let s_init = initial_argument(&jacobi, above_c3, r.d21, start.q, start.omega, modulus.mc)?;
+        let [plus, minus] = waves;
+        let (wave_a, wave_b) = if start.a_is_big() {
+            (plus, minus)
+        } else {
+            (minus, plus)
+        };
+        let wave_a = Wave::new(&jacobi, wave_a, start.a.arg(), modulus.mc, s_init)?;
+        let wave_b = Wave::new(&jacobi, wave_b, start.b.arg(), modulus.mc, s_init)?;
+        let scale = start.scale;
+        Ok(Regular {
+            omega: start.omega,
+            s_init,
+            d21: r.d21,
+            h: start.h / (scale * scale * scale),
+            waves: [wave_a, wave_b],
+            jacobi,
+        })
+    }
+
     fn at(&self, t: f64) -> Result<ThreeWavePoint, EllipticError> {
         let s = self.s_init + self.omega * t;
         let reduction = Reduction::new(&self.jacobi, s)?;
@@ -372,9 +383,10 @@ impl Regular {
         for (i, w) in self.waves.iter().enumerate() {
             let pi = reduction.pi(w)?;
             // λ carries |H|; the sign of H turns the phase the other way.
-            phases[i] = w.phase0 - self.h.signum() * w.side.lambda * (pi - w.pi_init);
-            let p = w.side.nc + w.side.gamma_sq * cn * cn;
-            moduli[i] = (w.side.to_c3 * p).sqrt();
+            let constants = &w.constants;
+            phases[i] = w.phase0 - self.h.signum() * constants.lambda * (pi - w.pi_init);
+            let p = constants.nc + constants.gamma_sq * cn * cn;
+            moduli[i] = (constants.to_c3 * p).sqrt();
         }
         let a = Complex64::from_polar(moduli[0], phases[0]);
         let b = Complex64::from_polar(moduli[1], phases[1]);
@@ -391,6 +403,57 @@ impl Regular {
 }
 
 impl ZeroH {
+    /// `H = 0`, `J ≠ 0`: `C3² = 0`, `C2² = N_small`, `ν√N = √N_big`.
+    fn new(start: &Start) -> Result<ZeroH, EllipticError> {
+        let modulus = Modulus::new(&start.roots)?;
+        let jacobi = JacobiElliptic::with_complement(modulus.m, modulus.mc)?;
+        let k = jacobi.quarter_period();
+        let reduced = &start.reduced;
+        let n_small = 0.5 * (reduced.n - reduced.j); // C2² when H = 0
+        let n_big = 0.5 * (reduced.n + reduced.j);
+        let a_is_big = start.a_is_big();
+        let (big0, small0) = if a_is_big {
+            (start.a, start.b)
+        } else {
+            (start.b, start.a)
+        };
+        let root_small = n_small.sqrt();
+        let s_init = if n_small == 0.0 {
+            0.0
+        } else {
+            let (x2, q) = (start.c_sq / n_small, start.q);
+            let base = amplitude_argument(x2, q, n_small * start.omega, modulus.m, modulus.mc)?;
+            let base = base.min(k);
+            if q >= 0.0 {
+                base
+            } else {
+                -base
+            }
+        };
+        let v = jacobi.eval(s_init);
+        let u_big = unit(big0);
+        // The small amplitude's phasor from whichever of it or C is larger.
+        let u_small = if root_small == 0.0 {
+            Complex64::new(1.0, 0.0)
+        } else if small0.norm() >= start.c.norm() {
+            unit(small0 / v.cn)
+        } else {
+            // C = u_C √N_small sn, u_C = −i u_big u_small.
+            unit(Complex64::i() * start.c / (v.sn * u_big))
+        };
+        Ok(ZeroH {
+            jacobi,
+            k,
+            omega: start.omega,
+            s_init,
+            root_big: n_big.sqrt(),
+            root_small,
+            u_big,
+            u_small,
+            a_is_big,
+        })
+    }
+
     fn at(&self, t: f64) -> ThreeWavePoint {
         let s = self.s_init + self.omega * t;
         let v = self.jacobi.eval(s);
@@ -413,6 +476,28 @@ impl ZeroH {
 }
 
 impl Homoclinic {
+    /// `J = H = 0`: `|C|² = (N/2) tanh² s`; `None` where the motion is
+    /// stationary (`|C|² = N/2` or `A = B = 0`).
+    fn new(start: &Start) -> Option<Homoclinic> {
+        let root = (0.5 * start.reduced.n).sqrt();
+        let s0 = (start.c.norm() / root).min(1.0);
+        if s0 >= 1.0 || (start.a.norm() == 0.0 && start.b.norm() == 0.0) {
+            return None;
+        }
+        let base = s0.atanh();
+        let s_init = if start.q >= 0.0 { base } else { -base };
+        let sech = 1.0 / s_init.cosh();
+        let u_a = start.a / (root * sech);
+        let u_b = start.b / (root * sech);
+        Some(Homoclinic {
+            omega: start.omega,
+            s_init,
+            root,
+            u_a: u_a / u_a.norm(),
+            u_b: u_b / u_b.norm(),
+        })
+    }
+
     fn at(&self, t: f64) -> ThreeWavePoint {
         let s = self.s_init + self.omega * t;
         let sech = 1.0 / s.cosh();
