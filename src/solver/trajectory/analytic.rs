@@ -146,7 +146,8 @@ struct Regular {
 #[derive(Debug, Clone)]
 struct ZeroH {
     jacobi: JacobiElliptic,
-    k: f64,
+    /// `K(m)`.
+    quarter_period: f64,
     omega: f64,
     s_init: f64,
     /// `√N_big`, `√N_small`.
@@ -263,7 +264,8 @@ fn unit(z: Complex64) -> Complex64 {
 
 /// The Jacobi functions at `s`, with the reduction `s = 2kK + r` kept for `Π`.
 struct Reduction {
-    k: f64,
+    /// `k`, the number of half periods `2K` in `s − r`.
+    half_periods: f64,
     r_sign: f64,
     /// `sn, cn, dn` at `|r| ≤ K`.
     at_r: JacobiValues,
@@ -273,11 +275,11 @@ struct Reduction {
 
 impl Reduction {
     fn new(jacobi: &JacobiElliptic, s: f64) -> Result<Reduction, EllipticError> {
-        let (k, r) = jacobi.reduce(s);
+        let (half_periods, r) = jacobi.reduce(s);
         let at_r = jacobi.eval(r.abs());
         let rf = ellip::elliprf(at_r.cn * at_r.cn, at_r.dn * at_r.dn, 1.0)?;
         Ok(Reduction {
-            k,
+            half_periods,
             r_sign: if r < 0.0 { -1.0 } else { 1.0 },
             at_r,
             rf,
@@ -286,7 +288,11 @@ impl Reduction {
 
     /// `(sn, cn, dn)` at `s` itself: `sn(s) = (−1)^k sn(r)`, `cn(s) = (−1)^k cn(r)`.
     fn at_s(&self) -> (f64, f64, f64) {
-        let flip = if self.k % 2.0 != 0.0 { -1.0 } else { 1.0 };
+        let flip = if self.half_periods % 2.0 != 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
         (
             flip * self.r_sign * self.at_r.sn,
             flip * self.at_r.cn,
@@ -315,7 +321,7 @@ impl Reduction {
             };
             v.sn * self.rf + third
         };
-        Ok(self.k * wave.pi_period + self.r_sign * inc)
+        Ok(self.half_periods * wave.pi_period + self.r_sign * inc)
     }
 }
 
@@ -443,7 +449,7 @@ impl ZeroH {
         };
         Ok(ZeroH {
             jacobi,
-            k,
+            quarter_period: k,
             omega: start.omega,
             s_init,
             root_big: n_big.sqrt(),
@@ -462,7 +468,8 @@ impl ZeroH {
         let c = -Complex64::i() * self.u_big * self.u_small * (self.root_small * v.sn);
         // Zeros of cn at s = (2j+1)K crossed since s₀: each turns the small
         // amplitude's phase by −π (the h → 0⁺ limit).
-        let count = |x: f64| ((x - self.k) / (2.0 * self.k)).floor();
+        let k = self.quarter_period;
+        let count = |x: f64| ((x - k) / (2.0 * k)).floor();
         let crossings = count(s) - count(self.s_init);
         let small_phase = self.u_small.arg() - PI * crossings;
         let big_phase = self.u_big.arg();
