@@ -1,10 +1,12 @@
 //! Identities of the Weierstrass and Jacobi functions that the paper uses:
 //! Legendre's relation (ozoz), quasi-periodicity (zetaper, sigmaper),
-//! `℘(ωi) = ei` (pompom), the Weierstrass–Jacobi link, and `Z(u + iK′)`.
+//! `℘(ωi) = ei` (pompom), the Weierstrass–Jacobi link, and `Z(u + iK′)`; and
+//! Legendre's relation of the complete integrals, the check of `E`.
 
-use crate::tolerances::ABS_IDENTITY;
+use crate::table::{report, Worst};
+use crate::tolerances::{ABS_IDENTITY, ULPS_LEGENDRE};
 use num_complex::Complex64;
-use swinging_spring::elliptic::{complete_k, jacobi_zeta, JacobiElliptic, Weierstrass};
+use swinging_spring::elliptic::{complete_e, complete_k, jacobi_zeta, JacobiElliptic, Weierstrass};
 
 /// Lattices with `e1 − e3 = 1`, `e1 + e2 + e3 = 0`, for parameters `m`
 /// from near the edge (`m → 0`) to near the homoclinic corner (`m → 1`).
@@ -117,4 +119,26 @@ fn jacobi_zeta_shifted_by_i_k_prime() {
             assert!(close(lhs, rhs, rhs.norm()), "m={m} x={x}: {lhs} vs {rhs}");
         }
     }
+}
+
+/// `E K′ + E′ K − K K′ = π/2` (DLMF 19.7.1) ties `complete_e` to
+/// `complete_k` (itself checked against mpmath): the residual relative to the
+/// largest of the three terms, over `m` from 1e-20 to `1 − 1e-15`.
+#[test]
+fn legendre_relation_of_the_complete_integrals() {
+    let mut check = Worst::new("Legendre (ulps of largest term)", ULPS_LEGENDRE);
+    for i in 1..=2000 {
+        let x = f64::from(i) / 2001.0;
+        for m in [x, 10f64.powf(-20.0 * x), 1.0 - 10f64.powf(-15.0 * x)] {
+            let mc = 1.0 - m;
+            let (k, e) = (complete_k(mc).expect("K"), complete_e(mc).expect("E"));
+            let (kp, ep) = (complete_k(m).expect("K′"), complete_e(m).expect("E′"));
+            let terms = [e * kp, ep * k, k * kp];
+            let largest = terms.iter().fold(0.0_f64, |a, t| a.max(t.abs()));
+            let residual = terms[0] + terms[1] - terms[2] - std::f64::consts::FRAC_PI_2;
+            let err = residual.abs() / (f64::EPSILON * largest);
+            check.record(&format!("m={m:e}"), err, residual, 0.0);
+        }
+    }
+    report(&[check]);
 }

@@ -15,9 +15,18 @@ mod tolerances {
     pub const ULPS_SN_CN_DN: f64 = 8.0;
     /// `am`: absolute error in units of ε·max(1, |am|).
     pub const ULPS_AM: f64 = 8.0;
+    /// `K(m)`, relative in units of ε, against the double nearest the
+    /// table's `K` (measured: within 1 ulp of it).
+    pub const ULPS_K: f64 = 2.0;
+    /// `F(φ | m)`, relative in units of ε, with `φ` from the table's rounded
+    /// `sn`, `cn` (measured: ≤ 1.5 ε).
+    pub const ULPS_F: f64 = 4.0;
     /// Weierstrass and Jacobi-zeta values against mpmath: relative to
     /// max(1, |value|).
     pub const REL_LATTICE: f64 = 1e-13;
     /// Identities evaluated in double precision.
     pub const ABS_IDENTITY: f64 = 1e-13;
+    /// Legendre's relation of `K`, `E`, `K′`, `E′`: residual in units of ε
+    /// relative to its largest term (measured: ≤ 2.4 ε).
+    pub const ULPS_LEGENDRE: f64 = 8.0;
 }

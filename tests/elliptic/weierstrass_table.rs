@@ -1,4 +1,4 @@
-//! Weierstrass `ζ`, `η1` and Jacobi's `Z` of complex argument against
+//! Weierstrass `ζ`, `℘`, `℘′`, `η1` and Jacobi's `Z` of complex argument against
 //! `tests/data/weierstrass_reference.csv` (mpmath), evaluated at the table's
 //! own `κ±` and `d±`, so this checks the functions, not the solver.
 
@@ -22,6 +22,10 @@ fn lattice_functions_match_the_reference_table() {
         Worst::new("zeta(kappa-)", REL_LATTICE),
         Worst::new("Z(d+)", REL_LATTICE),
         Worst::new("Z(d-)", REL_LATTICE),
+        Worst::new("wp(kappa+) = e+", REL_LATTICE),
+        Worst::new("wp(kappa-) = e-", REL_LATTICE),
+        Worst::new("wp'(kappa+) = 2iH/N^1.5", REL_LATTICE),
+        Worst::new("wp'(kappa-) = 2iH/N^1.5", REL_LATTICE),
     ];
     for row in &rows {
         let l = &row.label;
@@ -57,6 +61,19 @@ fn lattice_functions_match_the_reference_table() {
             );
             let got = jacobi_zeta(d, k, kp);
             checks[i + 2].record(l, rel(got, want), got.norm(), want.norm());
+            // ℘(κ±) = e± = (N ± 3J)/(6N) and ℘′(κ±) = +2iH/N^{3/2}, the
+            // definitions of κ± (eq. Weier and Sec. 4.1).
+            let (n, j, h) = (row.num("n"), row.num("j"), row.num("h"));
+            let e_pm = if sign == "plus" {
+                n + 3.0 * j
+            } else {
+                n - 3.0 * j
+            } / (6.0 * n);
+            let got = w.wp(kappa);
+            checks[i + 4].record(l, rel(got, c(e_pm, 0.0)), got.norm(), e_pm);
+            let want = c(0.0, 2.0 * h / n.powf(1.5));
+            let got = w.wp_prime(kappa);
+            checks[i + 6].record(l, rel(got, want), got.norm(), want.norm());
         }
     }
     report(&checks);
