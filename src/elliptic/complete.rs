@@ -16,6 +16,14 @@ use ellip::{elliprd, elliprf};
 /// # Formula
 /// `K = R_F(0, mc, 1)` (DLMF 19.25.1).
 ///
+/// # Accuracy
+/// Within 1 ulp of the correctly rounded `K` at the 11 parameters of
+/// `tests/data/jacobi_reference.csv`, `m` from 0 to `1 − 2⁻⁴⁰` (measured worst
+/// 0.97 ε relative, at `m = 0.999999`; the test allows 2 ε). Through the
+/// envelope, with `mc` from the roots of the cubic, within 1.6 ε relative
+/// (3.4·10⁻¹⁶) of `tests/data/envelope_reference.csv`, `m` from 0 to
+/// `1 − 2.1·10⁻¹²` (measured; the test allows 10⁻¹⁴).
+///
 /// # Examples
 /// ```
 /// let k = swinging_spring::elliptic::complete_k(1.0).unwrap();
@@ -38,6 +46,12 @@ pub fn complete_k(mc: f64) -> Result<f64, EllipticError> {
 ///
 /// # Formula
 /// `E = R_F(0, mc, 1) − (m/3) R_D(0, mc, 1)` (DLMF 19.25.1), with `m = 1 − mc`.
+///
+/// # Accuracy
+/// No reference table holds `E`. Legendre's relation
+/// `E K′ + E′ K − K K′ = π/2` (DLMF 19.7.1), with [`complete_k`] checked as
+/// stated there, holds to 2.4 ε of its largest term for `m` from 10⁻²⁰ to
+/// `1 − 10⁻¹⁵` (measured; the test allows 8 ε).
 ///
 /// # Examples
 /// ```

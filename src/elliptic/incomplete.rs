@@ -20,6 +20,12 @@ use ellip::elliprf;
 /// # Special cases
 /// `a = 0`: 0. `b = 0`: the complete `K(m) = R_F(0, mc, 1)`.
 ///
+/// # Accuracy
+/// `F(am u | m) = u` to 1.5 ε relative on the 85 rows of
+/// `tests/data/jacobi_reference.csv` with `0 < u ≤ K`, `m` from 0 to
+/// `1 − 2⁻⁴⁰`, with `a = sn²`, `b = cn²` formed from the table's rounded values
+/// (measured; the test allows 4 ε).
+///
 /// # Examples
 /// ```
 /// use swinging_spring::elliptic::incomplete_f;

@@ -17,9 +17,10 @@
 //! `|r| > K/2`, the quarter-period reflection `t = K − |r|`,
 //! `sn r = cn t / dn t`, `cn r = k′ sn t / dn t`, `dn r = k′ / dn t`
 //! (DLMF 22.4.3), so the AGM or the series only ever sees `|t| ≤ K/2`, where
-//! `cn` and `dn` are bounded away from zero. This keeps `cn` accurate to a few ulps near its
-//! zeros and `sn, cn, dn` accurate to a few ulps for `|u|` up to about
-//! `10¹⁵ K`.
+//! `cn` and `dn` are bounded away from zero. This keeps `cn` accurate to a few
+//! ulps near its zeros, and the reduction, with `K` to about 32 digits, keeps
+//! `sn, cn, dn` accurate for `|u|` up to about `10¹⁵ K` by construction
+//! (measured up to `2²⁰ K`: see [`JacobiElliptic`]'s accuracy).
 //!
 //! # Domain
 //! `0 ≤ m < 1`, `u` finite.
@@ -48,8 +49,25 @@ pub struct JacobiValues {
 }
 
 /// The Jacobi elliptic functions of one parameter `m`, with everything that
-/// does not depend on the argument precomputed (AGM coefficients, `K` in
-/// double-double), so that each evaluation costs one AGM descent.
+/// does not depend on the argument precomputed (AGM coefficients or the
+/// complementary series' constants, `K` in double-double), so that each
+/// evaluation costs one AGM descent or one short series.
+///
+/// # Accuracy
+/// Against `tests/data/jacobi_reference.csv` (mpmath at 50 digits; 330 rows:
+/// 11 parameters `m` from 0 to `1 − 2⁻⁴⁰`, `|u|` up to `2²⁰ K`, including the
+/// doubles nearest `cK` where `sn` or `cn` vanishes), in units of ε relative to
+/// the value, `am` relative to `max(1, |am|)`, rounded up (measured; the test
+/// allows 8 ε):
+///
+/// | | `sn` | `cn` | `dn` | `am` |
+/// |---|---|---|---|---|
+/// | `m ≤ 1/2` (AGM descent) | 1.3 | 2.4 | 1.4 | 1.0 |
+/// | `m > 1/2` (complementary series) | 3.7 | 6.0 | 5.3 | 0.95 |
+///
+/// [`JacobiElliptic::quarter_period`] is the correctly rounded `K` at all 11
+/// parameters. No table reaches `1 − m < 2⁻⁴⁰` (the range of
+/// [`JacobiElliptic::with_complement`] next to the homoclinic orbit).
 ///
 /// # Examples
 /// ```

@@ -28,6 +28,13 @@ use std::f64::consts::PI;
 
 /// `Z(u | m)` for complex `u`, given `K = K(m)` (`k_complete`) and
 /// `K′ = K(1 − m)` (`k_complementary`).
+///
+/// # Accuracy
+/// At the points `d± = K + i s±` of eq. (delphi3), within 3.6 ε of
+/// `max(1, |Z|)` of `tests/data/weierstrass_reference.csv` (mpmath at 80
+/// digits; 37 lattices, `m` from 7.1·10⁻¹⁰ to `1 − 2.1·10⁻¹²`, `K′/K` from
+/// 0.106 to 7.59, both branches of [`Theta`]; measured: 1.7 ε at `d+`,
+/// 3.6 ε at `d−`, rounded up; the test allows 10⁻¹³).
 pub fn jacobi_zeta(u: Complex64, k_complete: f64, k_complementary: f64) -> Complex64 {
     let theta = Theta::new(k_complementary / k_complete);
     let s = PI / (2.0 * k_complete);

@@ -11,7 +11,11 @@
 //! spring's domain those complements are tiny and are known accurately from
 //! identities of the cubic, while `1 − m` formed from a rounded `m` would
 //! lose most of its digits. Accuracy is therefore that of `ellip`'s Carlson
-//! routines (a few ε) in the complements as given.
+//! and Bulirsch routines in the complements as given.
+//!
+//! Each public function's `# Accuracy` states its worst error measured
+//! against the committed mpmath tables (`tests/data/*.csv`) by the tests in
+//! `tests/elliptic/` and `tests/solver/`, and the bound those tests assert.
 
 mod complete;
 pub mod double_double;

@@ -119,6 +119,33 @@ fn term_is_negligible(w: f64, p: f64, im: f64, n: usize, ln_q: f64, scale: f64) 
 /// Theta functions of one lattice ratio `τ = i t`, choosing the direct or the
 /// transformed series.
 ///
+/// # Accuracy
+/// Residuals of exact identities against Jacobi's `sn, cn, dn`
+/// ([`JacobiElliptic`](super::JacobiElliptic)) and `ellip`'s Carlson
+/// integrals (the unit tests of this module: `t` from 0.10 to 5.3, i.e. `m`
+/// from 2⁻²⁰ to `1 − 2⁻⁴⁰`, on the real axis and across the period strip), in
+/// units of ε relative to `max(1, |value|)` (`θ4′/θ4` on the real axis
+/// relative to `(2K/π) max(1, u)`, the size of the reference's terms): the
+/// largest over the checks each function enters, rounded up. They include the
+/// error of the other side (measured; the tests allow 128 ε, and 8192 ε for
+/// `L″`):
+///
+/// | | direct (`t ≥ 1`) | transformed (`t < 1`) |
+/// |---|---|---|
+/// | `L = θ1′/θ1` ([`Theta::log_deriv1`]) | 6.2 | 11.4 |
+/// | `L′` | 7.0 | 32.7 |
+/// | `L″` | 13.1 | 3700 |
+/// | `θ4′/θ4` ([`Theta::log_deriv4`]) | 2.6 | 3.1 |
+/// | `θ1/θ1′(0)` ([`Theta::ratio1`]) | 4.3 | 3.4 |
+/// | `θ1‴(0)/θ1′(0)` ([`Theta::third_over_first_at_zero`]) | 1.0 | 2.5 |
+///
+/// `L″` loses digits in the transformed branch as `t → 0`: it is formed as
+/// `θ‴/θ − 3 (θ″/θ) L + 2 L³` at `τ′z`, far off the real axis, where it is
+/// exponentially small beside its terms (2060 ε on the real axis at
+/// `t ≈ 0.10`, 3700 ε between `z` and `z + πτ`). Against mpmath, through
+/// [`Weierstrass`](super::Weierstrass) and [`jacobi_zeta`](super::jacobi_zeta),
+/// see their accuracy.
+///
 /// # Examples
 /// ```
 /// use num_complex::Complex64;

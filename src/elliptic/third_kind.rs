@@ -35,6 +35,21 @@ pub const BULIRSCH_MIN_MC: f64 = 1e-60;
 /// `λ · Π(n, m)` for `nc > 0`: Bulirsch's form, or Carlson's where `m` is
 /// within [`BULIRSCH_MIN_MC`] of 1 (states next to the homoclinic orbit).
 ///
+/// # Accuracy
+/// No reference table holds `Π` alone; the tables hold the difference
+/// `Δφ = λ−Π(γ−², m) − λ+Π(γ+², m)` of eq. (dphi), which the solver forms with
+/// this function (Bulirsch's form at every tabulated state) and, for one side
+/// at `h = 0`, with [`lambda_pi_heuman`]. Measured: within 8.9·10⁻¹⁶ rad
+/// (4 ε absolute) of `tests/data/envelope_reference.csv` (88 states, `m` from
+/// 0 to `1 − 2.1·10⁻¹²`, `h/h_max` down to 10⁻³⁰) and within 6.7·10⁻¹⁶ rad of
+/// `tests/data/weierstrass_reference.csv` (37 states); the tests allow
+/// 10⁻¹⁴ rad. [`lambda_pi_bulirsch`], [`lambda_pi_carlson`] and
+/// [`lambda_pi_heuman`] agree within 1.7·10⁻¹⁵ (absolute) on both sides of 45
+/// states, `1 − γ²` down to 2.5·10⁻³⁰¹ (measured; the test in
+/// `solver::precession::jacobi` allows 10⁻¹⁴). Carlson's form, used below
+/// [`BULIRSCH_MIN_MC`], is checked only through that agreement, at larger
+/// `mc`: no table reaches `mc < 2.1·10⁻¹²`.
+///
 /// # Examples
 /// ```
 /// use swinging_spring::elliptic::{complete_k, lambda_pi};
@@ -70,6 +85,9 @@ pub fn lambda_pi(
 /// `cel(kc, p, a, b) = ∫₀^{π/2} (a cos²θ + b sin²θ) / ((cos²θ + p sin²θ) √(cos²θ + kc² sin²θ)) dθ`,
 /// so `cel(√mc, 1 − n, λ, λ) = λ Π(n, m)`.
 ///
+/// # Accuracy
+/// See [`lambda_pi`].
+///
 /// # Examples
 /// ```
 /// use swinging_spring::elliptic::lambda_pi_bulirsch;
@@ -103,6 +121,9 @@ pub fn lambda_pi_bulirsch(lambda: f64, nc: f64, mc: f64) -> Result<f64, Elliptic
 ///
 /// # Domain
 /// `0 ≤ n < 1`, `nc > 0`, `0 < mc ≤ 1`.
+///
+/// # Accuracy
+/// See [`lambda_pi`].
 ///
 /// # Examples
 /// ```
@@ -143,6 +164,9 @@ pub fn lambda_pi_carlson(
 /// # Formula
 /// `λ Π = λ K + π/2 − E F(ε | mc) + K (mc/3) sin³ε R_D(cos²ε, n, 1)` with
 /// `F(ε | mc) = sin ε R_F(cos²ε, n, 1)` (DLMF 19.25.5, `1 − mc sin²ε = n`).
+///
+/// # Accuracy
+/// See [`lambda_pi`].
 ///
 /// # Examples
 /// ```

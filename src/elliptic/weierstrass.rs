@@ -28,6 +28,23 @@ use std::f64::consts::PI;
 
 /// The Weierstrass functions of one lattice.
 ///
+/// # Accuracy
+/// Against `tests/data/weierstrass_reference.csv` (mpmath at 80 digits; 37
+/// lattices of the swinging spring, `m` from 7.1·10⁻¹⁰ to `1 − 2.1·10⁻¹²`,
+/// `K′/K` from 0.106 to 7.59), at the points the precession uses (`κ±` on the
+/// segment from `ω1` to `ω1 + ω3`), in units of ε relative to
+/// `max(1, |value|)`, rounded up (measured; the test allows 10⁻¹³, about
+/// 450 ε):
+///
+/// | `ω1` | `ω3` | `η1` | `ζ(κ±)` | `℘(κ±) = e±` | `℘′(κ±) = 2iH/N^{3/2}` |
+/// |------|------|------|---------|--------------|------------------------|
+/// | 1.0  | 0.93 | 0.87 | 2.1     | 3.3          | 7.5                    |
+///
+/// `σ` is in no table: `σ(z + 2ω1) = −e^{2η1(z + ω1)} σ(z)` holds to 54 ε
+/// relative at seven lattices, `m` from 10⁻⁶ to `1 − 10⁻⁹` (measured; the test
+/// allows 10⁻¹²). `℘′` inherits the loss of `(θ1′/θ1)″` described in
+/// [`Theta`]'s accuracy as `K′/K → 0`.
+///
 /// # Examples
 /// ```
 /// use num_complex::Complex64;
