@@ -11,7 +11,8 @@ mod table;
 /// Named tolerances of these tests.
 mod tolerances {
     /// `sn, cn, dn`: error in units of ε relative to the value (the
-    /// "few ulps" of the issue), for |u| up to 10⁴ periods.
+    /// "few ulps" of the issue), for |u| up to 2²⁰ K (2.6·10⁵ periods 4K;
+    /// measured: ≤ 6.0 ε).
     pub const ULPS_SN_CN_DN: f64 = 8.0;
     /// `am`: absolute error in units of ε·max(1, |am|).
     pub const ULPS_AM: f64 = 8.0;
