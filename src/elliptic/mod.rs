@@ -21,6 +21,7 @@ mod complete;
 pub mod double_double;
 mod incomplete;
 mod jacobi;
+mod jacobi_complementary;
 mod jacobi_zeta;
 mod theta;
 mod third_kind;
