@@ -6,18 +6,22 @@
 //! ([`Theta`]), Jacobi's zeta of complex argument ([`jacobi_zeta`]) and the
 //! Weierstrass functions ([`Weierstrass`]).
 //!
-//! The wrappers over `ellip`:
-//! function here takes the *complements* (`1 − m`, `1 − n`) as arguments
-//! instead of forming them internally: near the edges of the swinging
+//! Each wrapper over `ellip` takes the *complements* (`1 − m`, `1 − n`) as
+//! arguments instead of forming them internally: near the edges of the swinging
 //! spring's domain those complements are tiny and are known accurately from
 //! identities of the cubic, while `1 − m` formed from a rounded `m` would
 //! lose most of its digits. Accuracy is therefore that of `ellip`'s Carlson
-//! routines (a few ε) in the complements as given.
+//! and Bulirsch routines in the complements as given.
+//!
+//! Each public function's `# Accuracy` states its worst error measured
+//! against the committed mpmath tables (`tests/data/*.csv`) by the tests in
+//! `tests/elliptic/` and `tests/solver/`, and the bound those tests assert.
 
 mod complete;
 pub mod double_double;
 mod incomplete;
 mod jacobi;
+mod jacobi_complementary;
 mod jacobi_zeta;
 mod theta;
 mod third_kind;
