@@ -3,6 +3,7 @@
 
 use super::error::ApiError;
 use crate::http::error_code::ErrorCode;
+use crate::solver::trajectory::pendulum::PendulumState;
 use crate::solver::{Alpha, Amplitudes, Envelope, Invariants, Scale};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
@@ -50,6 +51,74 @@ pub struct AmplitudesDto {
     pub b: ComplexDto,
     /// `C = κ c` of the vertical amplitude.
     pub c: ComplexDto,
+}
+
+/// The physical bob: parameters and initial position and velocity.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"g": 9.81, "length": 1.0, "x": 0.01, "y": 0.0, "z": 0.02, "vx": 0.0, "vy": 0.005, "vz": 0.0}))]
+pub struct PendulumDto {
+    /// Gravity, > 0 (SI: m/s²; any consistent units work).
+    #[schema(exclusive_minimum = 0.0)]
+    pub g: f64,
+    /// Equilibrium length ℓ, > 0.
+    #[schema(exclusive_minimum = 0.0)]
+    pub length: f64,
+    /// Position relative to the equilibrium of the bob (pivot at (0, 0, ℓ), z up).
+    pub x: f64,
+    /// See `x`.
+    pub y: f64,
+    /// See `x`.
+    pub z: f64,
+    /// Velocity.
+    pub vx: f64,
+    /// See `vx`.
+    pub vy: f64,
+    /// See `vx`.
+    pub vz: f64,
+    /// Elastic frequency ω_Z, to detune the cubic and full models (default
+    /// 2√(g/ℓ), exact resonance; left out of answers at resonance).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(exclusive_minimum = 0.0)]
+    pub omega_z: Option<f64>,
+}
+
+impl From<&PendulumState> for PendulumDto {
+    /// The bob as the API writes it (`omega_z` only when detuned).
+    fn from(bob: &PendulumState) -> Self {
+        let p = &bob.params;
+        let y = &bob.y0;
+        PendulumDto {
+            g: p.g,
+            length: p.length,
+            x: y[0],
+            y: y[1],
+            z: y[2],
+            vx: y[3],
+            vy: y[4],
+            vz: y[5],
+            omega_z: (!p.is_resonant()).then_some(p.omega_z),
+        }
+    }
+}
+
+/// A spring at resonance: gravity and equilibrium length. Given with a state
+/// of invariants or amplitudes, the bob is placed where those amplitudes put
+/// it (ModSolA–C): amplitudes are in units of `κ` × length, with
+/// `κ = 3√g / (4 ℓ^{3/2})`, and times in the units of `g`.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SpringDto {
+    /// Gravity (> 0), e.g. 9.81 m/s².
+    #[schema(exclusive_minimum = 0.0)]
+    pub g: f64,
+    /// Length ℓ of the stretched spring at rest (> 0), e.g. 1 m.
+    #[schema(exclusive_minimum = 0.0)]
+    pub length: f64,
+    /// Elastic frequency ω_Z (default 2√(g/ℓ), exact resonance).
+    #[serde(default)]
+    #[schema(exclusive_minimum = 0.0)]
+    pub omega_z: Option<f64>,
 }
 
 /// The body of `POST /envelope` and `POST /precession` as the service reads

@@ -4,7 +4,10 @@
 // `minimum`/`maximum` take literals only.
 #![allow(clippy::approx_constant)]
 
-use super::dto::{parse_alpha, parse_scale, present, ComplexDto};
+use super::dto::{
+    parse_alpha, parse_scale, present, AmplitudesDto, ComplexDto, InvariantsDto, PendulumDto,
+    SpringDto,
+};
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiJson;
 use super::responses::{JsonBodyRejections, Unavailable};
@@ -27,16 +30,6 @@ pub enum InverseMethod {
     Exact,
     /// The paper's closed form, eq. (InverseJH).
     Approximate,
-}
-
-/// The spring for which the bob's initial state is wanted.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct SpringDto {
-    /// Gravity, > 0.
-    pub g: f64,
-    /// Equilibrium length, > 0.
-    pub length: f64,
 }
 
 /// The body of `POST /inverse` as the service reads it: the keys of both
@@ -141,58 +134,15 @@ pub struct EnvelopeTarget {
     pub precession_deg: f64,
 }
 
-/// Invariants.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct InverseInvariants {
-    /// `N`.
-    pub n: f64,
-    /// `J`.
-    pub j: f64,
-    /// `H`.
-    pub h: f64,
-}
-
-/// The three-wave amplitudes.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct AmplitudesOut {
-    /// `A`.
-    pub a: ComplexDto,
-    /// `B`.
-    pub b: ComplexDto,
-    /// `C`.
-    pub c: ComplexDto,
-}
-
-/// The bob's initial state.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct BobOut {
-    /// Gravity.
-    pub g: f64,
-    /// Equilibrium length.
-    pub length: f64,
-    /// Position (pivot at (0, 0, length), z up, origin at equilibrium).
-    pub x: f64,
-    /// See `x`.
-    pub y: f64,
-    /// See `x`.
-    pub z: f64,
-    /// Velocity.
-    pub vx: f64,
-    /// See `vx`.
-    pub vy: f64,
-    /// See `vx`.
-    pub vz: f64,
-}
-
 /// Initial conditions: the paper's choice `|C(0)|² = C2²`, Manley–Rowe `|A|²`,
 /// `|B|²`, all phases zero (`C` signed by `H`).
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct InitialConditions {
     /// The amplitudes.
-    pub amplitudes: AmplitudesOut,
+    pub amplitudes: AmplitudesDto,
     /// The bob, when a spring was given.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub pendulum: Option<BobOut>,
+    pub pendulum: Option<PendulumDto>,
 }
 
 /// An inverse.
@@ -201,7 +151,7 @@ pub struct InverseResponse {
     /// Method used.
     pub method: InverseMethod,
     /// The invariants found.
-    pub invariants: InverseInvariants,
+    pub invariants: InvariantsDto,
     /// Initial conditions with these invariants.
     pub initial_conditions: InitialConditions,
     /// `P`, `Δφ` of the exact forward solve from `initial_conditions` (end to end).
@@ -295,7 +245,7 @@ pub async fn inverse_post(
     let n = parse_scale(Some(request.n))?;
     let spring = request
         .pendulum
-        .map(|s| PendulumParams::new(s.g, s.length, None))
+        .map(|s| PendulumParams::new(s.g, s.length, s.omega_z))
         .transpose()
         .map_err(|e| ApiError::invalid("pendulum", e))?;
     let method = request.method.unwrap_or(InverseMethod::Exact);
@@ -330,28 +280,18 @@ pub async fn inverse_post(
                     // can put it beyond the doubles.
                     let bob = PendulumState::from_amplitudes(params, &amps)
                         .map_err(|e| ApiError::invalid("pendulum", e))?;
-                    let y = bob.y0;
-                    Ok::<_, ApiError>(BobOut {
-                        g: params.g,
-                        length: params.length,
-                        x: y[0],
-                        y: y[1],
-                        z: y[2],
-                        vx: y[3],
-                        vy: y[4],
-                        vz: y[5],
-                    })
+                    Ok::<_, ApiError>(PendulumDto::from(&bob))
                 })
                 .transpose()?;
             Ok(Json(InverseResponse {
                 method,
-                invariants: InverseInvariants {
+                invariants: InvariantsDto {
                     n: invariants.n(),
                     j: invariants.j(),
                     h: invariants.h(),
                 },
                 initial_conditions: InitialConditions {
-                    amplitudes: AmplitudesOut {
+                    amplitudes: AmplitudesDto {
                         a: c(amps.a),
                         b: c(amps.b),
                         c: c(amps.c),
@@ -391,6 +331,7 @@ mod tests {
                 pendulum: Some(SpringDto {
                     g: 9.81,
                     length: 1.0,
+                    omega_z: None,
                 }),
             }),
         ];

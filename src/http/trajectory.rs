@@ -2,7 +2,7 @@
 //! JSON or CSV.
 
 use super::budget::MAX_JSON_NUMBER_BYTES;
-use super::dto::{present, AmplitudesDto, InvariantsDto, InvariantsOut};
+use super::dto::{present, AmplitudesDto, InvariantsDto, InvariantsOut, PendulumDto, SpringDto};
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiJson;
 use super::responses::{JsonBodyRejections, Unavailable};
@@ -20,55 +20,6 @@ use axum::http::{header, HeaderMap};
 use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};
 use utoipa::{IntoParams, ToSchema};
-
-/// The physical bob: parameters and initial position and velocity.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-#[schema(example = json!({"g": 9.81, "length": 1.0, "x": 0.01, "y": 0.0, "z": 0.02, "vx": 0.0, "vy": 0.005, "vz": 0.0}))]
-pub struct PendulumDto {
-    /// Gravity, > 0 (SI: m/s²; any consistent units work).
-    #[schema(exclusive_minimum = 0.0)]
-    pub g: f64,
-    /// Equilibrium length ℓ, > 0.
-    #[schema(exclusive_minimum = 0.0)]
-    pub length: f64,
-    /// Position relative to the equilibrium of the bob (pivot at (0, 0, ℓ), z up).
-    pub x: f64,
-    /// See `x`.
-    pub y: f64,
-    /// See `x`.
-    pub z: f64,
-    /// Velocity.
-    pub vx: f64,
-    /// See `vx`.
-    pub vy: f64,
-    /// See `vx`.
-    pub vz: f64,
-    /// Elastic frequency ω_Z, to detune the cubic and full models (default
-    /// 2√(g/ℓ), exact resonance).
-    #[serde(default)]
-    #[schema(exclusive_minimum = 0.0)]
-    pub omega_z: Option<f64>,
-}
-
-/// A spring for a state given as invariants or amplitudes: the bob is then
-/// placed where those amplitudes put it (ModSolA–C), so every model runs and
-/// the series include the bob. Amplitudes are in units of `κ` × length, with
-/// `κ = 3√g / (4 ℓ^{3/2})` at resonance, and times in the units of `g`.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct SpringDto {
-    /// Gravity (> 0), e.g. 9.81 m/s².
-    #[schema(exclusive_minimum = 0.0)]
-    pub g: f64,
-    /// Length ℓ of the stretched spring at rest (> 0), e.g. 1 m.
-    #[schema(exclusive_minimum = 0.0)]
-    pub length: f64,
-    /// Elastic frequency ω_Z (default 2√(g/ℓ), exact resonance).
-    #[serde(default)]
-    #[schema(exclusive_minimum = 0.0)]
-    pub omega_z: Option<f64>,
-}
 
 /// The initial state as the service reads it: the keys of the three forms of
 /// [`TrajectoryStateForms`](super::trajectory_forms::TrajectoryStateForms), each optional (none or several get the service's

@@ -10,7 +10,8 @@
 //! `invariants` or `amplitudes` state, `|j| ≤ n`, the cost limit.
 
 use super::dto::{AmplitudesDto, InvariantsDto};
-use super::trajectory::{MethodDto, ModelDto, PendulumDto, SpringDto};
+use super::dto::{PendulumDto, SpringDto};
+use super::trajectory::{MethodDto, ModelDto};
 use serde::Serialize;
 use utoipa::ToSchema;
 
