@@ -5,7 +5,7 @@ use super::alpha::Alpha;
 use super::cubic::{pow2, roots, Reduced};
 use super::error::SolverError;
 use super::precession::jacobi::{precession_reduced, Modulus};
-use super::precession::{approximations::pulsation_approx, sign_factor, Approximations};
+use super::precession::{approximations::pulsation_approx, sign_factor, Approximations, Signs};
 use super::regime::Regime;
 use super::state::Invariants;
 use std::f64::consts::{PI, SQRT_2};
@@ -94,25 +94,11 @@ impl Envelope {
             precession_rate,
             m: modulus.m,
             k_complete: modulus.k_complete,
-            approximations: Approximations::new(
-                reduced.n,
-                sign_j(j) * reduced.j,
-                sign_h(h) * reduced.h,
-                alpha,
-            ),
+            approximations: {
+                let (j_reduced, h_reduced) = Signs::of(j, h).restore(reduced.j, reduced.h);
+                Approximations::new(reduced.n, j_reduced, h_reduced, alpha)
+            },
             regime: Regime::classify(n, j, h, h_max),
         })
     }
-}
-
-fn sign_j(j: f64) -> f64 {
-    if j < 0.0 {
-        -1.0
-    } else {
-        1.0
-    }
-}
-
-fn sign_h(h: f64) -> f64 {
-    sign_j(h)
 }
