@@ -37,7 +37,7 @@ pub struct Angle {
 /// Which formula.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
-pub enum Method {
+pub enum PrecessionMethod {
     /// Exact, Jacobi form with complete elliptic integrals of the third kind, eq. (dphi).
     Jacobi,
     /// Exact, Weierstrass form with `ζ(κ±)`, eq. (delphi1).
@@ -56,18 +56,18 @@ pub enum Method {
     AppendixC,
 }
 
-impl Method {
+impl PrecessionMethod {
     /// The paper's equation label.
     pub fn equation(self) -> &'static str {
         match self {
-            Method::Jacobi => "dphi",
-            Method::Weierstrass => "delphi1",
-            Method::Theta => "delphi3",
-            Method::EllipticParabolic => "delphiEP",
-            Method::Dgc => "DulCush",
-            Method::Alternative => "Altform",
-            Method::Optimal => "Optform",
-            Method::AppendixC => "Appendix C",
+            PrecessionMethod::Jacobi => "dphi",
+            PrecessionMethod::Weierstrass => "delphi1",
+            PrecessionMethod::Theta => "delphi3",
+            PrecessionMethod::EllipticParabolic => "delphiEP",
+            PrecessionMethod::Dgc => "DulCush",
+            PrecessionMethod::Alternative => "Altform",
+            PrecessionMethod::Optimal => "Optform",
+            PrecessionMethod::AppendixC => "Appendix C",
         }
     }
 }
@@ -76,7 +76,7 @@ impl Method {
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct MethodResult {
     /// The method.
-    pub method: Method,
+    pub method: PrecessionMethod,
     /// The paper's equation label.
     pub equation: String,
     /// Radians; `null` where the formula is undefined (see `note`).
@@ -94,7 +94,7 @@ pub struct MethodResult {
 }
 
 impl MethodResult {
-    fn new(method: Method, rad: Option<f64>, exact_rad: f64, note: &str) -> Self {
+    fn new(method: PrecessionMethod, rad: Option<f64>, exact_rad: f64, note: &str) -> Self {
         MethodResult {
             method,
             equation: method.equation().to_string(),
@@ -123,19 +123,19 @@ impl PrecessionResponse {
                 deg: exact.to_degrees(),
             },
             methods: vec![
-                m(Method::Jacobi, Some(exact)),
-                form(Method::Weierstrass, &forms.weierstrass),
-                form(Method::Theta, &forms.theta),
+                m(PrecessionMethod::Jacobi, Some(exact)),
+                form(PrecessionMethod::Weierstrass, &forms.weierstrass),
+                form(PrecessionMethod::Theta, &forms.theta),
                 MethodResult::new(
-                    Method::EllipticParabolic,
+                    PrecessionMethod::EllipticParabolic,
                     a.elliptic_parabolic,
                     exact,
                     "undefined at h = 0: the small-amplitude estimate diverges there",
                 ),
-                m(Method::Dgc, Some(a.dgc)),
-                m(Method::Alternative, Some(a.alternative)),
-                m(Method::Optimal, Some(a.optimal)),
-                m(Method::AppendixC, Some(a.appendix_c)),
+                m(PrecessionMethod::Dgc, Some(a.dgc)),
+                m(PrecessionMethod::Alternative, Some(a.alternative)),
+                m(PrecessionMethod::Optimal, Some(a.optimal)),
+                m(PrecessionMethod::AppendixC, Some(a.appendix_c)),
             ],
             alpha: alpha.value(),
         }
