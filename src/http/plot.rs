@@ -7,16 +7,14 @@ use super::responses::{QueryRejections, Unavailable};
 use super::AppState;
 use crate::http::error_code::ErrorCode;
 use crate::plot::{bloom::bloom_svg, map::map_svg, trajectory::trajectory_svg};
+use crate::solver::figures;
 use crate::solver::inverse::{inverse_exact, Target};
 use crate::solver::map::map;
-use crate::solver::trajectory::amplitudes_at_turning_point;
-use crate::solver::trajectory::analytic::AnalyticThreeWave;
-use crate::solver::{Alpha, Envelope, InvalidInput, InvalidKind, Invariants, SolverError};
+use crate::solver::{Alpha, InvalidInput, InvalidKind, Invariants};
 use axum::extract::State;
 use axum::http::header;
 use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
-use std::f64::consts::PI;
 use utoipa::{IntoParams, ToSchema};
 
 /// A state for a picture: invariants `n, j, h`, or a target `p` + `precession_deg`
@@ -119,9 +117,6 @@ pub struct PlotMapQuery {
     pub alpha: Option<f64>,
 }
 
-/// Sampled `t`, `|A|, |B|, |C|` and `φ`.
-type Samples = (Vec<f64>, [Vec<f64>; 3], Vec<f64>);
-
 /// What a map shows: title, unit, and the value of a grid point.
 type MapQuantity = (
     &'static str,
@@ -129,20 +124,12 @@ type MapQuantity = (
     fn(&crate::solver::map::MapPoint) -> Option<f64>,
 );
 
-/// `periods` validated to lie in `(0, max]`.
-fn periods_within(periods: f64, max: f64) -> Result<f64, ApiError> {
-    if periods.is_finite() && periods > 0.0 && periods <= max {
-        Ok(periods)
-    } else {
-        Err(ApiError::invalid(
-            "",
-            InvalidInput::new(
-                "periods",
-                InvalidKind::OutOfRange,
-                format!("periods = {periods} must lie in (0, {max}]"),
-            ),
-        ))
-    }
+/// The shape every picture shares: draw on the blocking pool, answer SVG.
+async fn picture<F>(state: &AppState, draw: F) -> Result<Response, ApiError>
+where
+    F: FnOnce() -> Result<String, ApiError> + Send + 'static,
+{
+    Ok(svg(state.solver.run(draw).await?))
 }
 
 fn svg(body: String) -> Response {
@@ -151,24 +138,6 @@ fn svg(body: String) -> Response {
 
 fn plot_failed(e: crate::plot::PlotError) -> ApiError {
     ApiError::internal(e)
-}
-
-/// Samples of the analytic solution from the paper's initial condition.
-fn series(inv: &Invariants, t_end: f64, samples: usize) -> Result<Samples, SolverError> {
-    let solution = AnalyticThreeWave::new(&amplitudes_at_turning_point(inv)?)?;
-    let mut t = Vec::with_capacity(samples);
-    let mut abs: [Vec<f64>; 3] = Default::default();
-    let mut phi = Vec::with_capacity(samples);
-    for i in 0..samples {
-        let ti = t_end * i as f64 / (samples - 1) as f64;
-        let p = solution.at(ti)?;
-        t.push(ti);
-        abs[0].push(p.a.norm());
-        abs[1].push(p.b.norm());
-        abs[2].push(p.c.norm());
-        phi.push(p.phi);
-    }
-    Ok((t, abs, phi))
 }
 
 /// The bloom: `A_maj` against `φ` over about 180° of precession (Fig. Blooms).
@@ -189,40 +158,20 @@ pub async fn bloom_get(
     ApiQuery(q): ApiQuery<PlotStateQuery>,
 ) -> Result<Response, ApiError> {
     let inv = q.invariants()?;
-    let requested = q.periods.map(|p| periods_within(p, 200.0)).transpose()?;
-    let body = state
-        .solver
-        .run(move || {
-            let env = Envelope::new(&inv, Alpha::default())?;
-            let Some(period) = env.period else {
-                return Err(ApiError::invalid(
-                    "",
-                    InvalidInput::new(
-                        "j",
-                        InvalidKind::OutOfRange,
-                        "the homoclinic orbit has no pulsation to draw".to_string(),
-                    ),
-                ));
-            };
-            let turn = env.precession_rad.abs();
-            let periods = requested.unwrap_or(if turn > 0.0 {
-                (PI / turn).ceil().min(200.0)
-            } else {
-                2.0
-            });
-            let samples = ((periods * 200.0) as usize).clamp(200, 40_000);
-            let (_, abs, phi) = series(&inv, periods * period, samples)?;
-            let a_major: Vec<f64> = abs[0].iter().zip(&abs[1]).map(|(a, b)| a + b).collect();
-            let title = format!(
-                "Bloom: P = {:.3}, Δφ = {:.2}° ({} pulsations)",
-                env.p,
-                env.precession_rad.to_degrees(),
-                periods
-            );
-            bloom_svg(&a_major, &phi, &title).map_err(plot_failed)
-        })
-        .await?;
-    Ok(svg(body))
+    picture(&state, move || {
+        let figure = figures::bloom(&inv, q.periods)?;
+        let abs = &figure.samples.abs;
+        let a_major: Vec<f64> = abs[0].iter().zip(&abs[1]).map(|(a, b)| a + b).collect();
+        let env = &figure.envelope;
+        let title = format!(
+            "Bloom: P = {:.3}, Δφ = {:.2}° ({} pulsations)",
+            env.p,
+            env.precession_rad.to_degrees(),
+            figure.periods
+        );
+        bloom_svg(&a_major, &figure.samples.phi, &title).map_err(plot_failed)
+    })
+    .await
 }
 
 /// `|A|, |B|, |C|` and `φ` against time.
@@ -243,25 +192,28 @@ pub async fn trajectory_get(
     ApiQuery(q): ApiQuery<PlotStateQuery>,
 ) -> Result<Response, ApiError> {
     let inv = q.invariants()?;
-    let periods = periods_within(q.periods.unwrap_or(3.0), 50.0)?;
-    let body = state
-        .solver
-        .run(move || {
-            let env = Envelope::new(&inv, Alpha::default())?;
-            let span = periods * env.period.unwrap_or(2.0 * PI / env.ep_frequency);
-            let (t, abs, phi) = series(&inv, span, 2000)?;
-            let title = format!(
-                "n = {}, j = {}, h = {:.4}: P = {:.3}, Δφ = {:.2}°",
-                inv.n(),
-                inv.j(),
-                inv.h(),
-                env.p,
-                env.precession_rad.to_degrees()
-            );
-            trajectory_svg(&t, [&abs[0], &abs[1], &abs[2]], &phi, &title).map_err(plot_failed)
-        })
-        .await?;
-    Ok(svg(body))
+    let periods = q.periods.unwrap_or(figures::DEFAULT_TIME_PLOT_PERIODS);
+    picture(&state, move || {
+        let figure = figures::time_plot(&inv, periods)?;
+        let (env, samples) = (&figure.envelope, &figure.samples);
+        let title = format!(
+            "n = {}, j = {}, h = {:.4}: P = {:.3}, Δφ = {:.2}°",
+            inv.n(),
+            inv.j(),
+            inv.h(),
+            env.p,
+            env.precession_rad.to_degrees()
+        );
+        let abs = &samples.abs;
+        trajectory_svg(
+            &samples.t,
+            [&abs[0], &abs[1], &abs[2]],
+            &samples.phi,
+            &title,
+        )
+        .map_err(plot_failed)
+    })
+    .await
 }
 
 /// A heat map over the accessible domain with the `h_max` curve and a colour bar.
@@ -295,49 +247,48 @@ pub async fn map_get(
     let alpha = parse_alpha(q.alpha)?;
     let n = parse_scale(q.n)?;
     // Every parameter is checked, even those the regimes diagram does not use.
-    if q.quantity == Quantity::Regimes {
+    let Some((title, unit, pick)) = map_quantity(q.quantity) else {
         return Ok(svg(
             crate::plot::regimes::regimes_svg().map_err(plot_failed)?
         ));
-    }
-    let quantity = q.quantity;
-    let body = state
-        .solver
-        .run(move || {
-            let m = map(n, nj, nh, alpha)?;
-            let (title, unit, pick): MapQuantity = match quantity {
-                Quantity::Precession => ("Exact precession Δφ, eq. (dphi)", "degrees", |p| {
-                    Some(p.precession_rad.to_degrees())
-                }),
-                Quantity::Pulsation => ("Pulsation amplitude P, eq. (Pana)", "P", |p| Some(p.p)),
-                Quantity::ErrorDgc => ("Error of the DGC formula (DulCush)", "degrees", |p| {
-                    Some(p.error_deg_dgc)
-                }),
-                Quantity::ErrorAlternative => (
-                    "Error of the alternative formula (Altform)",
-                    "degrees",
-                    |p| Some(p.error_deg_alternative),
-                ),
-                Quantity::ErrorOptimal => {
-                    ("Error of the optimal formula (Optform)", "degrees", |p| {
-                        Some(p.error_deg_optimal)
-                    })
-                }
-                Quantity::ErrorAppendixC => ("Error of Appendix C", "degrees", |p| {
-                    Some(p.error_deg_appendix_c)
-                }),
-                Quantity::ErrorPApprox => ("Error of P_approx (Papprox)", "P", |p| {
-                    Some(p.error_p_approx)
-                }),
-                Quantity::Regimes => ("", "", |_| None),
-            };
-            let values: Vec<Vec<Option<f64>>> = m
-                .points
-                .iter()
-                .map(|row| row.iter().map(pick).collect())
-                .collect();
-            map_svg(n.n(), &m.j, &m.h_max, &m.u, &values, title, unit).map_err(plot_failed)
-        })
-        .await?;
-    Ok(svg(body))
+    };
+    picture(&state, move || {
+        let m = map(n, nj, nh, alpha)?;
+        let values: Vec<Vec<Option<f64>>> = m
+            .points
+            .iter()
+            .map(|row| row.iter().map(pick).collect())
+            .collect();
+        map_svg(n.n(), &m.j, &m.h_max, &m.u, &values, title, unit).map_err(plot_failed)
+    })
+    .await
+}
+
+/// Title, unit and value of a grid point of each quantity drawn from `/map`'s
+/// data; `None` for the regimes diagram, which is drawn from no data.
+fn map_quantity(quantity: Quantity) -> Option<MapQuantity> {
+    Some(match quantity {
+        Quantity::Precession => ("Exact precession Δφ, eq. (dphi)", "degrees", |p| {
+            Some(p.precession_rad.to_degrees())
+        }),
+        Quantity::Pulsation => ("Pulsation amplitude P, eq. (Pana)", "P", |p| Some(p.p)),
+        Quantity::ErrorDgc => ("Error of the DGC formula (DulCush)", "degrees", |p| {
+            Some(p.error_deg_dgc)
+        }),
+        Quantity::ErrorAlternative => (
+            "Error of the alternative formula (Altform)",
+            "degrees",
+            |p| Some(p.error_deg_alternative),
+        ),
+        Quantity::ErrorOptimal => ("Error of the optimal formula (Optform)", "degrees", |p| {
+            Some(p.error_deg_optimal)
+        }),
+        Quantity::ErrorAppendixC => ("Error of Appendix C", "degrees", |p| {
+            Some(p.error_deg_appendix_c)
+        }),
+        Quantity::ErrorPApprox => ("Error of P_approx (Papprox)", "P", |p| {
+            Some(p.error_p_approx)
+        }),
+        Quantity::Regimes => return None,
+    })
 }

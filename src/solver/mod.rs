@@ -6,6 +6,7 @@ pub mod alpha;
 pub mod cubic;
 pub mod envelope;
 pub mod error;
+pub mod figures;
 pub mod hypot;
 pub mod inverse;
 pub mod map;
