@@ -26,7 +26,7 @@ fn bench(c: &mut Criterion) {
         state: InitialState::Pendulum(bob),
         model: Model::Full,
         method: None,
-        times: TimeSpec::uniform(0.0, 100.0 * 2.0 * PI / params.omega_r, 1000)
+        times: TimeSpec::uniform(0.0, 100.0 * 2.0 * PI / params.omega_r(), 1000)
             .expect("valid times"),
     };
     let cases = [

@@ -86,18 +86,18 @@ pub struct PendulumDto {
 impl From<&PendulumState> for PendulumDto {
     /// The bob as the API writes it (`omega_z` only when detuned).
     fn from(bob: &PendulumState) -> Self {
-        let p = &bob.params;
-        let y = &bob.y0;
+        let p = &bob.params();
+        let y = &bob.y0();
         PendulumDto {
-            g: p.g,
-            length: p.length,
+            g: p.g(),
+            length: p.length(),
             x: y[0],
             y: y[1],
             z: y[2],
             vx: y[3],
             vy: y[4],
             vz: y[5],
-            omega_z: (!p.is_resonant()).then_some(p.omega_z),
+            omega_z: (!p.is_resonant()).then_some(p.omega_z()),
         }
     }
 }

@@ -292,9 +292,9 @@ pub async fn inverse_post(
                 },
                 initial_conditions: InitialConditions {
                     amplitudes: AmplitudesDto {
-                        a: c(amps.a),
-                        b: c(amps.b),
-                        c: c(amps.c),
+                        a: c(amps.a()),
+                        b: c(amps.b()),
+                        c: c(amps.c()),
                     },
                     pendulum,
                 },

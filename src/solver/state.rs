@@ -177,15 +177,12 @@ pub fn h_max(n: f64, j: f64) -> f64 {
 }
 
 /// Complex amplitudes `A, B, C` of the three-wave equations (TWEa)–(TWEc),
-/// named `a, b, c` in the API.
+/// validated: finite, with `N` in range (only [`Amplitudes::new`] builds them).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Amplitudes {
-    /// `A`.
-    pub a: Complex64,
-    /// `B`.
-    pub b: Complex64,
-    /// `C`.
-    pub c: Complex64,
+    a: Complex64,
+    b: Complex64,
+    c: Complex64,
 }
 
 impl Amplitudes {
@@ -215,6 +212,21 @@ impl Amplitudes {
             ));
         }
         Ok(amplitudes)
+    }
+
+    /// `A`.
+    pub fn a(&self) -> Complex64 {
+        self.a
+    }
+
+    /// `B`.
+    pub fn b(&self) -> Complex64 {
+        self.b
+    }
+
+    /// `C`.
+    pub fn c(&self) -> Complex64 {
+        self.c
     }
 
     fn raw_n(&self) -> f64 {

@@ -44,7 +44,7 @@ fn resonant() -> PendulumParams {
 }
 
 fn pendular_period(p: &PendulumParams) -> f64 {
-    2.0 * PI / p.omega_r
+    2.0 * PI / p.omega_r()
 }
 
 fn simulate(
@@ -73,18 +73,21 @@ fn energy_and_angular_momentum_are_conserved() {
     // A swing with both elastic and pendular motion and L_z = x·vy − y·vx ≠ 0.
     let state = PendulumState::new(p, [0.05, -0.02, 0.01, 0.03, 0.12, -0.02]).expect("state");
     let rest = PendulumState::new(p, [0.0; 6]).expect("rest");
-    assert!(p.energy_full(&rest.y0).abs() < 1e-15, "energy_full at rest");
-    assert_eq!(p.energy_cubic(&rest.y0), 0.0);
+    assert!(
+        p.energy_full(&rest.y0()).abs() < 1e-15,
+        "energy_full at rest"
+    );
+    assert_eq!(p.energy_cubic(&rest.y0()), 0.0);
     let t_end = 100.0 * pendular_period(&p);
     for (model, name) in [(Model::Full, "full"), (Model::Cubic, "cubic")] {
         let series = simulate(state, model, t_end, 2000, &Limits::default());
         let physical = series.physical.expect("physical columns");
         let e0 = if model == Model::Full {
-            p.energy_full(&state.y0)
+            p.energy_full(&state.y0())
         } else {
-            p.energy_cubic(&state.y0)
+            p.energy_cubic(&state.y0())
         };
-        let l0 = lz(&state.y0);
+        let l0 = lz(&state.y0());
         assert!(e0 > 0.0 && l0.abs() > 1e-3);
         assert_eq!((physical.energy[0], physical.lz[0]), (e0, l0));
         let mut worst_e: f64 = 0.0;
@@ -238,8 +241,8 @@ fn measure_precession(eps: f64, j: f64, h_frac: f64) -> Measured {
     let unit = Invariants::new(1.0, j, h_frac * h_max(1.0, j)).expect("invariants");
     let unit_env = Envelope::new(&unit, Alpha::default()).expect("envelope");
     let a0 = amplitudes_at_turning_point(&unit).expect("amplitudes");
-    let s = p.kappa * eps;
-    let scaled = Amplitudes::new(a0.a * s, a0.b * s, a0.c * s).expect("scaled amplitudes");
+    let s = p.kappa() * eps;
+    let scaled = Amplitudes::new(a0.a() * s, a0.b() * s, a0.c() * s).expect("scaled amplitudes");
     let env = Envelope::new(&scaled.invariants().expect("invariants"), Alpha::default())
         .expect("envelope");
     assert!(
@@ -250,10 +253,10 @@ fn measure_precession(eps: f64, j: f64, h_frac: f64) -> Measured {
     );
     let period = env.period.expect("finite period");
     assert!((period * s - unit_env.period.expect("period")).abs() < 1e-10 * period * s);
-    let y0 = p.reconstruct(scaled.a, scaled.b, scaled.c, 0.0);
+    let y0 = p.reconstruct(scaled.a(), scaled.b(), scaled.c(), 0.0);
     let state = PendulumState::new(p, y0.into()).expect("state");
     // The bob's horizontal excursion is O(ε): the semi-major axis (|A|+|B|)/κ.
-    let excursion = (scaled.a.norm() + scaled.b.norm()) / p.kappa;
+    let excursion = (scaled.a().norm() + scaled.b().norm()) / p.kappa();
     assert!(
         excursion > 0.5 * eps && excursion < 2.0 * eps,
         "excursion {excursion}"
@@ -416,7 +419,7 @@ fn three_wave_model_reconstructs_the_given_bob() {
         "positions: {first:?} vs {y0:?}"
     );
     // The amplitudes at t = 0 are those of the bob, and their envelope is reported.
-    let (a, b, c) = p.amplitudes(&state.y0);
+    let (a, b, c) = p.amplitudes(&state.y0());
     let series = &traj.series;
     let d = (series.a[0] - a).norm() + (series.b[0] - b).norm() + (series.c[0] - c).norm();
     assert!(d < 1e-15, "amplitudes at t = 0 off by {d:e}");
@@ -426,7 +429,7 @@ fn three_wave_model_reconstructs_the_given_bob() {
         .expect("invariants");
     assert_eq!(traj.envelope.invariants, inv);
     // L_z of the reconstruction is the constant `ω_R J/κ²` (J = −κ² Im(a* b)).
-    let lz_from_j = p.omega_r * inv.j() / (p.kappa * p.kappa);
+    let lz_from_j = p.omega_r() * inv.j() / (p.kappa() * p.kappa());
     for l in &physical.lz {
         assert!((l - lz_from_j).abs() < 1e-12, "L_z {l} vs {lz_from_j}");
     }

@@ -219,8 +219,9 @@ fn turning_point_starts_are_exact() {
         let inv = Invariants::new(1.0, j, f * h_max(1.0, j)).expect("valid");
         let state = amplitudes_at_turning_point(&inv).expect("amplitudes");
         let an = three_wave(state, Method::Analytic, 10.0, 101);
-        let d0 =
-            (an.a[0] - state.a).norm() + (an.b[0] - state.b).norm() + (an.c[0] - state.c).norm();
+        let d0 = (an.a[0] - state.a()).norm()
+            + (an.b[0] - state.b()).norm()
+            + (an.c[0] - state.c()).norm();
         assert!(d0 < 1e-14, "j={j} f={f}: initial amplitudes off by {d0:e}");
         let nu = three_wave(state, Method::Numerical, 10.0, 101);
         for i in 0..an.t.len() {

@@ -95,7 +95,11 @@ impl Start {
         let (j, h) = (inv.j(), inv.h());
         let reduced = Reduced::new(inv.n(), j, h);
         let scale = pow2(reduced.q);
-        let (a, b, c) = (initial.a / scale, initial.b / scale, initial.c / scale);
+        let (a, b, c) = (
+            initial.a() / scale,
+            initial.b() / scale,
+            initial.c() / scale,
+        );
         let roots = roots(&reduced);
         Ok(Start {
             scale,
@@ -202,10 +206,10 @@ impl AnalyticThreeWave {
             Kind::Homoclinic(hc) => hc.at(tr),
             Kind::Stationary(amps) => {
                 return Ok(ThreeWavePoint {
-                    a: amps.a,
-                    b: amps.b,
-                    c: amps.c,
-                    phi: 0.5 * (amps.a.arg() - amps.b.arg()),
+                    a: amps.a(),
+                    b: amps.b(),
+                    c: amps.c(),
+                    phi: 0.5 * (amps.a().arg() - amps.b().arg()),
                 })
             }
         };

@@ -226,7 +226,7 @@ impl Plan {
             InitialState::Pendulum(p) => (p.amplitudes()?, Some(*p), None),
         };
         let integration = match (model, method, bob) {
-            (Model::ThreeWave, _, Some(p)) if !p.params.is_resonant() => {
+            (Model::ThreeWave, _, Some(p)) if !p.params().is_resonant() => {
                 return Err(invalid(
                     "omega_z",
                     "the three-wave model assumes exact resonance ω_Z = 2ω_R: omega_z detunes only the cubic and full models".to_string(),
@@ -251,7 +251,9 @@ impl Plan {
             model,
             method,
             integration,
-            reconstructed_bob: bob.filter(|_| model == Model::ThreeWave).map(|p| p.params),
+            reconstructed_bob: bob
+                .filter(|_| model == Model::ThreeWave)
+                .map(|p| p.params()),
             envelope: Envelope::new(&invariants, Alpha::default())?,
         })
     }
@@ -264,7 +266,7 @@ impl Plan {
             Integration::Analytic(_) | Integration::ThreeWave(_) => {
                 reference_period(&self.envelope)
             }
-            Integration::Cubic(p) | Integration::Full(p) => 2.0 * PI / p.params.omega_r,
+            Integration::Cubic(p) | Integration::Full(p) => 2.0 * PI / p.params().omega_r(),
         }
     }
 
@@ -274,8 +276,8 @@ impl Plan {
             Integration::ThreeWave(a) => {
                 three_wave_series(&a, CHUNK_PULSATION_PERIODS * self.span_unit(), times)
             }
-            Integration::Cubic(p) => bob_series(&CubicModel(p.params), &p, Model::Cubic, times),
-            Integration::Full(p) => bob_series(&FullModel(p.params), &p, Model::Full, times),
+            Integration::Cubic(p) => bob_series(&CubicModel(p.params()), &p, Model::Cubic, times),
+            Integration::Full(p) => bob_series(&FullModel(p.params()), &p, Model::Full, times),
         }
     }
 }
@@ -302,12 +304,12 @@ fn three_wave_series(
     times: &[f64],
 ) -> Result<Series, SolverError> {
     let y0 = PhaseState::from([
-        amplitudes.a.re,
-        amplitudes.a.im,
-        amplitudes.b.re,
-        amplitudes.b.im,
-        amplitudes.c.re,
-        amplitudes.c.im,
+        amplitudes.a().re,
+        amplitudes.a().im,
+        amplitudes.b().re,
+        amplitudes.b().im,
+        amplitudes.c().re,
+        amplitudes.c().im,
     ]);
     let mut swing_plane = ContinuousArg::default();
     let samples = integrate_sampled(&ThreeWaveModel, y0, 0.0, times, chunk, |_, y| {
@@ -336,10 +338,10 @@ fn bob_series<S>(
 where
     S: ode_solvers::System<f64, PhaseState> + Clone,
 {
-    let params = bob.params;
-    let chunk = CHUNK_PENDULAR_PERIODS * 2.0 * PI / params.omega_r;
+    let params = bob.params();
+    let chunk = CHUNK_PENDULAR_PERIODS * 2.0 * PI / params.omega_r();
     let mut swing_plane = ContinuousArg::default();
-    let samples = integrate_sampled(system, bob.y0, 0.0, times, chunk, |t, y| {
+    let samples = integrate_sampled(system, bob.y0(), 0.0, times, chunk, |t, y| {
         let (a, b, _) = params.demodulate(y, t);
         swing_plane.follow(a * b.conj())
     })?;

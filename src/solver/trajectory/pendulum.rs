@@ -15,26 +15,49 @@ use ode_solvers::System;
 /// Position and velocity `(x, y, z, vx, vy, vz)`.
 pub type PhaseState = SVector<f64, 6>;
 
-/// Validated parameters of the spring.
+/// Validated parameters of the spring; the derived frequencies and lengths
+/// are computed from `g`, `length`, `omega_z` once, and cannot be set apart.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PendulumParams {
-    /// Gravity `g > 0`.
-    pub g: f64,
-    /// Equilibrium length `ℓ > 0`.
-    pub length: f64,
-    /// Elastic frequency `ω_Z`; `2ω_R` at resonance (the default).
-    pub omega_z: f64,
-    /// Pendular frequency `ω_R = √(g/ℓ)`.
-    pub omega_r: f64,
-    /// Unstretched length `ℓ0 = ℓ − g/ω_Z²` (`3ℓ/4` at resonance).
-    pub length0: f64,
-    /// `λ = ℓ0 ω_Z²/ℓ²` (`3g/ℓ²` at resonance), eq. (Lag-3D).
-    pub lambda: f64,
-    /// `κ = λ/(4ω_R)`.
-    pub kappa: f64,
+    g: f64,
+    length: f64,
+    omega_z: f64,
+    omega_r: f64,
+    length0: f64,
+    lambda: f64,
+    kappa: f64,
 }
 
 impl PendulumParams {
+    /// Gravity `g > 0`.
+    pub fn g(&self) -> f64 {
+        self.g
+    }
+    /// Equilibrium length `ℓ > 0`.
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+    /// Elastic frequency `ω_Z`; `2ω_R` at resonance (the default).
+    pub fn omega_z(&self) -> f64 {
+        self.omega_z
+    }
+    /// Pendular frequency `ω_R = √(g/ℓ)`.
+    pub fn omega_r(&self) -> f64 {
+        self.omega_r
+    }
+    /// Unstretched length `ℓ0 = ℓ − g/ω_Z²` (`3ℓ/4` at resonance).
+    pub fn length0(&self) -> f64 {
+        self.length0
+    }
+    /// `λ = ℓ0 ω_Z²/ℓ²` (`3g/ℓ²` at resonance), eq. (Lag-3D).
+    pub fn lambda(&self) -> f64 {
+        self.lambda
+    }
+    /// `κ = λ/(4ω_R)`.
+    pub fn kappa(&self) -> f64 {
+        self.kappa
+    }
+
     /// Validate `g`, `length` and the optional detuned `omega_z`.
     pub fn new(g: f64, length: f64, omega_z: Option<f64>) -> Result<Self, InvalidInput> {
         let g = positive("g", g)?;
@@ -176,13 +199,21 @@ fn positive(field: &'static str, v: f64) -> Result<f64, InvalidInput> {
 /// A validated physical state: parameters and `(x, y, z, vx, vy, vz)` at `t = 0`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PendulumState {
-    /// The spring.
-    pub params: PendulumParams,
-    /// Position and velocity.
-    pub y0: PhaseState,
+    params: PendulumParams,
+    y0: PhaseState,
 }
 
 impl PendulumState {
+    /// The spring.
+    pub fn params(&self) -> PendulumParams {
+        self.params
+    }
+
+    /// Position and velocity `(x, y, z, vx, vy, vz)`.
+    pub fn y0(&self) -> PhaseState {
+        self.y0
+    }
+
     /// Validate: every number finite, the bob not at the pivot.
     pub fn new(params: PendulumParams, y0: [f64; 6]) -> Result<Self, InvalidInput> {
         for (field, v) in ["x", "y", "z", "vx", "vy", "vz"].into_iter().zip(y0) {
@@ -209,7 +240,7 @@ impl PendulumState {
         params: PendulumParams,
         amplitudes: &Amplitudes,
     ) -> Result<Self, InvalidInput> {
-        let y = params.reconstruct(amplitudes.a, amplitudes.b, amplitudes.c, 0.0);
+        let y = params.reconstruct(amplitudes.a(), amplitudes.b(), amplitudes.c(), 0.0);
         PendulumState::new(params, [y[0], y[1], y[2], y[3], y[4], y[5]])
     }
 
