@@ -45,10 +45,7 @@ fn bench(c: &mut Criterion) {
             black_box(sum)
         })
     });
-    let reduced: Vec<Reduced> = states
-        .iter()
-        .map(|s| Reduced::new(s.n(), s.j(), s.h()))
-        .collect();
+    let reduced: Vec<Reduced> = states.iter().map(Reduced::new).collect();
     c.bench_function("roots of the cubic", |b| {
         let mut i = 0;
         b.iter(|| {

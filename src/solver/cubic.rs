@@ -26,18 +26,25 @@
 //! `(C2²−C3²) + (C1²−C2²) = C1²−C3²` holds exactly as computed.
 
 use crate::elliptic::double_double::DoubleDouble as Dd;
+use crate::solver::state::Invariants;
 
 /// A state reduced to `J ≥ 0`, `H ≥ 0`, `N ∈ [1, 4)`.
 ///
 /// `N = 4^q N′`, `J = ±4^q J′`, `H = ±8^q H′` is an exact rescaling (powers of
 /// two), so nothing is lost; lengths of time scale by `2^{−q}`.
+///
+/// Built only from validated [`Invariants`], so `N′ ∈ [1, 4)` always holds
+/// (the fields are readable inside the crate, not settable outside it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Reduced {
-    pub n: f64,
-    pub j: f64,
-    pub h: f64,
+    /// `N′ = N / 4^q ∈ [1, 4)`.
+    pub(crate) n: f64,
+    /// `J′ = |J| / 4^q`.
+    pub(crate) j: f64,
+    /// `H′ = |H| / 8^q`.
+    pub(crate) h: f64,
     /// The exponent `q` of the rescaling.
-    pub q: i32,
+    pub(crate) q: i32,
 }
 
 /// `2^k` for `|k| ≤ 1000` (exact).
@@ -46,8 +53,9 @@ pub(crate) fn pow2(k: i32) -> f64 {
 }
 
 impl Reduced {
-    /// Reduce `(n, j, h)` (validated: `n` in `[N_MIN, N_MAX]`).
-    pub fn new(n: f64, j: f64, h: f64) -> Reduced {
+    /// Reduce a state.
+    pub fn new(invariants: &Invariants) -> Reduced {
+        let (n, j, h) = (invariants.n(), invariants.j(), invariants.h());
         // n = m · 2^e with m in [1, 2): e from the exponent bits (n is normal).
         let e = ((n.to_bits() >> 52) & 0x7ff) as i32 - 1023;
         let q = e.div_euclid(2);
@@ -214,7 +222,7 @@ mod tests {
     fn vieta_relations_hold() {
         for &(j, f) in &[(0.0, 0.5), (0.3, 0.1), (0.7, 0.9), (0.99, 0.5)] {
             let h = f * crate::solver::h_max(1.0, j);
-            let r = roots(&Reduced::new(1.0, j, h));
+            let r = roots(&Reduced::new(&Invariants::new(1.0, j, h).expect("valid")));
             assert!((r.c1_sq + r.c2_sq + r.c3_sq - 1.0).abs() < 1e-15);
             assert!((r.c1_sq * r.c2_sq * r.c3_sq - h * h).abs() < 1e-15 * h * h + 1e-300);
             for z in [r.c1_sq, r.c2_sq, r.c3_sq] {
@@ -226,7 +234,7 @@ mod tests {
 
     #[test]
     fn reduction_is_exact_powers_of_two() {
-        let r = Reduced::new(1e6, -3e5, 1.0);
+        let r = Reduced::new(&Invariants::new(1e6, -3e5, 1.0).expect("valid"));
         assert!((1.0..4.0).contains(&r.n));
         assert_eq!(r.j / r.n, 0.3);
         assert_eq!(r.h * pow2(3 * r.q), 1.0);
@@ -234,7 +242,9 @@ mod tests {
 
     #[test]
     fn homoclinic_roots_are_exact() {
-        let r = roots(&Reduced::new(1.0, 0.0, 0.0));
+        let r = roots(&Reduced::new(
+            &Invariants::new(1.0, 0.0, 0.0).expect("valid"),
+        ));
         assert_eq!(r.c1_sq, 0.5);
         assert_eq!(r.c3_sq, 0.0);
         assert_eq!(r.d12, 0.0);

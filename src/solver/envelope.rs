@@ -62,7 +62,7 @@ impl Envelope {
     /// ```
     pub fn new(invariants: &Invariants, alpha: Alpha) -> Result<Envelope, SolverError> {
         let (n, j, h) = (invariants.n(), invariants.j(), invariants.h());
-        let reduced = Reduced::new(n, j, h);
+        let reduced = Reduced::new(invariants);
         let r = roots(&reduced);
         let modulus = Modulus::new(&r)?;
         let precession_abs = precession_reduced(&reduced, &r, &modulus)?;

@@ -47,8 +47,8 @@ impl ExactForms {
     /// assert!((w.rad - t.rad).abs() < 1e-13 && w.imag.abs() < 1e-12);
     /// ```
     pub fn new(invariants: &Invariants) -> Result<ExactForms, SolverError> {
-        let (n, j, h) = (invariants.n(), invariants.j(), invariants.h());
-        let reduced = Reduced::new(n, j, h);
+        let (j, h) = (invariants.j(), invariants.h());
+        let reduced = Reduced::new(invariants);
         let r = roots(&reduced);
         let modulus = Modulus::new(&r)?;
         if modulus.k_complete.is_none() {

@@ -197,7 +197,7 @@ mod tests {
     use crate::solver::h_max;
 
     fn state_sides(j: f64, h: f64) -> (Roots, Modulus, Side, Side) {
-        let state = Reduced::new(1.0, j, h);
+        let state = Reduced::new(&crate::solver::Invariants::new(1.0, j, h).expect("valid"));
         let r = roots(&state);
         let modulus = Modulus::new(&r).expect("modulus");
         let [plus, minus] = sides(&state, &r);
@@ -253,7 +253,8 @@ mod tests {
     fn h_to_zero_limit_is_continuous() {
         for &j in &[0.01, 0.3, 0.9] {
             let at = |h: f64| {
-                let state = Reduced::new(1.0, j, h);
+                let state =
+                    Reduced::new(&crate::solver::Invariants::new(1.0, j, h).expect("valid"));
                 let r = roots(&state);
                 precession_reduced(&state, &r, &Modulus::new(&r).expect("K")).expect("dphi")
             };

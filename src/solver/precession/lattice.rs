@@ -82,7 +82,9 @@ mod tests {
     #[test]
     fn kappa_and_d_satisfy_their_definitions() {
         for &(j, f) in &[(0.1, 0.3), (0.5, 0.5), (0.8, 0.9), (0.3, 1e-4), (0.95, 0.2)] {
-            let state = Reduced::new(1.0, j, f * h_max(1.0, j));
+            let state = Reduced::new(
+                &crate::solver::Invariants::new(1.0, j, f * h_max(1.0, j)).expect("valid"),
+            );
             let r = roots(&state);
             let modulus = Modulus::new(&r).expect("K");
             let lattice = Lattice::new(&state, &r, &modulus)

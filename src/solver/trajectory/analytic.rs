@@ -93,7 +93,7 @@ impl Start {
     fn new(initial: &Amplitudes) -> Result<Start, SolverError> {
         let inv = initial.invariants()?;
         let (j, h) = (inv.j(), inv.h());
-        let reduced = Reduced::new(inv.n(), j, h);
+        let reduced = Reduced::new(&inv);
         let scale = pow2(reduced.q);
         let (a, b, c) = (
             initial.a() / scale,
