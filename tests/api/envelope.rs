@@ -1,32 +1,30 @@
 //! `/envelope`: both input forms, both methods, against the reference table.
 
 use crate::helpers::{get, num, post_json};
+use crate::table;
 use axum::http::StatusCode;
 
 /// A row of the 120-digit reference table (tests/data/envelope_reference.csv).
-fn reference_row(label: &str) -> std::collections::HashMap<String, String> {
-    let text = include_str!("../data/envelope_reference.csv");
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    let line = lines
-        .find(|l| l.starts_with(&format!("{label},")))
-        .unwrap_or_else(|| panic!("no row {label}"));
-    header
-        .iter()
-        .zip(line.split(','))
-        .map(|(h, c)| (h.to_string(), c.to_string()))
-        .collect()
+fn reference_row(label: &str) -> table::Row {
+    table::parse(include_str!("../data/envelope_reference.csv"))
+        .into_iter()
+        .find(|row| row.label == label)
+        .unwrap_or_else(|| panic!("no row {label}"))
 }
 
-fn close(got: f64, want: &str) -> bool {
-    let want: f64 = want.parse().expect("number");
+fn close(got: f64, want: f64) -> bool {
     (got - want).abs() <= 1e-14 * want.abs().max(1e-300)
 }
 
 #[tokio::test]
 async fn get_envelope_matches_reference_table() {
     let row = reference_row("grid_j0.5_h0.3");
-    let uri = format!("/envelope?n={}&j={}&h={}", row["n"], row["j"], row["h"]);
+    let uri = format!(
+        "/envelope?n={}&j={}&h={}",
+        row.num("n"),
+        row.num("j"),
+        row.num("h")
+    );
     let reply = get(&uri).await;
     assert_eq!(reply.status, StatusCode::OK, "{}", reply.json);
     let body = &reply.json;
@@ -43,10 +41,10 @@ async fn get_envelope_matches_reference_table() {
         ("/elliptic/k_complete", "k_complete"),
     ] {
         assert!(
-            close(num(body, pointer), &row[column]),
+            close(num(body, pointer), row.num(column)),
             "{pointer}: {} vs {}",
             body,
-            row[column]
+            row.num(column)
         );
     }
     assert_eq!(body["regime"], "pulsating");

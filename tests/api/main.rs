@@ -15,4 +15,6 @@ mod plot;
 mod precession;
 mod robustness;
 mod socket;
+#[path = "../support/table.rs"]
+mod table;
 mod trajectory;
