@@ -40,6 +40,16 @@ pub struct InvariantsDto {
     pub h: f64,
 }
 
+impl From<&Invariants> for InvariantsDto {
+    fn from(i: &Invariants) -> Self {
+        InvariantsDto {
+            n: i.n(),
+            j: i.j(),
+            h: i.h(),
+        }
+    }
+}
+
 /// The three-wave amplitudes `A`, `B`, `C` (eqs. TWEa–TWEc).
 #[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema)]
 #[serde(deny_unknown_fields)]
@@ -51,6 +61,17 @@ pub struct AmplitudesDto {
     pub b: ComplexDto,
     /// `C = κ c` of the vertical amplitude.
     pub c: ComplexDto,
+}
+
+impl From<&Amplitudes> for AmplitudesDto {
+    fn from(a: &Amplitudes) -> Self {
+        let c = |z: Complex64| ComplexDto { re: z.re, im: z.im };
+        AmplitudesDto {
+            a: c(a.a()),
+            b: c(a.b()),
+            c: c(a.c()),
+        }
+    }
 }
 
 /// The physical bob: parameters and initial position and velocity.

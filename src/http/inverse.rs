@@ -5,8 +5,7 @@
 #![allow(clippy::approx_constant)]
 
 use super::dto::{
-    parse_alpha, parse_scale, present, AmplitudesDto, ComplexDto, InvariantsDto, PendulumDto,
-    SpringDto,
+    parse_alpha, parse_scale, present, AmplitudesDto, InvariantsDto, PendulumDto, SpringDto,
 };
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiJson;
@@ -16,7 +15,7 @@ use crate::http::error_code::ErrorCode;
 use crate::solver::inverse::{inverse_approximate, inverse_exact, Inverse, InverseError, Target};
 use crate::solver::trajectory::amplitudes_at_turning_point;
 use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
-use crate::solver::{Alpha, Envelope, InvalidInput};
+use crate::solver::{Alpha, Envelope, InvalidInput, Scale};
 use axum::extract::State;
 use axum::Json;
 use serde::{Deserialize, Serialize};
@@ -219,91 +218,109 @@ pub async fn inverse_post(
     State(state): State<AppState>,
     ApiJson(request): ApiJson<InverseRequest>,
 ) -> Result<Json<InverseResponse>, ApiError> {
-    let rad = match (request.precession_deg, request.precession_rad) {
-        (Some(d), None) => InvalidInput::finite("precession_deg", d)
-            .map_err(|e| ApiError::invalid("", e))?
-            .to_radians(),
-        (None, Some(r)) => r,
-        _ => {
-            return Err(ApiError::new(
-                ErrorCode::InvalidBody,
-                "give exactly one of `precession_deg` and `precession_rad`",
-            ))
-        }
-    };
-    let target = Target::new(request.p, rad).map_err(|mut e| {
-        if e.field == "precession" {
-            e.field = if request.precession_deg.is_some() {
-                "precession_deg"
-            } else {
-                "precession_rad"
-            };
-        }
-        ApiError::invalid("", e)
-    })?;
-    let alpha = parse_alpha(request.alpha)?;
-    let n = parse_scale(Some(request.n))?;
-    let spring = request
-        .pendulum
-        .map(|s| PendulumParams::new(s.g, s.length, s.omega_z))
+    let input = request.parse()?;
+    Ok(Json(state.solver.run(move || solve(input)).await?))
+}
+
+/// A validated `POST /inverse` body.
+struct InverseInput {
+    scale: Scale,
+    target: Target,
+    alpha: Alpha,
+    spring: Option<PendulumParams>,
+    method: InverseMethod,
+    /// The target as requested (degrees echoed exactly when given in degrees).
+    echoed: EnvelopeTarget,
+}
+
+impl InverseRequest {
+    /// Validate into solver types (errors name the body's keys).
+    fn parse(&self) -> Result<InverseInput, ApiError> {
+        let rad = match (self.precession_deg, self.precession_rad) {
+            (Some(d), None) => InvalidInput::finite("precession_deg", d)
+                .map_err(|e| ApiError::invalid("", e))?
+                .to_radians(),
+            (None, Some(r)) => r,
+            _ => {
+                return Err(ApiError::new(
+                    ErrorCode::InvalidBody,
+                    "give exactly one of `precession_deg` and `precession_rad`",
+                ))
+            }
+        };
+        let target = Target::new(self.p, rad).map_err(|mut e| {
+            if e.field == "precession" {
+                e.field = if self.precession_deg.is_some() {
+                    "precession_deg"
+                } else {
+                    "precession_rad"
+                };
+            }
+            ApiError::invalid("", e)
+        })?;
+        let spring = self
+            .pendulum
+            .map(|s| PendulumParams::new(s.g, s.length, s.omega_z))
+            .transpose()
+            .map_err(|e| ApiError::invalid("pendulum", e))?;
+        Ok(InverseInput {
+            scale: parse_scale(Some(self.n))?,
+            target,
+            alpha: parse_alpha(self.alpha)?,
+            spring,
+            method: self.method.unwrap_or(InverseMethod::Exact),
+            echoed: EnvelopeTarget {
+                p: target.p(),
+                precession_rad: target.precession_rad(),
+                precession_deg: self
+                    .precession_deg
+                    .unwrap_or(target.precession_rad().to_degrees()),
+            },
+        })
+    }
+}
+
+/// Solve the inverse, start from the paper's initial condition, and report
+/// the envelope it achieves (and the bob, for a spring).
+fn solve(input: InverseInput) -> Result<InverseResponse, ApiError> {
+    let InverseInput {
+        scale,
+        target,
+        alpha,
+        spring,
+        method,
+        echoed,
+    } = input;
+    let Inverse {
+        invariants,
+        iterations,
+    } = match method {
+        InverseMethod::Exact => inverse_exact(scale, target, alpha),
+        InverseMethod::Approximate => inverse_approximate(scale, target, alpha),
+    }
+    .map_err(inverse_error)?;
+    let amps = amplitudes_at_turning_point(&invariants)?;
+    let achieved = amps
+        .invariants()
+        .map_err(crate::solver::SolverError::from)?;
+    let env = Envelope::new(&achieved, Alpha::default())?;
+    // Validated (finite) like any bob: an extreme spring and `n` can put it
+    // beyond the doubles.
+    let pendulum = spring
+        .map(|params| PendulumState::from_amplitudes(params, &amps))
         .transpose()
         .map_err(|e| ApiError::invalid("pendulum", e))?;
-    let method = request.method.unwrap_or(InverseMethod::Exact);
-    // The target as requested (degrees echoed exactly when given in degrees).
-    let target_out = EnvelopeTarget {
-        p: target.p(),
-        precession_rad: target.precession_rad(),
-        precession_deg: request
-            .precession_deg
-            .unwrap_or(target.precession_rad().to_degrees()),
-    };
-    state
-        .solver
-        .run(move || {
-            let Inverse {
-                invariants,
-                iterations,
-            } = match method {
-                InverseMethod::Exact => inverse_exact(n, target, alpha),
-                InverseMethod::Approximate => inverse_approximate(n, target, alpha),
-            }
-            .map_err(inverse_error)?;
-            let amps = amplitudes_at_turning_point(&invariants)?;
-            let achieved = amps
-                .invariants()
-                .map_err(crate::solver::SolverError::from)?;
-            let env = Envelope::new(&achieved, Alpha::default())?;
-            let c = |z: num_complex::Complex64| ComplexDto { re: z.re, im: z.im };
-            let pendulum = spring
-                .map(|params| {
-                    // Validated (finite) like any bob: an extreme spring and `n`
-                    // can put it beyond the doubles.
-                    let bob = PendulumState::from_amplitudes(params, &amps)
-                        .map_err(|e| ApiError::invalid("pendulum", e))?;
-                    Ok::<_, ApiError>(PendulumDto::from(&bob))
-                })
-                .transpose()?;
-            Ok(Json(InverseResponse {
-                method,
-                invariants: InvariantsDto {
-                    n: invariants.n(),
-                    j: invariants.j(),
-                    h: invariants.h(),
-                },
-                initial_conditions: InitialConditions {
-                    amplitudes: AmplitudesDto {
-                        a: c(amps.a()),
-                        b: c(amps.b()),
-                        c: c(amps.c()),
-                    },
-                    pendulum,
-                },
-                achieved: angle(env.p, env.precession_rad),
-                target: target_out,
-                iterations,
-            }))
-        })
-        .await
+    Ok(InverseResponse {
+        method,
+        invariants: InvariantsDto::from(&invariants),
+        initial_conditions: InitialConditions {
+            amplitudes: AmplitudesDto::from(&amps),
+            pendulum: pendulum.as_ref().map(PendulumDto::from),
+        },
+        achieved: angle(env.p, env.precession_rad),
+        target: echoed,
+        iterations,
+    })
 }
 
 #[cfg(test)]
