@@ -15,20 +15,7 @@ pub fn map_svg(
     unit: &str,
 ) -> Result<String, PlotError> {
     let scale_h = n * n.sqrt();
-    let finite = values
-        .iter()
-        .flatten()
-        .flatten()
-        .copied()
-        .filter(|v| v.is_finite());
-    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-        (a.min(v), b.max(v))
-    });
-    let (lo, hi) = if lo.is_finite() && hi > lo {
-        (lo, hi)
-    } else {
-        (0.0, 1.0)
-    };
+    let (lo, hi) = value_range(values);
     let h_top = h_max.iter().fold(0.0f64, |m, v| m.max(*v)) / scale_h * 1.05;
     let mut svg = String::new();
     {
@@ -84,32 +71,60 @@ pub fn map_svg(
             .background_style(WHITE.mix(0.8))
             .draw()
             .map_err(err)?;
-        // Colour bar.
-        let mut legend = ChartBuilder::on(&bar)
-            .margin_top(60)
-            .margin_bottom(60)
-            .margin_right(10)
-            .y_label_area_size(60)
-            .caption(unit, ("sans-serif", 16))
-            .build_cartesian_2d(0.0..1.0, lo..hi)
-            .map_err(err)?;
-        legend
-            .configure_mesh()
-            .disable_x_mesh()
-            .disable_x_axis()
-            .disable_y_mesh()
-            .y_label_style(("sans-serif", 14))
-            .draw()
-            .map_err(err)?;
-        let steps = 64;
-        legend
-            .draw_series((0..steps).map(|s| {
-                let a = lo + (hi - lo) * s as f64 / steps as f64;
-                let b = lo + (hi - lo) * (s + 1) as f64 / steps as f64;
-                Rectangle::new([(0.0, a), (1.0, b)], colour(0.5 * (a + b)).filled())
-            }))
-            .map_err(err)?;
+        colour_bar(&bar, unit, (lo, hi))?;
         root.present().map_err(err)?;
     }
     Ok(svg)
+}
+
+/// The range of the finite values (`[0, 1]` if there are none, or one value).
+fn value_range(values: &[Vec<Option<f64>>]) -> (f64, f64) {
+    let finite = values
+        .iter()
+        .flatten()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite());
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    if lo.is_finite() && hi > lo {
+        (lo, hi)
+    } else {
+        (0.0, 1.0)
+    }
+}
+
+/// The colour bar of `[lo, hi]` in `unit`, in 64 steps of the viridis map.
+fn colour_bar(
+    bar: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+    unit: &str,
+    (lo, hi): (f64, f64),
+) -> Result<(), PlotError> {
+    let colour = |v: f64| ViridisRGB::get_color_normalized(v, lo, hi);
+    let mut legend = ChartBuilder::on(bar)
+        .margin_top(60)
+        .margin_bottom(60)
+        .margin_right(10)
+        .y_label_area_size(60)
+        .caption(unit, ("sans-serif", 16))
+        .build_cartesian_2d(0.0..1.0, lo..hi)
+        .map_err(err)?;
+    legend
+        .configure_mesh()
+        .disable_x_mesh()
+        .disable_x_axis()
+        .disable_y_mesh()
+        .y_label_style(("sans-serif", 14))
+        .draw()
+        .map_err(err)?;
+    let steps = 64;
+    legend
+        .draw_series((0..steps).map(|s| {
+            let a = lo + (hi - lo) * s as f64 / steps as f64;
+            let b = lo + (hi - lo) * (s + 1) as f64 / steps as f64;
+            Rectangle::new([(0.0, a), (1.0, b)], colour(0.5 * (a + b)).filled())
+        }))
+        .map_err(err)?;
+    Ok(())
 }
