@@ -6,7 +6,8 @@
 use crate::http::settings::{self, Settings};
 use crate::solver::trajectory::Limits;
 use crate::startup::{ConnectionLimits, ServeSettings};
-use clap::{Parser, Subcommand, ValueEnum};
+pub use crate::telemetry::LogFormat;
+use clap::{Parser, Subcommand};
 use std::net::SocketAddr;
 use std::time::Duration;
 
@@ -33,15 +34,6 @@ pub enum Command {
     /// container: `0.0.0.0` means loopback) and exit 0 if it answers 200
     /// within 2 s, 1 otherwise. For container health checks without a shell.
     Healthcheck,
-}
-
-/// Log output format.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum LogFormat {
-    /// Human-readable lines.
-    Text,
-    /// One JSON object per line.
-    Json,
 }
 
 /// Settings of the service.

@@ -38,6 +38,9 @@ fn main() -> std::process::ExitCode {
 
 fn serve(config: swinging_spring::config::Config) -> std::process::ExitCode {
     let logging = swinging_spring::telemetry::init(config.log_format, &config.log);
+    swinging_spring::http::metrics::report_dropped_log_lines(
+        swinging_spring::telemetry::dropped_log_lines,
+    );
     let code = run(config);
     // After the runtime has shut down: write what the log buffer still holds
     // (bounded wait, the sink may be stalled).

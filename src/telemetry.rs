@@ -3,11 +3,19 @@
 //! (a full pipe nobody reads) loses lines, never requests. The lines lost are
 //! counted ([`dropped_log_lines`], `log_lines_dropped_total` in `/metrics`).
 
-use crate::config::LogFormat;
 use std::sync::OnceLock;
 use std::time::Duration;
 use tracing_appender::non_blocking::{ErrorCounter, NonBlockingBuilder, WorkerGuard};
 use tracing_subscriber::EnvFilter;
+
+/// Log output format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LogFormat {
+    /// Human-readable lines.
+    Text,
+    /// One JSON object per line.
+    Json,
+}
 
 /// Lines buffered for the writer thread before new ones are dropped. At info,
 /// a request logs one line of ~250 bytes, so the buffer holds at most ~2 MB

@@ -58,6 +58,15 @@ pub async fn track(request: Request, next: Next) -> Response {
     response
 }
 
+/// Where `log_lines_dropped_total` is read from: set once by the process
+/// (its log writer's count); 0 until then, as in tests of the router alone.
+static DROPPED_LOG_LINES: std::sync::OnceLock<fn() -> u64> = std::sync::OnceLock::new();
+
+/// Report `source()` as `log_lines_dropped_total` (the first call wins).
+pub fn report_dropped_log_lines(source: fn() -> u64) {
+    let _ = DROPPED_LOG_LINES.set(source);
+}
+
 /// `GET /metrics` (Prometheus text exposition format; not in the API document).
 pub async fn render() -> Response {
     match handle() {
@@ -66,8 +75,8 @@ pub async fn render() -> Response {
                 "log_lines_dropped_total",
                 "Log lines dropped because the log buffer was full (a stalled log sink)"
             );
-            metrics::counter!("log_lines_dropped_total")
-                .absolute(crate::telemetry::dropped_log_lines());
+            let dropped = DROPPED_LOG_LINES.get().map_or(0, |source| source());
+            metrics::counter!("log_lines_dropped_total").absolute(dropped);
             (
                 [(
                     header::CONTENT_TYPE,

@@ -6,7 +6,7 @@ use super::dto::{present, AmplitudesDto, InvariantsDto, InvariantsOut, PendulumD
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiJson;
 use super::responses::{JsonBodyRejections, Unavailable};
-use super::trajectory_forms::TrajectoryRequestForms;
+use super::trajectory_forms::{MethodDto, ModelDto, TrajectoryRequestForms};
 use super::AppState;
 use crate::http::error_code::ErrorCode;
 use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
@@ -33,28 +33,6 @@ pub struct TrajectoryStateDto {
     pub amplitudes: Option<AmplitudesDto>,
     #[serde(default, deserialize_with = "present")]
     pub pendulum: Option<PendulumDto>,
-}
-
-/// Which equations.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum ModelDto {
-    /// The three-wave envelope equations (default).
-    ThreeWave,
-    /// The cubic-order Lagrangian (Lag-3D); needs a pendulum state.
-    Cubic,
-    /// The exact elastic pendulum in 3-D; needs a pendulum state.
-    Full,
-}
-
-/// How they are solved.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum MethodDto {
-    /// Closed form (three-wave only; its default).
-    Analytic,
-    /// DOP853, rtol = atol = 1e-12 (the cubic and full models' default).
-    Numerical,
 }
 
 /// A trajectory request as the service reads it: the keys of the three forms
@@ -543,6 +521,7 @@ fn predicted_bytes(request: &TrajectoryRequest, limits: &Limits) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::http::trajectory_forms::*;
     use crate::solver::trajectory::Limits;
 
     /// The column counts the response budget predicts with are the columns
@@ -570,6 +549,86 @@ mod tests {
             };
             let trajectory = compute(&request, &Limits::default()).expect("trajectory");
             assert_eq!(SeriesDto::new(&trajectory).columns().len() as u64, expected);
+        }
+    }
+
+    fn invariants() -> InvariantsDto {
+        InvariantsDto {
+            n: 1.0,
+            j: 0.3,
+            h: 0.05,
+        }
+    }
+
+    fn pendulum() -> PendulumDto {
+        PendulumDto {
+            g: 9.81,
+            length: 1.0,
+            x: 0.01,
+            y: 0.0,
+            z: 0.02,
+            vx: 0.0,
+            vy: 0.005,
+            vz: 0.0,
+            omega_z: None,
+        }
+    }
+
+    /// Every alternative of the schema, as a body, is one the service reads
+    /// and accepts: the two descriptions of the body agree.
+    #[test]
+    fn every_alternative_reads_as_the_request_the_service_parses() {
+        let states = [
+            TrajectoryStateForms::Invariants(InitialInvariants {
+                invariants: invariants(),
+            }),
+            TrajectoryStateForms::Amplitudes(InitialAmplitudes {
+                amplitudes: AmplitudesDto {
+                    a: crate::http::dto::ComplexDto { re: 0.6, im: 0.0 },
+                    b: crate::http::dto::ComplexDto { re: 0.3, im: 0.1 },
+                    c: crate::http::dto::ComplexDto { re: 0.2, im: -0.1 },
+                },
+            }),
+            TrajectoryStateForms::Pendulum(InitialPendulum {
+                pendulum: pendulum(),
+            }),
+        ];
+        for state in states {
+            let bodies = [
+                TrajectoryRequestForms::AtTimes(TrajectoryAtTimes {
+                    state: state.clone(),
+                    model: Some(ModelDto::ThreeWave),
+                    method: None,
+                    spring: None,
+                    times: vec![0.5, 1.0],
+                }),
+                TrajectoryRequestForms::UntilTime(TrajectoryUntilTime {
+                    state: state.clone(),
+                    model: None,
+                    method: Some(MethodDto::Numerical),
+                    spring: None,
+                    t_end: 2.0,
+                    t_start: Some(1.0),
+                    samples: 3,
+                }),
+                TrajectoryRequestForms::OverPeriods(TrajectoryOverPeriods {
+                    state: state.clone(),
+                    model: None,
+                    method: None,
+                    spring: None,
+                    periods: 1.5,
+                    t_start: None,
+                    samples: 4,
+                }),
+            ];
+            for body in bodies {
+                let json = serde_json::to_string(&body).expect("serialisable");
+                let read: TrajectoryRequestDto =
+                    serde_json::from_str(&json).unwrap_or_else(|e| panic!("{json}: {e}"));
+                if let Err(e) = read.parse() {
+                    panic!("{json}: {e:?}");
+                }
+            }
         }
     }
 }

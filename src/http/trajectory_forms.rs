@@ -11,9 +11,30 @@
 
 use super::dto::{AmplitudesDto, InvariantsDto};
 use super::dto::{PendulumDto, SpringDto};
-use super::trajectory::{MethodDto, ModelDto};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
+
+/// Which equations.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ModelDto {
+    /// The three-wave envelope equations (default).
+    ThreeWave,
+    /// The cubic-order Lagrangian (Lag-3D); needs a pendulum state.
+    Cubic,
+    /// The exact elastic pendulum in 3-D; needs a pendulum state.
+    Full,
+}
+
+/// How they are solved.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum MethodDto {
+    /// Closed form (three-wave only; its default).
+    Analytic,
+    /// DOP853, rtol = atol = 1e-12 (the cubic and full models' default).
+    Numerical,
+}
 
 /// The initial state at `t = 0`, in exactly one of three forms.
 #[derive(Debug, Clone, Serialize, ToSchema)]
@@ -143,90 +164,4 @@ pub struct TrajectoryOverPeriods {
     /// Number of samples (1 to the sample limit, 100 000 by default).
     #[schema(minimum = 1, maximum = 100000)]
     pub samples: u64,
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::http::trajectory::TrajectoryRequestDto;
-
-    fn invariants() -> InvariantsDto {
-        InvariantsDto {
-            n: 1.0,
-            j: 0.3,
-            h: 0.05,
-        }
-    }
-
-    fn pendulum() -> PendulumDto {
-        PendulumDto {
-            g: 9.81,
-            length: 1.0,
-            x: 0.01,
-            y: 0.0,
-            z: 0.02,
-            vx: 0.0,
-            vy: 0.005,
-            vz: 0.0,
-            omega_z: None,
-        }
-    }
-
-    /// Every alternative of the schema, as a body, is one the service reads
-    /// and accepts: the two descriptions of the body agree.
-    #[test]
-    fn every_alternative_reads_as_the_request_the_service_parses() {
-        let states = [
-            TrajectoryStateForms::Invariants(InitialInvariants {
-                invariants: invariants(),
-            }),
-            TrajectoryStateForms::Amplitudes(InitialAmplitudes {
-                amplitudes: AmplitudesDto {
-                    a: crate::http::dto::ComplexDto { re: 0.6, im: 0.0 },
-                    b: crate::http::dto::ComplexDto { re: 0.3, im: 0.1 },
-                    c: crate::http::dto::ComplexDto { re: 0.2, im: -0.1 },
-                },
-            }),
-            TrajectoryStateForms::Pendulum(InitialPendulum {
-                pendulum: pendulum(),
-            }),
-        ];
-        for state in states {
-            let bodies = [
-                TrajectoryRequestForms::AtTimes(TrajectoryAtTimes {
-                    state: state.clone(),
-                    model: Some(ModelDto::ThreeWave),
-                    method: None,
-                    spring: None,
-                    times: vec![0.5, 1.0],
-                }),
-                TrajectoryRequestForms::UntilTime(TrajectoryUntilTime {
-                    state: state.clone(),
-                    model: None,
-                    method: Some(MethodDto::Numerical),
-                    spring: None,
-                    t_end: 2.0,
-                    t_start: Some(1.0),
-                    samples: 3,
-                }),
-                TrajectoryRequestForms::OverPeriods(TrajectoryOverPeriods {
-                    state: state.clone(),
-                    model: None,
-                    method: None,
-                    spring: None,
-                    periods: 1.5,
-                    t_start: None,
-                    samples: 4,
-                }),
-            ];
-            for body in bodies {
-                let json = serde_json::to_string(&body).expect("serialisable");
-                let read: TrajectoryRequestDto =
-                    serde_json::from_str(&json).unwrap_or_else(|e| panic!("{json}: {e}"));
-                if let Err(e) = read.parse() {
-                    panic!("{json}: {e:?}");
-                }
-            }
-        }
-    }
 }
