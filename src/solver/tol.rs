@@ -18,11 +18,13 @@ pub const H_MAX_ACCEPT_REL: f64 = 4.0 * f64::EPSILON;
 
 /// Below this value of `1 − γ²` the term `λ Π(γ², m)` of eq. (dphi) is
 /// evaluated in Heuman's form, which stays finite as `h → 0` (`1 − γ² → 0`,
-/// where `Π` diverges and, at `h = 0`, is undefined); above it, in Bulirsch's
-/// `cel` form, which is accurate for any positive `1 − γ²`. The switch sits
-/// far below every physically meaningful state (it needs `|h|/n^{3/2} ≲ 1e-100`),
-/// so the production path is Bulirsch's; the tests check the three forms
-/// (Bulirsch, Carlson, Heuman) agree.
+/// where `Π` diverges and, at `h = 0`, is undefined); above it, by
+/// `elliptic::lambda_pi`: Bulirsch's `cel` form, or Carlson's where the
+/// modulus is within `BULIRSCH_MIN_MC` (1e-60) of the homoclinic limit and
+/// `cel` no longer converges. The switch sits far below every physically
+/// meaningful state (it needs `|h|/n^{3/2} ≲ 1e-100`), so the production path
+/// is Bulirsch's; the tests check the three forms (Bulirsch, Carlson, Heuman)
+/// agree.
 pub const HEUMAN_SWITCH_NC: f64 = 1e-200;
 
 /// Smallest accepted nonzero `|j|/n`. Below it `j/n` is subnormal once `n`
