@@ -111,19 +111,58 @@ pub fn assert_error(reply: &Reply, status: StatusCode, code: &str, field: Option
     }
 }
 
-/// A server on a free port of 127.0.0.1; returns its base URL.
-pub async fn spawn_app() -> String {
-    spawn_app_with(Settings::default()).await
+/// A service on a free port of 127.0.0.1, and a client for it (zero2prod's
+/// `spawn_app`): `TestApp::spawn().await.get("/healthz")`.
+#[derive(Clone)]
+pub struct TestApp {
+    /// `http://127.0.0.1:PORT`.
+    pub address: String,
+    /// A client with its own connection pool.
+    pub client: reqwest::Client,
 }
 
-/// A server on a free port of 127.0.0.1 with `settings`.
-pub async fn spawn_app_with(settings: Settings) -> String {
-    let serve = ServeSettings {
-        bind: "127.0.0.1:0".parse().expect("address"),
-        ..ServeSettings::DEFAULT
-    };
-    let application = Application::bind(serve, settings).await.expect("bind");
-    let addr = application.local_addr().expect("address");
-    tokio::spawn(application.serve_until(std::future::pending()));
-    format!("http://{addr}")
+impl TestApp {
+    /// A service with the default settings.
+    pub async fn spawn() -> TestApp {
+        TestApp::spawn_with(Settings::default()).await
+    }
+
+    /// A service with `settings`.
+    pub async fn spawn_with(settings: Settings) -> TestApp {
+        let serve = ServeSettings {
+            bind: "127.0.0.1:0".parse().expect("address"),
+            ..ServeSettings::DEFAULT
+        };
+        let application = Application::bind(serve, settings).await.expect("bind");
+        let addr = application.local_addr().expect("address");
+        tokio::spawn(application.serve_until(std::future::pending()));
+        TestApp {
+            address: format!("http://{addr}"),
+            client: reqwest::Client::new(),
+        }
+    }
+
+    /// The URL of `path_and_query`.
+    pub fn url(&self, path_and_query: &str) -> String {
+        format!("{}{path_and_query}", self.address)
+    }
+
+    /// `GET path_and_query`, sent.
+    pub async fn get(&self, path_and_query: &str) -> reqwest::Response {
+        self.client
+            .get(self.url(path_and_query))
+            .send()
+            .await
+            .unwrap_or_else(|e| panic!("GET {path_and_query}: {e}"))
+    }
+
+    /// `POST path` with a JSON body, sent.
+    pub async fn post_json(&self, path: &str, body: &serde_json::Value) -> reqwest::Response {
+        self.client
+            .post(self.url(path))
+            .json(body)
+            .send()
+            .await
+            .unwrap_or_else(|e| panic!("POST {path}: {e}"))
+    }
 }

@@ -1,31 +1,16 @@
 //! `/metrics`: Prometheus text with request counts and latency histograms per
 //! endpoint.
 
-use crate::helpers::spawn_app;
+use crate::helpers::TestApp;
 
 #[tokio::test]
 async fn metrics_count_requests_per_route_and_time_them() {
-    let base = spawn_app().await;
-    let client = reqwest::Client::new();
+    let app = TestApp::spawn().await;
     for _ in 0..3 {
-        let reply = client
-            .get(format!("{base}/envelope?n=1&j=0.3&h=0.05"))
-            .send()
-            .await
-            .expect("reply");
-        assert_eq!(reply.status(), 200);
+        assert_eq!(app.get("/envelope?n=1&j=0.3&h=0.05").await.status(), 200);
     }
-    let reply = client
-        .get(format!("{base}/envelope?n=1&j=2&h=0"))
-        .send()
-        .await
-        .expect("reply");
-    assert_eq!(reply.status(), 422);
-    let reply = client
-        .get(format!("{base}/metrics"))
-        .send()
-        .await
-        .expect("reply");
+    assert_eq!(app.get("/envelope?n=1&j=2&h=0").await.status(), 422);
+    let reply = app.get("/metrics").await;
     assert_eq!(reply.status(), 200);
     assert!(reply.headers()["content-type"]
         .to_str()
@@ -64,10 +49,10 @@ async fn metrics_count_requests_per_route_and_time_them() {
 /// log through the lossy writer), so an alert on it has a series to watch.
 #[tokio::test]
 async fn metrics_report_dropped_log_lines() {
-    let base = spawn_app().await;
-    let text = reqwest::get(format!("{base}/metrics"))
+    let text = TestApp::spawn()
         .await
-        .expect("reply")
+        .get("/metrics")
+        .await
         .text()
         .await
         .expect("text");

@@ -2,7 +2,7 @@
 //! flood of heavy requests gets 200 or a fast 503, never a hang; SIGTERM lets
 //! a slow request finish and the process exits 0.
 
-use crate::helpers::{get, spawn_app_with};
+use crate::helpers::{get, TestApp};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 use swinging_spring::http::Settings;
@@ -21,23 +21,13 @@ async fn fault_routes_are_absent_by_default() {
 
 #[tokio::test]
 async fn a_panic_is_a_500_json_error_and_the_server_goes_on() {
-    let base = spawn_app_with(with_faults()).await;
-    let client = reqwest::Client::new();
+    let app = TestApp::spawn_with(with_faults()).await;
     for _ in 0..3 {
-        let reply = client
-            .get(format!("{base}/_fault/panic"))
-            .send()
-            .await
-            .expect("reply");
+        let reply = app.get("/_fault/panic").await;
         assert_eq!(reply.status(), 500);
         let body: serde_json::Value = reply.json().await.expect("JSON body");
         assert_eq!(body["error"]["code"], "internal", "{body}");
-        let health = client
-            .get(format!("{base}/healthz"))
-            .send()
-            .await
-            .expect("reply");
-        assert_eq!(health.status(), 200);
+        assert_eq!(app.get("/healthz").await.status(), 200);
     }
 }
 
@@ -51,14 +41,14 @@ const HEAVY: &str = r#"{"state": {"pendulum": {"g": 9.81, "length": 1, "x": 0.05
 #[tokio::test(flavor = "multi_thread", worker_threads = 4)]
 async fn a_flood_gets_200_or_a_fast_503_and_health_answers_throughout() {
     let timeout = Duration::from_millis(4_000);
-    let base = spawn_app_with(Settings {
+    let app = TestApp::spawn_with(Settings {
         solver_slots: 2,
         solver_queue: 8,
         request_timeout: timeout,
         ..Settings::default()
     })
     .await;
-    let client = reqwest::Client::new();
+    let (client, base) = (app.client.clone(), app.address.clone());
     let gate = std::sync::Arc::new(tokio::sync::Semaphore::new(64));
     let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     let health = {
