@@ -98,7 +98,8 @@ pub struct PendulumDto {
     /// See `vx`.
     pub vz: f64,
     /// Elastic frequency ω_Z, to detune the cubic and full models (default
-    /// 2√(g/ℓ), exact resonance; left out of answers at resonance).
+    /// 2√(g/ℓ), exact resonance; left out of answers at resonance). It must
+    /// exceed ω_R = √(g/ℓ), so that the unstretched length is positive.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schema(exclusive_minimum = 0.0)]
     pub omega_z: Option<f64>,
