@@ -124,7 +124,7 @@ impl From<&PendulumState> for PendulumDto {
     }
 }
 
-/// A spring at resonance: gravity and equilibrium length. Given with a state
+/// A spring: gravity, equilibrium length, and (to detune it) `omega_z`. Given with a state
 /// of invariants or amplitudes, the bob is placed where those amplitudes put
 /// it (ModSolA–C): amplitudes are in units of `κ` × length, with
 /// `κ = 3√g / (4 ℓ^{3/2})`, and times in the units of `g`.
@@ -137,7 +137,8 @@ pub struct SpringDto {
     /// Length ℓ of the stretched spring at rest (> 0), e.g. 1 m.
     #[schema(exclusive_minimum = 0.0)]
     pub length: f64,
-    /// Elastic frequency ω_Z (default 2√(g/ℓ), exact resonance).
+    /// Elastic frequency ω_Z (default 2√(g/ℓ), exact resonance); it must
+    /// exceed ω_R = √(g/ℓ). Detuned springs run only the cubic and full models.
     #[serde(default)]
     #[schema(exclusive_minimum = 0.0)]
     pub omega_z: Option<f64>,
