@@ -1,6 +1,7 @@
 //! Integration tests of the HTTP API: through the router with `oneshot`, and
 //! over a real socket on port 0.
 
+mod admission;
 mod envelope;
 mod errors;
 mod helpers;
