@@ -3,6 +3,7 @@
 
 mod admission;
 mod envelope;
+mod error_mapping;
 mod errors;
 mod helpers;
 mod hostile;
