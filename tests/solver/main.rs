@@ -7,6 +7,7 @@ mod map;
 mod pendulum;
 mod properties;
 mod reference;
+mod regime;
 #[path = "../support/table.rs"]
 mod table;
 mod tolerances;
