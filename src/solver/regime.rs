@@ -41,17 +41,4 @@ impl Regime {
             _ => Regime::Pulsating,
         }
     }
-
-    /// The snake_case name used in the API.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Regime::Homoclinic => "homoclinic",
-            Regime::Conical => "conical",
-            Regime::Cup => "cup",
-            Regime::Cap => "cap",
-            Regime::Planar => "planar",
-            Regime::EllipticParabolic => "elliptic_parabolic",
-            Regime::Pulsating => "pulsating",
-        }
-    }
 }
