@@ -2,6 +2,7 @@
 //! over a real socket on port 0.
 
 mod admission;
+mod budget;
 mod envelope;
 mod error_mapping;
 mod errors;

@@ -1,0 +1,87 @@
+//! The byte budget of large responses, exactly: a reservation is its bytes
+//! plus 64 KiB of overhead, counted in whole KiB; one that fits the whole
+//! budget exactly is granted, one a byte larger is a 422 naming the field and
+//! the budget, and one that fits but finds the budget taken is a 503
+//! `overloaded` with `Retry-After: 1`.
+
+use axum::http::StatusCode;
+use swinging_spring::http::budget::ResponseBudget;
+use swinging_spring::http::error::ErrorCode;
+
+const KIB: u64 = 1024;
+const MIB: u64 = 1024 * KIB;
+const OVERHEAD: u64 = 64 * KIB;
+
+#[test]
+fn a_reservation_of_the_whole_budget_fits_and_one_byte_more_never_does() {
+    let budget = ResponseBudget::new(2 * MIB);
+    assert_eq!(budget.total_bytes(), 2 * MIB);
+    let whole = budget
+        .reserve(2 * MIB - OVERHEAD, "samples")
+        .expect("exactly the whole budget");
+    assert_eq!(budget.available_bytes(), 0);
+    drop(whole);
+    assert_eq!(budget.available_bytes(), 2 * MIB);
+
+    let e = budget
+        .reserve(2 * MIB - OVERHEAD + 1, "nj")
+        .expect_err("a byte over the whole budget");
+    assert_eq!(e.status, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(e.code, ErrorCode::OutOfRange);
+    assert_eq!(e.field.as_deref(), Some("nj"));
+    assert!(
+        e.message.contains("budget for responses in flight (2 MB)"),
+        "{}",
+        e.message
+    );
+    // Refused, it took nothing.
+    assert_eq!(budget.available_bytes(), 2 * MIB);
+}
+
+#[test]
+fn a_reservation_counts_whole_kib_with_the_overhead() {
+    let budget = ResponseBudget::new(MIB);
+    let one_byte = budget.reserve(1, "samples").expect("fits");
+    assert_eq!(budget.available_bytes(), MIB - OVERHEAD - KIB);
+    let one_kib = budget.reserve(KIB, "samples").expect("fits");
+    assert_eq!(budget.available_bytes(), MIB - 2 * OVERHEAD - 2 * KIB);
+    drop((one_byte, one_kib));
+    assert_eq!(budget.available_bytes(), MIB);
+}
+
+#[test]
+fn a_request_that_fits_but_finds_the_budget_taken_is_shed() {
+    let budget = ResponseBudget::new(MIB);
+    let held = budget.reserve(MIB / 2, "samples").expect("fits");
+    let e = budget
+        .reserve(MIB / 2, "samples")
+        .expect_err("the budget is taken");
+    assert_eq!(e.status, StatusCode::SERVICE_UNAVAILABLE);
+    assert_eq!(e.code, ErrorCode::Overloaded);
+    assert_eq!(e.retry_after_s, Some(1));
+    drop(held);
+    assert!(budget.reserve(MIB / 2, "samples").is_ok());
+}
+
+#[test]
+fn a_shrunk_reservation_keeps_whole_kib_of_its_body_and_at_least_one() {
+    let budget = ResponseBudget::new(MIB);
+    for (body, kept) in [(0, KIB), (1, KIB), (KIB, KIB), (KIB + 1, 2 * KIB)] {
+        let mut held = budget.reserve(100 * KIB, "samples").expect("fits");
+        held.shrink_to(body as usize);
+        assert_eq!(
+            budget.available_bytes(),
+            MIB - kept,
+            "a body of {body} bytes"
+        );
+        // Growing back is not possible: the reservation stays as it is.
+        held.shrink_to(10 * MIB as usize);
+        assert_eq!(
+            budget.available_bytes(),
+            MIB - kept,
+            "a body of {body} bytes"
+        );
+        drop(held);
+        assert_eq!(budget.available_bytes(), MIB);
+    }
+}
