@@ -12,3 +12,4 @@ mod regime;
 mod table;
 mod tolerances;
 mod trajectory;
+mod trajectory_limits;

@@ -1,0 +1,280 @@
+//! Trajectory sampling and the limits of a request, exactly: the times each
+//! form of `times` gives, every refusal at its boundary (the value at the
+//! limit accepted, just past it refused, naming the field), and the cost
+//! model that refuses work predicted past the time budget.
+
+use std::f64::consts::PI;
+use swinging_spring::solver::trajectory::{
+    compute, predicted_seconds, InitialState, Limits, Method, Model, TimeSpec, Trajectory,
+    TrajectoryRequest,
+};
+use swinging_spring::solver::{Alpha, Envelope, Invariants, SolverError};
+
+/// A generic state (period about 9.1) and the homoclinic one (no period), at
+/// `n ≠ 1` so that no frequency is 1 by chance.
+fn generic() -> Invariants {
+    Invariants::new(0.37, 0.1, 0.01).expect("invariants")
+}
+
+fn homoclinic() -> Invariants {
+    Invariants::new(0.37, 0.0, 0.0).expect("invariants")
+}
+
+fn run(state: Invariants, times: TimeSpec, limits: &Limits) -> Result<Trajectory, SolverError> {
+    compute(
+        &TrajectoryRequest {
+            state: InitialState::Invariants(state),
+            model: Model::ThreeWave,
+            method: Some(Method::Analytic),
+            times,
+        },
+        limits,
+    )
+}
+
+fn times(times: TimeSpec) -> Vec<f64> {
+    run(generic(), times, &Limits::default())
+        .expect("trajectory")
+        .series
+        .t
+}
+
+/// The field a refusal names.
+fn refused(result: Result<Trajectory, SolverError>) -> &'static str {
+    match result {
+        Err(SolverError::Invalid(e)) => e.field,
+        Err(e) => panic!("refused, but not as an invalid input: {e}"),
+        Ok(t) => panic!("accepted: {} samples", t.series.t.len()),
+    }
+}
+
+fn uniform(t_start: f64, t_end: f64, samples: u64) -> TimeSpec {
+    TimeSpec::Uniform {
+        t_start,
+        t_end,
+        samples,
+    }
+}
+
+#[test]
+fn sample_count_is_what_each_form_asks_for() {
+    assert_eq!(TimeSpec::Times(vec![0.0, 1.0, 3.0]).sample_count(), 3);
+    assert_eq!(TimeSpec::Times(vec![]).sample_count(), 0);
+    assert_eq!(uniform(0.0, 1.0, 17).sample_count(), 17);
+    let periods = TimeSpec::Periods {
+        t_start: 0.0,
+        periods: 2.0,
+        samples: 5,
+    };
+    assert_eq!(periods.sample_count(), 5);
+}
+
+#[test]
+fn uniform_times_are_evenly_spaced_and_end_exactly_at_t_end() {
+    assert_eq!(
+        times(uniform(0.0, 10.0, 11)),
+        (0..=10).map(f64::from).collect::<Vec<_>>()
+    );
+    // 0.3 + 0.7 · 3/3 rounds to 0.9999999999999998: the last time is t_end itself.
+    let t = times(uniform(0.3, 1.0, 4));
+    assert_eq!(t.len(), 4);
+    assert_eq!(t[0], 0.3);
+    assert_eq!(t[1], 0.3 + 0.7 / 3.0);
+    assert_eq!(t[2], 0.3 + 0.7 * 2.0 / 3.0);
+    assert_eq!(t[3], 1.0);
+    // One sample: t_start alone, whatever t_end.
+    assert_eq!(times(uniform(5.0, 7.0, 1)), vec![5.0]);
+    assert_eq!(times(uniform(5.0, 0.0, 1)), vec![5.0]);
+}
+
+#[test]
+fn a_window_in_periods_spans_that_many_pulsation_periods() {
+    let period = Envelope::new(&generic(), Alpha::default())
+        .expect("envelope")
+        .period
+        .expect("a period");
+    let t = times(TimeSpec::Periods {
+        t_start: 2.0,
+        periods: 1.5,
+        samples: 3,
+    });
+    assert_eq!(t.len(), 3);
+    assert_eq!(t[0], 2.0);
+    assert!(
+        (t[1] - (2.0 + 0.75 * period)).abs() <= 1e-12 * period,
+        "{t:?}"
+    );
+    assert_eq!(t[2], 2.0 + 1.5 * period);
+}
+
+#[test]
+fn explicit_times_are_taken_as_given() {
+    let given = vec![0.0, 0.25, 3.0, 3.5];
+    assert_eq!(times(TimeSpec::Times(given.clone())), given);
+}
+
+#[test]
+fn times_outside_the_rules_are_refused_naming_their_field() {
+    let limits = Limits::default();
+    for (spec, field) in [
+        // t_end must be finite and ≥ 0, even for one sample.
+        (uniform(0.0, f64::INFINITY, 1), "t_end"),
+        (uniform(0.0, -1.0, 1), "t_end"),
+        (uniform(0.0, f64::NAN, 3), "t_end"),
+        (uniform(2.0, 2.0, 3), "t_end"),
+        (uniform(f64::INFINITY, 1.0, 1), "t_start"),
+        (uniform(-1.0, 1.0, 2), "t_start"),
+        // Explicit times: finite, ≥ 0, strictly ascending.
+        (TimeSpec::Times(vec![-0.5]), "times"),
+        (TimeSpec::Times(vec![f64::NAN]), "times"),
+        (TimeSpec::Times(vec![0.0, f64::NAN]), "times"),
+        (TimeSpec::Times(vec![0.0, f64::INFINITY]), "times"),
+        (TimeSpec::Times(vec![1.0, 1.0]), "times"),
+        (TimeSpec::Times(vec![1.0, 0.5]), "times"),
+        // Periods: finite and > 0, even for one sample.
+        (
+            TimeSpec::Periods {
+                t_start: 10.0,
+                periods: -1.0,
+                samples: 1,
+            },
+            "periods",
+        ),
+        (
+            TimeSpec::Periods {
+                t_start: 10.0,
+                periods: 0.0,
+                samples: 1,
+            },
+            "periods",
+        ),
+        (
+            TimeSpec::Periods {
+                t_start: 0.0,
+                periods: f64::INFINITY,
+                samples: 1,
+            },
+            "periods",
+        ),
+    ] {
+        let label = format!("{spec:?}");
+        assert_eq!(refused(run(generic(), spec, &limits)), field, "{label}");
+    }
+    // The homoclinic orbit has no period to count in.
+    let spec = TimeSpec::Periods {
+        t_start: 0.0,
+        periods: 1.0,
+        samples: 2,
+    };
+    assert_eq!(refused(run(homoclinic(), spec, &limits)), "periods");
+}
+
+#[test]
+fn the_sample_limit_admits_its_value_and_refuses_one_more() {
+    let limits = Limits {
+        max_samples: 5,
+        ..Limits::default()
+    };
+    assert_eq!(
+        run(generic(), uniform(0.0, 1.0, 5), &limits)
+            .expect("at the limit")
+            .series
+            .t
+            .len(),
+        5
+    );
+    assert_eq!(
+        refused(run(generic(), uniform(0.0, 1.0, 6), &limits)),
+        "samples"
+    );
+    assert_eq!(
+        refused(run(generic(), uniform(0.0, 1.0, 0), &limits)),
+        "samples"
+    );
+    let six = TimeSpec::Times(vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+    assert_eq!(refused(run(generic(), six, &limits)), "samples");
+    assert_eq!(
+        refused(run(generic(), TimeSpec::Times(vec![]), &limits)),
+        "samples"
+    );
+}
+
+/// The span limit counts pulsation periods, and at the homoclinic point (no
+/// period) the EP period `2π/ω_P`.
+#[test]
+fn the_span_limit_counts_pulsation_periods_or_the_ep_period() {
+    let limits = Limits {
+        max_pulsation_periods: 10.0,
+        ..Limits::default()
+    };
+    for state in [generic(), homoclinic()] {
+        let envelope = Envelope::new(&state, Alpha::default()).expect("envelope");
+        let reference = envelope.period.unwrap_or(2.0 * PI / envelope.ep_frequency);
+        assert!(reference > 2.0, "{reference}");
+        let within = TimeSpec::Times(vec![0.0, 9.99 * reference]);
+        assert!(
+            run(state, within, &limits).is_ok(),
+            "{state:?}: 9.99 periods of {reference}"
+        );
+        let past = TimeSpec::Times(vec![0.0, 10.01 * reference]);
+        assert_eq!(refused(run(state, past, &limits)), "t_end", "{state:?}");
+    }
+}
+
+/// The cost model: 2 µs per sample, plus 25 µs per pulsation period of DOP853
+/// on the three-wave equations, or 40 µs per pendular period on the cubic and
+/// full models.
+#[test]
+fn predicted_cost_is_per_sample_plus_per_period_integrated() {
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs();
+    for (samples, method, model, periods, seconds) in [
+        (1000, Method::Analytic, Model::ThreeWave, 500.0, 2e-3),
+        (
+            1000,
+            Method::Numerical,
+            Model::ThreeWave,
+            500.0,
+            2e-3 + 500.0 * 25e-6,
+        ),
+        (10, Method::Numerical, Model::ThreeWave, 3.0, 20e-6 + 75e-6),
+        (
+            1000,
+            Method::Numerical,
+            Model::Cubic,
+            500.0,
+            2e-3 + 500.0 * 40e-6,
+        ),
+        (
+            1000,
+            Method::Numerical,
+            Model::Full,
+            500.0,
+            2e-3 + 500.0 * 40e-6,
+        ),
+        (10, Method::Numerical, Model::Full, 3.0, 20e-6 + 120e-6),
+    ] {
+        let predicted = predicted_seconds(samples, method, model, periods);
+        assert!(
+            close(predicted, seconds),
+            "{samples} samples, {method:?}, {model:?}, {periods} periods: {predicted} s, not {seconds} s"
+        );
+    }
+}
+
+/// Work predicted past the time budget is refused before any of it is done;
+/// within it, served.
+#[test]
+fn work_predicted_past_the_time_budget_is_refused() {
+    // 100 analytic samples: 200 µs predicted.
+    let spec = || uniform(0.0, 10.0, 100);
+    let tight = Limits {
+        time_budget_s: 199e-6,
+        ..Limits::default()
+    };
+    assert_eq!(refused(run(generic(), spec(), &tight)), "t_end");
+    let enough = Limits {
+        time_budget_s: 201e-6,
+        ..Limits::default()
+    };
+    assert!(run(generic(), spec(), &enough).is_ok());
+}
