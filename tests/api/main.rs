@@ -1,7 +1,10 @@
 //! Integration tests of the HTTP API: through the router with `oneshot`, and
 //! over a real socket on port 0.
 
+mod admission;
+mod budget;
 mod envelope;
+mod error_mapping;
 mod errors;
 mod helpers;
 mod hostile;

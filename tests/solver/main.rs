@@ -7,7 +7,9 @@ mod map;
 mod pendulum;
 mod properties;
 mod reference;
+mod regime;
 #[path = "../support/table.rs"]
 mod table;
 mod tolerances;
 mod trajectory;
+mod trajectory_limits;
