@@ -27,7 +27,7 @@ groups=(
   "admission; src/http/blocking.rs src/http/budget.rs; ; --test=api; budget admission"
   "errors; src/http/error.rs; ; --test=api; error"
   "regime; src/solver/regime.rs; ; --test=solver; regime"
-  "sampling; src/solver/trajectory/mod.rs; sample_times|check_samples|sample_count|predicted_seconds|reference_period; --test=solver; trajectory"
+  "sampling; src/solver/trajectory/times.rs src/solver/trajectory/limits.rs; ; --test=solver; trajectory"
 )
 
 selected=("$@")

@@ -15,10 +15,9 @@ use std::future::Future;
 use std::pin::Pin;
 use std::sync::mpsc;
 use std::task::Poll;
-use swinging_spring::config::Config;
 use swinging_spring::http::blocking::SolverPool;
 use swinging_spring::http::error::{ApiError, ErrorCode};
-use swinging_spring::http::{app, AppState};
+use swinging_spring::http::{app, AppState, Settings};
 use tower::ServiceExt;
 
 type Boxed<'a, T> = Pin<Box<dyn Future<Output = T> + Send + 'a>>;
@@ -168,10 +167,10 @@ fn map_request() -> Request<Body> {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn through_the_service_the_queue_is_served_and_the_next_request_shed() {
     let (slots, queue) = (2, 3);
-    let state = AppState::new(&Config {
-        max_concurrent_solves: slots as u32,
-        max_queued_solves: queue as u32,
-        ..Config::default()
+    let state = AppState::new(&Settings {
+        solver_slots: slots,
+        solver_queue: queue,
+        ..Settings::default()
     });
     let pool = state.solver.clone();
     let router = app(state);

@@ -1,6 +1,7 @@
 //! Trajectory sampling and the limits of a request, exactly: the times each
 //! form of `times` gives, every refusal at its boundary (the value at the
-//! limit accepted, just past it refused, naming the field), and the cost
+//! limit accepted, just past it refused, naming the field; a form's own rules
+//! when it is built, the state's and the limits' by `compute`), and the cost
 //! model that refuses work predicted past the time budget.
 
 use std::f64::consts::PI;
@@ -8,7 +9,7 @@ use swinging_spring::solver::trajectory::{
     compute, predicted_seconds, InitialState, Limits, Method, Model, TimeSpec, Trajectory,
     TrajectoryRequest,
 };
-use swinging_spring::solver::{Alpha, Envelope, Invariants, SolverError};
+use swinging_spring::solver::{Alpha, Envelope, InvalidInput, Invariants, SolverError};
 
 /// A generic state (period about 9.1) and the homoclinic one (no period), at
 /// `n ≠ 1` so that no frequency is 1 by chance.
@@ -48,25 +49,31 @@ fn refused(result: Result<Trajectory, SolverError>) -> &'static str {
     }
 }
 
-fn uniform(t_start: f64, t_end: f64, samples: u64) -> TimeSpec {
-    TimeSpec::Uniform {
-        t_start,
-        t_end,
-        samples,
+/// The field a form's refusal names when it is built.
+fn refused_when_built(result: Result<TimeSpec, InvalidInput>) -> &'static str {
+    match result {
+        Err(e) => e.field,
+        Ok(spec) => panic!("built: {spec:?}"),
     }
+}
+
+fn uniform(t_start: f64, t_end: f64, samples: u64) -> TimeSpec {
+    TimeSpec::uniform(t_start, t_end, samples).expect("a valid window")
+}
+
+fn periods(t_start: f64, periods: f64, samples: u64) -> TimeSpec {
+    TimeSpec::periods(t_start, periods, samples).expect("a valid window")
+}
+
+fn explicit(times: Vec<f64>) -> TimeSpec {
+    TimeSpec::times(times).expect("valid times")
 }
 
 #[test]
 fn sample_count_is_what_each_form_asks_for() {
-    assert_eq!(TimeSpec::Times(vec![0.0, 1.0, 3.0]).sample_count(), 3);
-    assert_eq!(TimeSpec::Times(vec![]).sample_count(), 0);
+    assert_eq!(explicit(vec![0.0, 1.0, 3.0]).sample_count(), 3);
     assert_eq!(uniform(0.0, 1.0, 17).sample_count(), 17);
-    let periods = TimeSpec::Periods {
-        t_start: 0.0,
-        periods: 2.0,
-        samples: 5,
-    };
-    assert_eq!(periods.sample_count(), 5);
+    assert_eq!(periods(0.0, 2.0, 5).sample_count(), 5);
 }
 
 #[test]
@@ -93,11 +100,7 @@ fn a_window_in_periods_spans_that_many_pulsation_periods() {
         .expect("envelope")
         .period
         .expect("a period");
-    let t = times(TimeSpec::Periods {
-        t_start: 2.0,
-        periods: 1.5,
-        samples: 3,
-    });
+    let t = times(periods(2.0, 1.5, 3));
     assert_eq!(t.len(), 3);
     assert_eq!(t[0], 2.0);
     assert!(
@@ -110,63 +113,43 @@ fn a_window_in_periods_spans_that_many_pulsation_periods() {
 #[test]
 fn explicit_times_are_taken_as_given() {
     let given = vec![0.0, 0.25, 3.0, 3.5];
-    assert_eq!(times(TimeSpec::Times(given.clone())), given);
+    assert_eq!(times(explicit(given.clone())), given);
 }
 
 #[test]
 fn times_outside_the_rules_are_refused_naming_their_field() {
-    let limits = Limits::default();
     for (spec, field) in [
         // t_end must be finite and ≥ 0, even for one sample.
-        (uniform(0.0, f64::INFINITY, 1), "t_end"),
-        (uniform(0.0, -1.0, 1), "t_end"),
-        (uniform(0.0, f64::NAN, 3), "t_end"),
-        (uniform(2.0, 2.0, 3), "t_end"),
-        (uniform(f64::INFINITY, 1.0, 1), "t_start"),
-        (uniform(-1.0, 1.0, 2), "t_start"),
-        // Explicit times: finite, ≥ 0, strictly ascending.
-        (TimeSpec::Times(vec![-0.5]), "times"),
-        (TimeSpec::Times(vec![f64::NAN]), "times"),
-        (TimeSpec::Times(vec![0.0, f64::NAN]), "times"),
-        (TimeSpec::Times(vec![0.0, f64::INFINITY]), "times"),
-        (TimeSpec::Times(vec![1.0, 1.0]), "times"),
-        (TimeSpec::Times(vec![1.0, 0.5]), "times"),
+        (TimeSpec::uniform(0.0, f64::INFINITY, 1), "t_end"),
+        (TimeSpec::uniform(0.0, -1.0, 1), "t_end"),
+        (TimeSpec::uniform(0.0, f64::NAN, 3), "t_end"),
+        (TimeSpec::uniform(2.0, 2.0, 3), "t_end"),
+        (TimeSpec::uniform(f64::INFINITY, 1.0, 1), "t_start"),
+        (TimeSpec::uniform(-1.0, 1.0, 2), "t_start"),
+        (TimeSpec::uniform(0.0, 1.0, 0), "samples"),
+        // Explicit times: at least one, finite, ≥ 0, strictly ascending.
+        (TimeSpec::times(vec![]), "times"),
+        (TimeSpec::times(vec![-0.5]), "times"),
+        (TimeSpec::times(vec![f64::NAN]), "times"),
+        (TimeSpec::times(vec![0.0, f64::NAN]), "times"),
+        (TimeSpec::times(vec![0.0, f64::INFINITY]), "times"),
+        (TimeSpec::times(vec![1.0, 1.0]), "times"),
+        (TimeSpec::times(vec![1.0, 0.5]), "times"),
         // Periods: finite and > 0, even for one sample.
-        (
-            TimeSpec::Periods {
-                t_start: 10.0,
-                periods: -1.0,
-                samples: 1,
-            },
-            "periods",
-        ),
-        (
-            TimeSpec::Periods {
-                t_start: 10.0,
-                periods: 0.0,
-                samples: 1,
-            },
-            "periods",
-        ),
-        (
-            TimeSpec::Periods {
-                t_start: 0.0,
-                periods: f64::INFINITY,
-                samples: 1,
-            },
-            "periods",
-        ),
+        (TimeSpec::periods(10.0, -1.0, 1), "periods"),
+        (TimeSpec::periods(10.0, 0.0, 1), "periods"),
+        (TimeSpec::periods(0.0, f64::INFINITY, 1), "periods"),
+        (TimeSpec::periods(0.0, 1.0, 0), "samples"),
     ] {
         let label = format!("{spec:?}");
-        assert_eq!(refused(run(generic(), spec, &limits)), field, "{label}");
+        assert_eq!(refused_when_built(spec), field, "{label}");
     }
     // The homoclinic orbit has no period to count in.
-    let spec = TimeSpec::Periods {
-        t_start: 0.0,
-        periods: 1.0,
-        samples: 2,
-    };
-    assert_eq!(refused(run(homoclinic(), spec, &limits)), "periods");
+    let limits = Limits::default();
+    assert_eq!(
+        refused(run(homoclinic(), periods(0.0, 1.0, 2), &limits)),
+        "periods"
+    );
 }
 
 #[test]
@@ -187,16 +170,9 @@ fn the_sample_limit_admits_its_value_and_refuses_one_more() {
         refused(run(generic(), uniform(0.0, 1.0, 6), &limits)),
         "samples"
     );
-    assert_eq!(
-        refused(run(generic(), uniform(0.0, 1.0, 0), &limits)),
-        "samples"
-    );
-    let six = TimeSpec::Times(vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
-    assert_eq!(refused(run(generic(), six, &limits)), "samples");
-    assert_eq!(
-        refused(run(generic(), TimeSpec::Times(vec![]), &limits)),
-        "samples"
-    );
+    // Six explicit times: the count was set by `times`.
+    let six = explicit(vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+    assert_eq!(refused(run(generic(), six, &limits)), "times");
 }
 
 /// The span limit counts pulsation periods, and at the homoclinic point (no
@@ -211,12 +187,14 @@ fn the_span_limit_counts_pulsation_periods_or_the_ep_period() {
         let envelope = Envelope::new(&state, Alpha::default()).expect("envelope");
         let reference = envelope.period.unwrap_or(2.0 * PI / envelope.ep_frequency);
         assert!(reference > 2.0, "{reference}");
-        let within = TimeSpec::Times(vec![0.0, 9.99 * reference]);
+        let within = explicit(vec![0.0, 9.99 * reference]);
         assert!(
             run(state, within, &limits).is_ok(),
             "{state:?}: 9.99 periods of {reference}"
         );
-        let past = TimeSpec::Times(vec![0.0, 10.01 * reference]);
+        let past = explicit(vec![0.0, 10.01 * reference]);
+        assert_eq!(refused(run(state, past, &limits)), "times", "{state:?}");
+        let past = uniform(0.0, 10.01 * reference, 2);
         assert_eq!(refused(run(state, past, &limits)), "t_end", "{state:?}");
     }
 }
