@@ -72,7 +72,7 @@ impl SolverPool {
     /// precession) on the calling async worker. Handing such work to the
     /// blocking pool costs more than the work itself (BENCHMARKS.md, "Blocking
     /// pool or inline"); a panic inside still becomes a 500 (the panic layer).
-    pub fn run_small<T, F>(&self, work: F) -> Result<T, ApiError>
+    pub fn run_inline<T, F>(&self, work: F) -> Result<T, ApiError>
     where
         F: FnOnce() -> Result<T, ApiError>,
     {

@@ -163,7 +163,7 @@ async fn respond(
     invariants: Invariants,
     alpha: Alpha,
 ) -> Result<Json<EnvelopeResponse>, ApiError> {
-    state.solver.run_small(move || {
+    state.solver.run_inline(move || {
         let env = Envelope::new(&invariants, alpha)?;
         Ok(Json(EnvelopeResponse::new(&env, alpha)))
     })

@@ -147,7 +147,7 @@ async fn respond(
     invariants: Invariants,
     alpha: Alpha,
 ) -> Result<Json<PrecessionResponse>, ApiError> {
-    state.solver.run_small(move || {
+    state.solver.run_inline(move || {
         let env = Envelope::new(&invariants, alpha)?;
         let forms = ExactForms::new(&invariants)?;
         Ok(Json(PrecessionResponse::new(&env, &forms, alpha)))
