@@ -215,6 +215,8 @@ mod tests {
         for code in ErrorCode::ALL {
             let json = serde_json::to_value(code).expect("serialises");
             assert_eq!(json, code.as_str());
+            assert_eq!(code.to_string(), code.as_str());
+            assert!(!code.as_str().is_empty());
             assert!(seen.insert(code.as_str()), "{code} listed twice");
             assert!(code.status().is_client_error() || code.status().is_server_error());
         }

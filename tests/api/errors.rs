@@ -149,21 +149,35 @@ async fn malformed_json_is_400() {
     }
 }
 
+/// A JSON body is `application/json` or `application/*+json`; any other
+/// type, however JSON-like its subtype or its top-level type, is a 415.
 #[tokio::test]
 async fn wrong_content_type_is_415() {
-    let reply = send(
-        Request::post("/envelope")
-            .header("content-type", "text/plain")
-            .body(Body::from(r#"{"invariants": {"n": 1, "j": 0, "h": 0}}"#))
-            .expect("request"),
-    )
-    .await;
-    assert_error(
-        &reply,
-        StatusCode::UNSUPPORTED_MEDIA_TYPE,
-        "unsupported_media_type",
-        None,
-    );
+    let body = r#"{"invariants": {"n": 1, "j": 0.3, "h": 0.05}}"#;
+    let post = |content_type: &'static str| {
+        send(
+            Request::post("/envelope")
+                .header("content-type", content_type)
+                .body(Body::from(body))
+                .expect("request"),
+        )
+    };
+    for refused in ["text/plain", "text/json", "application/xml", "text/x+json"] {
+        assert_error(
+            &post(refused).await,
+            StatusCode::UNSUPPORTED_MEDIA_TYPE,
+            "unsupported_media_type",
+            None,
+        );
+    }
+    for accepted in [
+        "application/json",
+        "application/json; charset=utf-8",
+        "application/problem+json",
+    ] {
+        let reply = post(accepted).await;
+        assert_eq!(reply.status, StatusCode::OK, "{accepted}: {}", reply.json);
+    }
 }
 
 #[tokio::test]
