@@ -256,3 +256,47 @@ fn work_predicted_past_the_time_budget_is_refused() {
     };
     assert!(run(generic(), spec(), &enough).is_ok());
 }
+
+/// The limits hold at their exact values: a span of exactly the limit and a
+/// prediction of exactly the budget are admitted.
+#[test]
+fn a_span_or_a_cost_exactly_at_its_limit_is_admitted() {
+    let limits = Limits {
+        max_pulsation_periods: 10.0,
+        ..Limits::default()
+    };
+    let envelope = Envelope::new(&generic(), Alpha::default()).expect("envelope");
+    let period = envelope.period.expect("a period");
+    let at_limit = explicit(vec![0.0, 10.0 * period]);
+    assert!(run(generic(), at_limit, &limits).is_ok());
+    let spec = || uniform(0.0, 10.0, 100);
+    let exact = Limits {
+        time_budget_s: predicted_seconds(100, Method::Analytic, Model::ThreeWave, 10.0 / period),
+        ..Limits::default()
+    };
+    assert!(run(generic(), spec(), &exact).is_ok());
+}
+
+/// The integration's share of the cost counts the span in periods: 100
+/// pulsation periods of DOP853 and 2 samples predict 2.504 ms.
+#[test]
+fn the_numerical_cost_counts_the_span_in_periods() {
+    let envelope = Envelope::new(&generic(), Alpha::default()).expect("envelope");
+    let period = envelope.period.expect("a period");
+    let request = |budget: f64| {
+        compute(
+            &TrajectoryRequest {
+                state: InitialState::Invariants(generic()),
+                model: Model::ThreeWave,
+                method: Some(Method::Numerical),
+                times: uniform(0.0, 100.0 * period, 2),
+            },
+            &Limits {
+                time_budget_s: budget,
+                ..Limits::default()
+            },
+        )
+    };
+    assert!(request(2.6e-3).is_ok());
+    assert_eq!(refused(request(2.4e-3)), "t_end");
+}
