@@ -85,3 +85,68 @@ fn a_shrunk_reservation_keeps_whole_kib_of_its_body_and_at_least_one() {
         assert_eq!(budget.available_bytes(), MIB);
     }
 }
+
+/// Through the service: a trajectory reserves, before any work, 41 bytes per
+/// value (its JSON text and, while rendered, the series and its DTO) for its
+/// 13 columns, 21 with the bob; the largest request that fits the budget is
+/// served and one sample more is a 422 naming `samples`.
+#[tokio::test]
+async fn a_trajectory_is_admitted_by_its_predicted_size() {
+    use crate::helpers::send_with;
+    use axum::body::Body;
+    use axum::http::Request;
+    use swinging_spring::http::budget::MAX_JSON_NUMBER_BYTES;
+    use swinging_spring::http::trajectory::SeriesDto;
+    use swinging_spring::http::Settings;
+
+    let settings = Settings {
+        response_budget_bytes: MIB,
+        ..Settings::default()
+    };
+    let per_value = MAX_JSON_NUMBER_BYTES + 16;
+    assert_eq!(per_value, 41);
+    for (state, columns) in [
+        (
+            r#"{"invariants": {"n": 1, "j": 0.3, "h": 0.05}}"#,
+            SeriesDto::COLUMNS,
+        ),
+        (
+            r#"{"pendulum": {"g": 9.81, "length": 1, "x": 0.05, "y": 0, "z": 0.03, "vx": 0, "vy": 0.1, "vz": 0}}"#,
+            SeriesDto::COLUMNS_WITH_BOB,
+        ),
+    ] {
+        let largest = (MIB - OVERHEAD) / (columns * per_value);
+        for (samples, fits) in [(largest, true), (largest + 1, false)] {
+            let request = Request::post("/trajectory")
+                .header("content-type", "application/json")
+                .body(Body::from(format!(
+                    r#"{{"state": {state}, "t_end": 10, "samples": {samples}}}"#
+                )))
+                .expect("request");
+            let reply = send_with(settings.clone(), request).await;
+            if fits {
+                assert_eq!(
+                    reply.status,
+                    StatusCode::OK,
+                    "{samples} samples: {}",
+                    reply.json
+                );
+                assert_eq!(reply.json["samples"], samples);
+            } else {
+                crate::helpers::assert_error(
+                    &reply,
+                    StatusCode::UNPROCESSABLE_ENTITY,
+                    "out_of_range",
+                    Some("samples"),
+                );
+                assert!(
+                    reply.json["error"]["message"]
+                        .as_str()
+                        .is_some_and(|m| m.contains("budget for responses in flight")),
+                    "{}",
+                    reply.json
+                );
+            }
+        }
+    }
+}
