@@ -185,20 +185,16 @@ where
     if !(status.is_client_error() || status.is_server_error()) || is_json {
         return response.map(axum::body::Body::new);
     }
+    // The original's status and headers (its `Allow`, `Retry-After`, …) with
+    // the JSON body of that status in place of its own.
     let (mut parts, _) = response.into_parts();
-    let mut fresh = ApiError::from_status(status).into_response();
     parts.headers.remove(header::CONTENT_LENGTH);
     parts.headers.insert(
         header::CONTENT_TYPE,
         HeaderValue::from_static("application/json"),
     );
-    std::mem::swap(fresh.headers_mut(), &mut parts.headers);
-    for (name, value) in parts.headers.iter() {
-        if !fresh.headers().contains_key(name) {
-            fresh.headers_mut().insert(name.clone(), value.clone());
-        }
-    }
-    fresh
+    let body = ApiError::from_status(status).into_response().into_body();
+    Response::from_parts(parts, body)
 }
 
 /// Fallback for unknown paths: 404 with the JSON body.
