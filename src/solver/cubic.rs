@@ -106,29 +106,34 @@ fn shifted_coefficients(n: f64, j: f64, h: f64, z: f64) -> (f64, f64) {
 
 /// `C1²`: Newton's method on `G(Z) = (Z − N/2) − √(J²/4 + H²/Z)`.
 fn largest_root(n: f64, j: f64, h: f64) -> f64 {
+    largest_root_and_steps(n, j, h).0
+}
+
+/// `C1²` and the number of Newton steps taken.
+///
+/// `G` is increasing and concave on `Z > N/2` (`G′ = 1 + H²/(2Z²√(…)) ≥ 1`
+/// decreases), and the start `N+ ≤ C1²` lies left of the root, so every
+/// tangent step lands between the iterate and the root: the iterates increase
+/// to `C1²`, none falls to `N/2`, and convergence is quadratic.
+fn largest_root_and_steps(n: f64, j: f64, h: f64) -> (f64, usize) {
     let half_n = 0.5 * n;
     let half_j = 0.5 * j;
-    // C1² ≥ N+; start there.
     let mut z = half_n + half_j;
-    for _ in 0..super::tol::ROOT_MAX_ITER {
+    for steps in 0..super::tol::ROOT_MAX_ITER {
         let y = distance_to_half_n(half_j, h, z);
-        let g = (z - half_n) - y;
         if y == 0.0 {
-            return half_n; // J = H = 0: the double root N/2.
+            return (half_n, steps); // J = H = 0: the double root N/2.
         }
+        let g = (z - half_n) - y;
         let slope = 1.0 + (h / z) * (h / z) / (2.0 * y);
         let step = g / slope;
         let next = z - step;
-        if next <= half_n {
-            z = half_n + 0.5 * (z - half_n);
-            continue;
-        }
         if step.abs() <= 2.0 * f64::EPSILON * z {
-            return next;
+            return (next, steps + 1);
         }
         z = next;
     }
-    z
+    (z, super::tol::ROOT_MAX_ITER)
 }
 
 /// `|Z − N/2| = √(J²/4 + H²/Z)` at a root `Z` of `Φ` (no `H²` formed, so no underflow).
@@ -239,6 +244,37 @@ mod tests {
         assert_eq!(r.j / r.n, 0.3);
         assert_eq!(r.h * pow2(3 * r.q), 1.0);
     }
+
+    /// Newton's method converges quadratically from `N+` everywhere in the
+    /// domain, the homoclinic corner and the edge `h = h_max` included: a
+    /// wrong slope would still find the root, but only linearly.
+    #[test]
+    fn the_largest_root_takes_few_newton_steps() {
+        let mut worst = (0, 0.0, 0.0);
+        for j_frac in [0.0, 1e-8, 1e-3, 0.1, 0.3, 0.5, 0.7, 0.9, 0.999, 1.0] {
+            let j = 3.0 * j_frac;
+            let h_max = crate::solver::h_max(3.0, j);
+            for u in [0.0, 1e-12, 1e-6, 0.01, 0.1, 0.3, 0.5, 0.7, 0.9, 0.99, 1.0] {
+                let h = u * h_max;
+                let (c1_sq, steps) = largest_root_and_steps(3.0, j, h);
+                assert!(phi(3.0, j, h, c1_sq).abs() <= 1e-14, "j = {j}, h = {h}");
+                if steps > worst.0 {
+                    worst = (steps, j, h);
+                }
+            }
+        }
+        assert!(
+            worst.0 <= MAX_NEWTON_STEPS,
+            "{} steps at j = {}, h = {}",
+            worst.0,
+            worst.1,
+            worst.2
+        );
+    }
+
+    /// Quadratic convergence from `N+` reaches `2ε` in this many steps on
+    /// the grid of the test (measured: 5, at `j = 0`, `h = h_max/2`).
+    const MAX_NEWTON_STEPS: usize = 5;
 
     #[test]
     fn homoclinic_roots_are_exact() {
