@@ -17,10 +17,10 @@ pub const MAX_TIME_PLOT_PERIODS: f64 = 50.0;
 /// Pulsation periods of a time plot when none are asked for.
 pub const DEFAULT_TIME_PLOT_PERIODS: f64 = 3.0;
 /// Samples of a time plot.
-const TIME_PLOT_SAMPLES: usize = 2000;
+pub const TIME_PLOT_SAMPLES: usize = 2000;
 /// Samples per pulsation period of a bloom, and its bounds.
-const BLOOM_SAMPLES_PER_PERIOD: f64 = 200.0;
-const BLOOM_SAMPLES: (usize, usize) = (200, 40_000);
+pub const BLOOM_SAMPLES_PER_PERIOD: f64 = 200.0;
+pub const BLOOM_SAMPLES: (usize, usize) = (200, 40_000);
 
 /// `|A|, |B|, |C|` and the unwrapped azimuth `φ` at uniform times.
 #[derive(Debug, Clone, PartialEq)]

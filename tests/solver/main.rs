@@ -2,6 +2,7 @@
 
 mod dop853;
 mod exact_forms;
+mod figures;
 mod inverse;
 mod map;
 mod pendulum;
