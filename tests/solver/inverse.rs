@@ -173,3 +173,59 @@ fn edges_of_the_target_set() {
     }
     assert!(Target::new(1.2, 0.0).is_err() && Target::new(0.5, 1.6).is_err());
 }
+
+/// eq. (InverseJH) against the mpmath table: `J` and `H` for targets at
+/// several scales, pulsations, precessions of both signs and values of `α`,
+/// and the states it puts outside the accessible domain refused as such.
+#[test]
+fn approximate_inverse_matches_the_reference_table() {
+    use crate::table::parse;
+    use crate::tolerances::REL_INVERSE_APPROXIMATE;
+    let rows = parse(include_str!("../data/inverse_approximate_reference.csv"));
+    assert!(rows.len() >= 200, "{} rows", rows.len());
+    let (mut inside, mut outside, mut worst) = (0, 0, 0.0f64);
+    for row in &rows {
+        let n = row.num("n");
+        let target = Target::new(row.num("p"), row.num("precession_rad")).expect("a target");
+        let alpha = Alpha::new(row.num("alpha")).expect("an alpha");
+        let result = inverse_approximate(Scale::new(n).expect("a scale"), target, alpha);
+        if row.num("inside") == 1.0 {
+            inside += 1;
+            let found = result.unwrap_or_else(|e| panic!("{}: {e}", row.label));
+            assert_eq!(found.iterations, 0);
+            let inv = found.invariants;
+            assert_eq!(inv.n(), n);
+            // Relative to N for J (and N^{3/2} for H) where they vanish.
+            let err_j = (inv.j() - row.num("j")).abs() / row.num("j").abs().max(f64::EPSILON * n);
+            let h_scale = row.num("h").abs().max(f64::EPSILON * n * n.sqrt());
+            let err_h = (inv.h() - row.num("h")).abs() / h_scale;
+            worst = worst.max(err_j).max(err_h);
+            assert!(
+                err_j <= REL_INVERSE_APPROXIMATE && err_h <= REL_INVERSE_APPROXIMATE,
+                "{}: j {} vs {}, h {} vs {}",
+                row.label,
+                inv.j(),
+                row.num("j"),
+                inv.h(),
+                row.num("h")
+            );
+        } else {
+            outside += 1;
+            match result {
+                Err(InverseError::OutsideDomain { j, h, h_max }) => {
+                    assert!(h > h_max, "{}", row.label);
+                    assert!((j - row.num("j")).abs() <= REL_INVERSE_APPROXIMATE * n);
+                }
+                other => panic!("{}: outside the domain, got {other:?}", row.label),
+            }
+        }
+    }
+    println!("approximate inverse: {inside} inside, {outside} outside, worst {worst:e} relative");
+    assert!(inside > 0 && outside > 0);
+}
+
+#[test]
+fn a_target_holds_what_it_was_given() {
+    let target = Target::new(0.37, -0.61).expect("a target");
+    assert_eq!((target.p(), target.precession_rad()), (0.37, -0.61));
+}

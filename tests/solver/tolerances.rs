@@ -87,3 +87,8 @@ pub const MAX_PRECESSION_ERROR_RATIO: f64 = 0.6;
 /// complex map; measured: 3.5e-18, and 2.8e-17 m/s for the velocities, which
 /// the map reproduces exactly at `t = 0`).
 pub const ABS_RECONSTRUCTION: f64 = 1e-12;
+
+/// The approximate inverse (InverseJH), `J` and `H` against the mpmath table:
+/// a closed form of a few roundings (`sin`, `cos`, `√`), so a few ε relative
+/// (or of `N` where `J` or `H` is zero).
+pub const REL_INVERSE_APPROXIMATE: f64 = 1e-15;
