@@ -229,3 +229,53 @@ fn a_target_holds_what_it_was_given() {
     let target = Target::new(0.37, -0.61).expect("a target");
     assert_eq!((target.p(), target.precession_rad()), (0.37, -0.61));
 }
+
+/// The exact inverse at scales other than `N = 1` reaches its target (`P` and
+/// `Δφ` do not depend on the scale), on the edges too; a target without
+/// precession gives `J = +0`, never `−0`.
+#[test]
+fn exact_inverse_reaches_its_target_at_every_scale() {
+    for n in [1e-6, 0.37, 37.0, 2.5e6] {
+        for (p, deg) in [(0.9, 40.0f64), (0.0, 40.0), (0.4, 0.0), (0.3, -70.0)] {
+            let target = Target::new(p, deg.to_radians()).expect("a target");
+            let found =
+                inverse_exact(Scale::new(n).expect("n"), target, Alpha::default()).expect("exact");
+            assert_eq!(found.invariants.n(), n);
+            let env = Envelope::new(&found.invariants, Alpha::default()).expect("envelope");
+            assert!(
+                (env.p - p).abs() <= 1e-10
+                    && (env.precession_rad - deg.to_radians()).abs() <= 1e-10,
+                "n = {n}, P = {p}, {deg}°: got P = {}, Δφ = {}",
+                env.p,
+                env.precession_rad
+            );
+            if deg == 0.0 {
+                assert_eq!(found.invariants.j().to_bits(), 0.0f64.to_bits(), "J = +0");
+            }
+        }
+    }
+}
+
+/// The one-dimensional solves of the edges (`P = 0`: along `h = h_max`;
+/// `Δφ = 0`: along `j = 0`) are secant steps safeguarded by bisection:
+/// superlinear, far fewer steps than bisection alone (about 50 to 4ε).
+#[test]
+fn the_edge_solves_take_few_iterations() {
+    let mut most = 0;
+    for (p, deg) in [
+        (0.0, 5.0f64),
+        (0.0, 40.0),
+        (0.0, 80.0),
+        (0.05, 0.0),
+        (0.4, 0.0),
+        (0.95, 0.0),
+    ] {
+        let target = Target::new(p, deg.to_radians()).expect("a target");
+        let found = inverse_exact(Scale::ONE, target, Alpha::default()).expect("exact");
+        most = most.max(found.iterations);
+    }
+    assert!(most <= MAX_EDGE_ITERATIONS, "{most} iterations");
+}
+
+/// Measured 20 (at most, over the cases of the test), with 2 to spare.
+const MAX_EDGE_ITERATIONS: u32 = 22;
