@@ -37,6 +37,7 @@ fn exact_inverse_round_trips_over_a_grid() {
     let mut worst_direct: f64 = 0.0;
     let mut worst_at = String::new();
     let mut most_iterations = 0;
+    let mut total_iterations = 0;
     let (mut approx_outside, mut approx_total) = (0, 0);
     let (mut approx_dp, mut approx_dphi): (f64, f64) = (0.0, 0.0);
     println!("approximate inverse by P: P | max |ΔP| | max |Δ(Δφ)| (deg) | outside the domain");
@@ -65,6 +66,7 @@ fn exact_inverse_round_trips_over_a_grid() {
             worst_direct = worst_direct.max(direct);
             assert!(direct <= 1e-12, "P={p} Δφ={deg}°: residual {direct:e}");
             most_iterations = most_iterations.max(exact.iterations);
+            total_iterations += exact.iterations;
             assert!(
                 err <= 1e-10,
                 "P={p} Δφ={deg}°: achieved ({ap}, {ad}), error {err:e}"
@@ -91,12 +93,25 @@ fn exact_inverse_round_trips_over_a_grid() {
             row_dphi.to_degrees()
         );
     }
-    println!("exact inverse: worst residual {worst_direct:.2e}; worst round trip through the amplitudes {worst:.2e} at {worst_at}; at most {most_iterations} iterations");
+    println!("exact inverse: worst residual {worst_direct:.2e}; worst round trip through the amplitudes {worst:.2e} at {worst_at}; at most {most_iterations} iterations, {total_iterations} in all");
+    // Newton from the approximate inverse converges quadratically: a worse
+    // start or a wrong Jacobian still finds the target, but in more steps.
+    assert!(
+        most_iterations <= MAX_NEWTON_ITERATIONS
+            && total_iterations <= MAX_NEWTON_ITERATIONS_IN_ALL,
+        "{most_iterations} iterations at most, {total_iterations} in all"
+    );
     println!(
         "approximate inverse: max |ΔP| {approx_dp:.3}, max |ΔΔφ| {:.2}°, outside the domain {approx_outside}/{approx_total}",
         approx_dphi.to_degrees()
     );
 }
+
+/// Newton steps of the exact inverse over the grid of
+/// `exact_inverse_round_trips_over_a_grid` (182 targets): measured at most 7
+/// for one target and 636 in all; one step to spare, and about 4 % in all.
+const MAX_NEWTON_ITERATIONS: u32 = 8;
+const MAX_NEWTON_ITERATIONS_IN_ALL: u32 = 660;
 
 #[test]
 fn edges_of_the_target_set() {
