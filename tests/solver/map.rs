@@ -77,8 +77,77 @@ fn best_alpha_is_a_true_minimax() {
         (at_best - best_error_deg).abs() <= 1e-12,
         "search {best_error_deg} vs full map {at_best}"
     );
-    for delta in [1e-3, 1e-2, 0.1] {
+    // The search's resolution is 1e-5 in α: twice that away is worse already.
+    for delta in [2e-5, 1e-4, 1e-3, 1e-2, 0.1] {
         assert!(worst_optimal_at(best - delta) > at_best, "α − {delta}");
         assert!(worst_optimal_at(best + delta) > at_best, "α + {delta}");
+    }
+}
+
+/// The map is the envelope at its grid points, `j_i = N(i+1)/(nj+1)`,
+/// `h = u_k h_max(N, j_i)` with `u_k = k/(nh−1)`; its errors are
+/// approximation − exact in degrees, and its worst errors are the largest
+/// over the grid, where they are (at a scale and `α` away from the defaults).
+#[test]
+fn the_map_is_the_envelope_at_its_grid_points() {
+    use swinging_spring::solver::{h_max, Envelope, Invariants};
+    let (n, nj, nh) = (37.0, 7usize, 5usize);
+    let alpha = Alpha::new(0.3).expect("alpha");
+    let m = map(Scale::new(n).expect("n"), nj as u64, nh as u64, alpha).expect("map");
+    assert_eq!((m.n, m.alpha), (n, 0.3));
+    assert_eq!((m.j.len(), m.u.len(), m.points.len()), (nj, nh, nj));
+    for (i, &j) in m.j.iter().enumerate() {
+        let want = n * (i + 1) as f64 / (nj + 1) as f64;
+        assert!((j - want).abs() <= f64::EPSILON * want, "j[{i}] = {j}");
+        assert_eq!(m.h_max[i], h_max(n, j));
+    }
+    for (k, &u) in m.u.iter().enumerate() {
+        assert!(
+            (u - k as f64 / (nh - 1) as f64).abs() <= f64::EPSILON,
+            "u[{k}] = {u}"
+        );
+    }
+    assert_eq!((m.u[0], m.u[nh - 1]), (0.0, 1.0));
+    let mut worst = [0.0f64; 6];
+    for (i, row) in m.points.iter().enumerate() {
+        assert_eq!(row.len(), nh);
+        for (k, pt) in row.iter().enumerate() {
+            let h = m.u[k] * m.h_max[i];
+            let env = Envelope::new(&Invariants::new(n, m.j[i], h).expect("state"), alpha)
+                .expect("envelope");
+            let a = env.approximations;
+            let deg = |v: f64| (v - env.precession_rad).to_degrees();
+            assert_eq!(pt.precession_rad, env.precession_rad);
+            assert_eq!(
+                (pt.p, pt.p_approx, pt.period),
+                (env.p, env.p_approx, env.period)
+            );
+            assert_eq!(pt.error_deg_dgc, deg(a.dgc));
+            assert_eq!(pt.error_deg_alternative, deg(a.alternative));
+            assert_eq!(pt.error_deg_optimal, deg(a.optimal));
+            assert_eq!(
+                pt.error_deg_elliptic_parabolic,
+                a.elliptic_parabolic.map(deg)
+            );
+            assert_eq!(pt.error_deg_appendix_c, deg(a.appendix_c));
+            assert_eq!(pt.error_p_approx, env.p_approx - env.p);
+            let errors = [
+                pt.error_deg_dgc,
+                pt.error_deg_alternative,
+                pt.error_deg_optimal,
+                pt.error_deg_elliptic_parabolic.unwrap_or(0.0),
+                pt.error_deg_appendix_c,
+                pt.error_p_approx,
+            ];
+            for (w, e) in worst.iter_mut().zip(errors) {
+                *w = w.max(e.abs());
+            }
+        }
+    }
+    for (found, largest) in m.worst.iter().zip(worst) {
+        assert_eq!(found.error.abs(), largest);
+        // It is where the map says.
+        let i = m.j.iter().position(|&j| j == found.j).expect("a grid j");
+        assert!(m.u.iter().any(|&u| u * m.h_max[i] == found.h), "a grid h");
     }
 }
