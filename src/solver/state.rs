@@ -248,3 +248,33 @@ impl Amplitudes {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bounds_in_messages_have_four_significant_digits() {
+        for (x, text) in [
+            (0.0, "0"),
+            (0.136_082_763_487_954, "0.1361"),
+            (2.5, "2.5"),
+            (-0.012_345_6, "-0.01235"),
+            (98_765.4, "98765"),
+            (3e-7, "0.0000003"),
+        ] {
+            assert_eq!(format_bound(x), text, "{x}");
+        }
+    }
+
+    #[test]
+    fn a_scale_is_refused_outside_its_range_and_kept_inside() {
+        for n in [N_MIN, 1.0, 37.0, N_MAX] {
+            assert_eq!(Scale::new(n).map(Scale::n), Ok(n));
+        }
+        for n in [N_MIN.next_down(), N_MAX.next_up(), 0.0, -1.0, f64::NAN] {
+            let error = Scale::new(n).expect_err("out of range");
+            assert_eq!(error.field, "n", "{n}");
+        }
+    }
+}
