@@ -300,3 +300,46 @@ fn the_numerical_cost_counts_the_span_in_periods() {
     assert!(request(2.6e-3).is_ok());
     assert_eq!(refused(request(2.4e-3)), "t_end");
 }
+
+/// The cubic and full models count their span in pendular periods `2π/ω_R`,
+/// `ω_R = √(g/ℓ)`: exactly the limit is admitted, a little more refused.
+#[test]
+fn the_span_limit_of_the_bob_counts_pendular_periods() {
+    use swinging_spring::solver::trajectory::pendulum::{PendulumParams, PendulumState};
+    let (g, length) = (9.81, 1.3);
+    let params = PendulumParams::new(g, length, None).expect("a spring");
+    let bob = PendulumState::new(params, [0.02, 0.0, 0.01, 0.0, 0.03, 0.0]).expect("a bob");
+    let pendular = 2.0 * PI / (g / length).sqrt();
+    let limits = Limits {
+        max_pendular_periods: 10.0,
+        ..Limits::default()
+    };
+    for model in [Model::Cubic, Model::Full] {
+        let run = |t_end: f64| {
+            compute(
+                &TrajectoryRequest {
+                    state: InitialState::Pendulum(bob),
+                    model,
+                    method: Some(Method::Numerical),
+                    times: uniform(0.0, t_end, 2),
+                },
+                &limits,
+            )
+        };
+        assert!(run(10.0 * pendular).is_ok(), "{model:?}: 10 periods");
+        assert_eq!(refused(run(10.01 * pendular)), "t_end", "{model:?}");
+    }
+}
+
+/// Invariants given alone start at the paper's turning point with real
+/// phases and `C` signed by `H`; `H = +0` gives `C = +0`, never `−0`.
+#[test]
+fn the_turning_point_signs_c_by_h() {
+    use swinging_spring::solver::trajectory::amplitudes_at_turning_point;
+    for (h, negative) in [(0.0, false), (0.004, false), (-0.004, true)] {
+        let state = Invariants::new(0.37, 0.1, h).expect("invariants");
+        let c = amplitudes_at_turning_point(&state).expect("amplitudes").c();
+        assert_eq!(c.re.is_sign_negative(), negative, "h = {h}: C = {c}");
+        assert_eq!(c.im, 0.0);
+    }
+}
