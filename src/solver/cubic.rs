@@ -272,6 +272,14 @@ mod tests {
         );
     }
 
+    /// At `H = 0` the start `N+` is the root: one step (of size 0) ends the
+    /// iteration; at `J = H = 0` the double root `N/2` is found before any.
+    #[test]
+    fn a_start_on_the_root_takes_one_step() {
+        assert_eq!(largest_root_and_steps(3.0, 1.0, 0.0), (2.0, 1));
+        assert_eq!(largest_root_and_steps(3.0, 0.0, 0.0), (1.5, 0));
+    }
+
     /// Quadratic convergence from `N+` reaches `2ε` in this many steps on
     /// the grid of the test (measured: 5, at `j = 0`, `h = h_max/2`).
     const MAX_NEWTON_STEPS: usize = 5;
