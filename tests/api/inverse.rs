@@ -150,6 +150,15 @@ async fn the_bob_is_returned_for_a_spring() {
     for k in ["x", "y", "z", "vx", "vy", "vz"] {
         assert!(bob[k].as_f64().is_some_and(f64::is_finite), "{k}");
     }
+    // The inverse's spring is resonant: `omega_z` is left out, as its schema says.
+    let keys: Vec<&str> = bob
+        .as_object()
+        .expect("object")
+        .keys()
+        .map(String::as_str)
+        .collect();
+    assert_eq!(keys.len(), 8, "{bob}");
+    assert!(!keys.contains(&"omega_z"), "{bob}");
     // Feeding the bob back gives the same three-wave amplitudes (ModSol is exact at t = 0).
     let state = serde_json::json!({"state": {"pendulum": bob}, "t_end": 0.0, "samples": 1});
     let traj = post_json("/trajectory", &state.to_string()).await;
