@@ -150,3 +150,46 @@ async fn a_trajectory_is_admitted_by_its_predicted_size() {
         }
     }
 }
+
+/// Through the service: a map reserves, before any work, 500 bytes per grid
+/// point (ten arrays, each value's JSON text twice); with a budget of 1 MiB
+/// the largest grid that fits has 1966 points (2 × 983) and is served, and
+/// one of 1967 points (7 × 281) is a 422 naming `nj`.
+#[tokio::test]
+async fn a_map_is_admitted_by_its_predicted_size() {
+    use crate::helpers::send_with;
+    use axum::body::Body;
+    use axum::http::Request;
+    use swinging_spring::http::budget::MAX_JSON_NUMBER_BYTES;
+    use swinging_spring::http::Settings;
+
+    let settings = Settings {
+        response_budget_bytes: MIB,
+        ..Settings::default()
+    };
+    let per_point = 2 * 10 * MAX_JSON_NUMBER_BYTES;
+    assert_eq!((MIB - OVERHEAD) / per_point, 1966);
+    for (nj, nh, fits) in [(2, 983, true), (7, 281, false)] {
+        let request = Request::get(format!("/map?nj={nj}&nh={nh}"))
+            .body(Body::empty())
+            .expect("request");
+        let reply = send_with(settings.clone(), request).await;
+        if fits {
+            assert_eq!(reply.status, StatusCode::OK, "{nj} × {nh}: {}", reply.json);
+        } else {
+            crate::helpers::assert_error(
+                &reply,
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "out_of_range",
+                Some("nj"),
+            );
+            assert!(
+                reply.json["error"]["message"]
+                    .as_str()
+                    .is_some_and(|m| m.contains("budget for responses in flight")),
+                "{}",
+                reply.json
+            );
+        }
+    }
+}
