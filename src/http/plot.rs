@@ -160,8 +160,7 @@ pub async fn bloom_get(
     let inv = q.invariants()?;
     picture(&state, move || {
         let figure = figures::bloom(&inv, q.periods)?;
-        let abs = &figure.samples.abs;
-        let a_major: Vec<f64> = abs[0].iter().zip(&abs[1]).map(|(a, b)| a + b).collect();
+        let a_major = figure.samples.semi_major();
         let env = &figure.envelope;
         let title = format!(
             "Bloom: P = {:.3}, Δφ = {:.2}° ({} pulsations)",

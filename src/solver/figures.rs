@@ -33,6 +33,18 @@ pub struct AmplitudeSamples {
     pub phi: Vec<f64>,
 }
 
+impl AmplitudeSamples {
+    /// The swing's semi-major axis `|A| + |B|` at each time: the radius the
+    /// bloom draws at azimuth `φ`.
+    pub fn semi_major(&self) -> Vec<f64> {
+        self.abs[0]
+            .iter()
+            .zip(&self.abs[1])
+            .map(|(a, b)| a + b)
+            .collect()
+    }
+}
+
 /// A figure's samples and the envelope they show.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Figure {

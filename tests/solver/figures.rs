@@ -140,3 +140,45 @@ fn a_bloom_has_its_samples_per_period_within_bounds() {
         "the most samples of a bloom are reached only at the most periods"
     );
 }
+
+/// The bloom's radius is the swing's semi-major axis `|A| + |B|`: the same
+/// as the `a_major` of a trajectory sampled at the bloom's times.
+#[test]
+fn the_bloom_radius_is_the_trajectory_s_semi_major_axis() {
+    use swinging_spring::solver::trajectory::{
+        amplitudes_at_turning_point, compute, InitialState, Limits, Model, TimeSpec,
+        TrajectoryRequest,
+    };
+    let inv = state(1.0, 0.3, 0.5);
+    let figure = bloom(&inv, Some(2.0)).expect("bloom");
+    let radius = figure.samples.semi_major();
+    let times = figure.samples.t.clone();
+    let count = times.len();
+    let trajectory = compute(
+        &TrajectoryRequest {
+            state: InitialState::Amplitudes(amplitudes_at_turning_point(&inv).expect("amplitudes")),
+            model: Model::ThreeWave,
+            method: None,
+            times: TimeSpec::times(times).expect("ascending times"),
+        },
+        &Limits::default(),
+    )
+    .expect("trajectory");
+    let series = &trajectory.series;
+    assert_eq!(radius.len(), count);
+    for i in [0, 1, count / 3, count / 2, count - 1] {
+        let a_major = series.a[i].norm() + series.b[i].norm();
+        assert!(
+            (radius[i] - a_major).abs() <= 1e-13,
+            "sample {i}: {} vs {a_major}",
+            radius[i]
+        );
+    }
+    // It pulsates: between its extremes by the factor of the envelope.
+    let (lo, hi) = radius
+        .iter()
+        .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &r| {
+            (lo.min(r), hi.max(r))
+        });
+    assert!(hi - lo > 0.1 * hi, "{lo}..{hi}");
+}
