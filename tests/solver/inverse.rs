@@ -294,3 +294,52 @@ fn the_edge_solves_take_few_iterations() {
 
 /// Measured 20 (at most, over the cases of the test), with 2 to spare.
 const MAX_EDGE_ITERATIONS: u32 = 22;
+
+/// At the edge of the domain the approximate inverse accepts what the
+/// invariants accept: a target whose (InverseJH) `h` lies within rounding of
+/// `h_max` (found by bisecting the precession at `P = 1/2`, to adjacent
+/// doubles) is a state; a target past the edge by more than the acceptance
+/// margin is `OutsideDomain`.
+#[test]
+fn the_approximate_inverse_accepts_up_to_the_edge_of_the_invariants() {
+    use swinging_spring::solver::h_max;
+    let (scale, alpha, p) = (Scale::new(1.0).expect("scale"), Alpha::default(), 0.5);
+    // (InverseJH) at N = 1.
+    let closed_form = |d: f64| -> (f64, f64) {
+        let j = (1.0 - p) * d.sin();
+        let z0 = 0.5 * (1.0 + alpha.value() * j.abs());
+        (j, 0.5 * z0.sqrt() * (1.0 - p) * d.cos())
+    };
+    // h/h_max: 1.14 at Δφ = 0.8, 0.95 at 1.0.
+    let ratio = |d: f64| {
+        let (j, h) = closed_form(d);
+        h / h_max(1.0, j)
+    };
+    let (mut outside, mut inside) = (0.8_f64, 1.0_f64);
+    assert!(ratio(outside) > 1.0 && ratio(inside) < 1.0);
+    while outside.next_up() < inside {
+        let mid = 0.5 * (inside + outside);
+        if ratio(mid) <= 1.0 {
+            inside = mid;
+        } else {
+            outside = mid;
+        }
+    }
+    let inside_ratio = ratio(inside);
+    assert!(
+        inside_ratio <= 1.0 && inside_ratio > 1.0 - 4.0 * f64::EPSILON,
+        "{inside_ratio}"
+    );
+    let state = inverse_approximate(scale, Target::new(p, inside).expect("target"), alpha)
+        .expect("a state within rounding of the edge");
+    assert_eq!(state.invariants.h(), closed_form(inside).1);
+    // Past the margin: refused by the closed form's own check.
+    let mut far = outside;
+    while ratio(far) <= 1.0 + 8.0 * f64::EPSILON {
+        far = far.next_down();
+    }
+    match inverse_approximate(scale, Target::new(p, far).expect("target"), alpha) {
+        Err(InverseError::OutsideDomain { .. }) => {}
+        other => panic!("Δφ = {far}: {other:?}"),
+    }
+}
