@@ -1,5 +1,6 @@
 //! Solver tests: reference table, numerical integration, properties.
 
+mod approximations;
 mod dop853;
 mod exact_forms;
 mod figures;
