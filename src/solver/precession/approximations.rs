@@ -6,7 +6,7 @@
 
 use super::sign_factor;
 use crate::solver::alpha::Alpha;
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, SQRT_2};
+use std::f64::consts::{FRAC_PI_2, PI, SQRT_2};
 
 /// The approximate precession angles (radians) of one state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,13 +87,10 @@ fn appendix_c(n: f64, j: f64, h: f64) -> f64 {
     // g = H/c and w = u/c² = J³/c² − g², with J³/c² = 8J(N+3J)/(5J+N)²: no
     // cube or square of a small J or H is formed, so nothing underflows.
     let g = h / c;
-    if !g.is_finite() {
-        // c underflowed (J next to 0): w → −∞ and (g/2) S(w) → π/4.
-        return first - FRAC_PI_4;
-    }
     let g_sq = g * g;
     let second = if !g_sq.is_finite() {
-        // w ≈ −g²: (g/2) atan(g)/g.
+        // J next to 0, w ≈ −g²: (g/2) atan(g)/g, which is π/4 also where c
+        // underflows and g is infinite.
         0.5 * g.atan()
     } else {
         let w = 8.0 * j * (n + 3.0 * j) / ((5.0 * j + n) * (5.0 * j + n)) - g_sq;
