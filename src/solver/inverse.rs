@@ -301,3 +301,34 @@ fn newton(p: f64, t: f64, alpha: Alpha) -> Result<(f64, f64, u32), InverseError>
     }
     Err(InverseError::NotConverged(INVERSE_MAX_ITER))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// On a straight line the secant step is exact: `x − 1` on `[0, 3]`
+    /// gives its root 1 at the first step, found to be a root at the second.
+    #[test]
+    fn the_bracket_s_secant_step_is_exact_on_a_line() {
+        let line = |x: f64| -> Result<f64, InverseError> { Ok(x - 1.0) };
+        assert_eq!(bracket(line, 0.0, 3.0).ok(), Some((1.0, 2)));
+    }
+
+    /// A jump from −1 to +1 at 1024 on `[0, 2048]`: the residual never falls
+    /// below the tolerance, the secant step is the midpoint, and the bracket
+    /// halves from 2048 until its width `2^(11−k)` reaches `4ε·1024 = 2^−40`,
+    /// at step 51; the residuals tie, so the upper end, 1024, is returned.
+    /// With a jump to +2 the lower end (of the smaller residual) is.
+    #[test]
+    fn the_bracket_stops_at_a_width_of_four_ulps_and_returns_the_better_end() {
+        let step = |above: f64| {
+            move |x: f64| -> Result<f64, InverseError> { Ok(if x < 1024.0 { -1.0 } else { above }) }
+        };
+        assert_eq!(bracket(step(1.0), 0.0, 2048.0).ok(), Some((1024.0, 51)));
+        let (lower, _) = bracket(step(2.0), 0.0, 2048.0).expect("converges");
+        assert!(
+            lower < 1024.0 && 1024.0 - lower <= 4.0 * f64::EPSILON * 1024.0,
+            "{lower}"
+        );
+    }
+}
