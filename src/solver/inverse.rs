@@ -226,23 +226,30 @@ where
     Err(InverseError::NotConverged(INVERSE_MAX_ITER))
 }
 
-/// Damped Newton in `(j, θ)` on `(0, 1) × (0, π/2)`, from the approximate
-/// inverse projected into the domain; central-difference Jacobian.
-fn newton(p: f64, t: f64, alpha: Alpha) -> Result<(f64, f64, u32), InverseError> {
+/// Where the exact inverse starts, `(j, θ)` with `h = h_max(1, j) cos θ`: the
+/// approximate inverse (InverseJH) projected into the domain; where its `h`
+/// lies beyond the edge, the `θ` at which the linearised pulsation
+/// `P ≈ 4 h_max θ/√(s/2)`, `s = √(1 + 3j²)`, is the target.
+fn newton_start(p: f64, t: f64, alpha: Alpha) -> (f64, f64) {
     let j_in = |x: f64| x.clamp(1e-12, 1.0 - 1e-12);
     let theta_in = |x: f64| x.clamp(1e-9, FRAC_PI_2 - 1e-12);
     let j0 = j_in((1.0 - p) * t.sin());
     let z0 = 0.5 * (1.0 + alpha.value() * j0);
     let h0 = 0.5 * z0.sqrt() * (1.0 - p) * t.cos();
     let edge = h_max(1.0, j0);
-    let mut j = j0;
-    let mut theta = if h0 < edge {
+    let theta = if h0 < edge {
         theta_in((h0 / edge).acos())
     } else {
-        // Beyond the edge: start at the θ where the linearised P ≈ 4 h_max θ /√(s/2) is the target.
         let s = (1.0 + 3.0 * j0 * j0).sqrt();
         theta_in(p * (0.5 * s).sqrt() / (4.0 * edge))
     };
+    (j0, theta)
+}
+
+/// Damped Newton in `(j, θ)` on `(0, 1) × (0, π/2)`, from [`newton_start`];
+/// central-difference Jacobian.
+fn newton(p: f64, t: f64, alpha: Alpha) -> Result<(f64, f64, u32), InverseError> {
+    let (mut j, mut theta) = newton_start(p, t, alpha);
     let residual = |j: f64, theta: f64| -> Result<[f64; 2], InverseError> {
         let (pp, tt) = forward(j, theta)?;
         Ok([pp - p, tt - t])
@@ -305,6 +312,23 @@ fn newton(p: f64, t: f64, alpha: Alpha) -> Result<(f64, f64, u32), InverseError>
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Beyond the edge the start is the linearised solution: the pulsation
+    /// there is the target's to first order in `θ` (within 1% for `P` up to
+    /// 1e-2, the error falling like `P²`).
+    #[test]
+    fn a_start_beyond_the_edge_has_the_target_pulsation_to_first_order() {
+        for t in [0.05, 0.3, 0.7, 1.0, 1.4] {
+            for p in [1e-4, 1e-3, 1e-2] {
+                let (j, theta) = newton_start(p, t, Alpha::default());
+                let (got, _) = forward(j, theta).expect("a state");
+                assert!(
+                    (got / p - 1.0).abs() < 100.0 * p,
+                    "t = {t}, p = {p}: P = {got} at the start"
+                );
+            }
+        }
+    }
 
     /// On a straight line the secant step is exact: `x − 1` on `[0, 3]`
     /// gives its root 1 at the first step, found to be a root at the second.
