@@ -227,23 +227,28 @@ where
 }
 
 /// Where the exact inverse starts, `(j, θ)` with `h = h_max(1, j) cos θ`: the
-/// approximate inverse (InverseJH) projected into the domain; where its `h`
-/// lies beyond the edge, the `θ` at which the linearised pulsation
-/// `P ≈ 4 h_max θ/√(s/2)`, `s = √(1 + 3j²)`, is the target.
+/// approximate inverse (InverseJH) at `N = 1`, projected into the domain;
+/// where its `h` lies on or beyond the edge, the `θ` at which the linearised
+/// pulsation `P ≈ 4 h_max θ/√(s/2)`, `s = √(1 + 3j²)`, is the target.
 fn newton_start(p: f64, t: f64, alpha: Alpha) -> (f64, f64) {
-    let j_in = |x: f64| x.clamp(1e-12, 1.0 - 1e-12);
-    let theta_in = |x: f64| x.clamp(1e-9, FRAC_PI_2 - 1e-12);
-    let j0 = j_in((1.0 - p) * t.sin());
-    let z0 = 0.5 * (1.0 + alpha.value() * j0);
-    let h0 = 0.5 * z0.sqrt() * (1.0 - p) * t.cos();
-    let edge = h_max(1.0, j0);
-    let theta = if h0 < edge {
-        theta_in((h0 / edge).acos())
-    } else {
-        let s = (1.0 + 3.0 * j0 * j0).sqrt();
-        theta_in(p * (0.5 * s).sqrt() / (4.0 * edge))
+    let j = ((1.0 - p) * t.sin()).clamp(1e-12, 1.0 - 1e-12);
+    let edge = h_max(1.0, j);
+    let approximate = inverse_approximate(
+        Scale::ONE,
+        Target {
+            p,
+            precession_rad: t,
+        },
+        alpha,
+    );
+    let theta = match approximate {
+        Ok(inside) if inside.invariants.h() < edge => (inside.invariants.h() / edge).acos(),
+        _ => {
+            let s = (1.0 + 3.0 * j * j).sqrt();
+            p * (0.5 * s).sqrt() / (4.0 * edge)
+        }
     };
-    (j0, theta)
+    (j, theta.clamp(1e-9, FRAC_PI_2 - 1e-12))
 }
 
 /// Damped Newton in `(j, θ)` on `(0, 1) × (0, π/2)`, from [`newton_start`];
@@ -328,6 +333,33 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// Inside the domain the start is the approximate inverse's state (its
+    /// `h` to the rounding of `h_max cos(acos(h/h_max))`, a few ulps of `h_max`).
+    #[test]
+    fn a_start_inside_the_domain_is_the_approximate_inverse() {
+        let mut inside = 0;
+        for t in [0.05, 0.3, 0.7, 1.0, 1.4] {
+            for p in [0.5, 0.7, 0.9, 0.99] {
+                let target = Target::new(p, t).expect("target");
+                let Ok(approximate) = inverse_approximate(Scale::ONE, target, Alpha::default())
+                else {
+                    continue;
+                };
+                let (j, theta) = newton_start(p, t, Alpha::default());
+                let h = theta.cos() * h_max(1.0, j);
+                assert_eq!(j, approximate.invariants.j(), "t = {t}, p = {p}");
+                let want = approximate.invariants.h();
+                let rounding = 8.0 * f64::EPSILON * h_max(1.0, j);
+                assert!(
+                    (h - want).abs() <= rounding,
+                    "t = {t}, p = {p}: {h} vs {want}"
+                );
+                inside += 1;
+            }
+        }
+        assert!(inside >= 10, "{inside} targets inside");
     }
 
     /// On a straight line the secant step is exact: `x − 1` on `[0, 3]`
