@@ -133,19 +133,7 @@ async fn a_trajectory_is_admitted_by_its_predicted_size() {
                 );
                 assert_eq!(reply.json["samples"], samples);
             } else {
-                crate::helpers::assert_error(
-                    &reply,
-                    StatusCode::UNPROCESSABLE_ENTITY,
-                    "out_of_range",
-                    Some("samples"),
-                );
-                assert!(
-                    reply.json["error"]["message"]
-                        .as_str()
-                        .is_some_and(|m| m.contains("budget for responses in flight")),
-                    "{}",
-                    reply.json
-                );
+                assert_over_the_budget(&reply, "samples");
             }
         }
     }
@@ -177,19 +165,25 @@ async fn a_map_is_admitted_by_its_predicted_size() {
         if fits {
             assert_eq!(reply.status, StatusCode::OK, "{nj} × {nh}: {}", reply.json);
         } else {
-            crate::helpers::assert_error(
-                &reply,
-                StatusCode::UNPROCESSABLE_ENTITY,
-                "out_of_range",
-                Some("nj"),
-            );
-            assert!(
-                reply.json["error"]["message"]
-                    .as_str()
-                    .is_some_and(|m| m.contains("budget for responses in flight")),
-                "{}",
-                reply.json
-            );
+            assert_over_the_budget(&reply, "nj");
         }
     }
+}
+
+/// A 422 `out_of_range` naming `field`, saying that the response would not fit
+/// the budget.
+fn assert_over_the_budget(reply: &crate::helpers::Reply, field: &str) {
+    crate::helpers::assert_error(
+        reply,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "out_of_range",
+        Some(field),
+    );
+    assert!(
+        reply.json["error"]["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("budget for responses in flight")),
+        "{}",
+        reply.json
+    );
 }
