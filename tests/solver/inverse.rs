@@ -343,3 +343,37 @@ fn the_approximate_inverse_accepts_up_to_the_edge_of_the_invariants() {
         other => panic!("Δφ = {far}: {other:?}"),
     }
 }
+
+/// Targets next to the corners of the domain, where Newton's iterates come
+/// within 1e-7 of `j = 1` (the conical corner, `P → 0`, `Δφ → 90°`) or of
+/// `θ = π/2` (`h → 0`, `Δφ → 90°`): the central differences must stay inside
+/// the domain (steps of 1e-7 of the distance to its edge), and the target is
+/// reached.
+#[test]
+fn the_exact_inverse_reaches_targets_next_to_the_corners() {
+    let mut reached = 0;
+    for (p, deg) in [
+        (1e-6, 89.99f64),
+        (1e-9, 89.999),
+        (1e-8, 89.9999),
+        (0.5, 89.9999),
+        (0.3, 89.99999),
+        (0.7, 89.99999),
+    ] {
+        let target = Target::new(p, deg.to_radians()).expect("a target");
+        let found = match inverse_exact(Scale::ONE, target, Alpha::default()) {
+            Ok(found) => found,
+            Err(InverseError::Unreachable(_)) => continue,
+            Err(e) => panic!("P = {p}, {deg}°: {e}"),
+        };
+        let env = Envelope::new(&found.invariants, Alpha::default()).expect("envelope");
+        assert!(
+            (env.p - p).abs() <= 1e-10 && (env.precession_rad - deg.to_radians()).abs() <= 1e-10,
+            "P = {p}, {deg}°: got P = {}, Δφ = {}°",
+            env.p,
+            env.precession_rad.to_degrees()
+        );
+        reached += 1;
+    }
+    assert!(reached >= 4, "{reached} corner targets reached");
+}
