@@ -4,6 +4,7 @@
 
 use crate::tolerances::{ABS_INVARIANT_DRIFT, ABS_TRAJECTORY};
 use num_complex::Complex64;
+use std::f64::consts::{FRAC_PI_2, PI};
 use swinging_spring::solver::trajectory::{
     compute, InitialState, Limits, Method, Model, TimeSpec, TrajectoryRequest,
 };
@@ -196,6 +197,19 @@ fn degenerate_states_have_finite_solutions() {
                         "{name}: analytic vs numerical differ by {d:e} at t = {}",
                         series.t[i]
                     );
+                    // The swing plane's azimuth too, modulo π (a plane; where
+                    // `H = 0` makes φ jump, the two unwrap it apart), and 0
+                    // for the vertical oscillation, which has no swing. (The
+                    // conical motion swings in a circle: it has no plane.)
+                    if name != "conical" {
+                        let gap = series.phi[i] - numerical.phi[i];
+                        let dphi = ((gap + FRAC_PI_2).rem_euclid(PI) - FRAC_PI_2).abs();
+                        assert!(
+                            dphi <= 1e-8,
+                            "{name}: φ differs by {dphi:e} at t = {}",
+                            series.t[i]
+                        );
+                    }
                 }
             }
         }
