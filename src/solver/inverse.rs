@@ -251,52 +251,82 @@ fn newton_start(p: f64, t: f64, alpha: Alpha) -> (f64, f64) {
     (j, theta.clamp(1e-9, FRAC_PI_2 - 1e-12))
 }
 
-/// Damped Newton in `(j, θ)` on `(0, 1) × (0, π/2)`, from [`newton_start`];
-/// central-difference Jacobian.
+/// The exact inverse away from the edges: [`damped_newton`] in `(j, θ)` on
+/// `(0, 1) × (0, π/2)`, from [`newton_start`]; `(j, h, iterations)`.
 fn newton(p: f64, t: f64, alpha: Alpha) -> Result<(f64, f64, u32), InverseError> {
-    let (mut j, mut theta) = newton_start(p, t, alpha);
-    let residual = |j: f64, theta: f64| -> Result<[f64; 2], InverseError> {
+    let residual = |[j, theta]: [f64; 2]| -> Result<[f64; 2], InverseError> {
         let (pp, tt) = forward(j, theta)?;
         Ok([pp - p, tt - t])
     };
+    // Difference steps of 1e-7 of the distance to the edge; in θ at least
+    // 1000 ulps of h = h_max cos θ, which moves by h_max sin θ dθ (near θ = 0
+    // a step of 1e-7 θ would not move h at all).
+    let steps = |[j, theta]: [f64; 2]| {
+        [
+            1e-7 * j.min(1.0 - j),
+            (1e-7 * theta.min(FRAC_PI_2 - theta)).max(1e3 * f64::EPSILON / theta.sin()),
+        ]
+    };
+    let (start_j, start_theta) = newton_start(p, t, alpha);
+    let ([j, theta], iterations) =
+        damped_newton([start_j, start_theta], [1.0, FRAC_PI_2], residual, steps)?;
+    Ok((j, theta.cos() * h_max(1.0, j), iterations))
+}
+
+/// A root of `residual` on the open box `(0, upper[0]) × (0, upper[1])` to
+/// [`INVERSE_TOL`] in the largest component, by Newton's method with a
+/// difference Jacobian (`steps(x)` per coordinate, central where both points
+/// lie inside the box) and step halving that keeps every iterate inside the
+/// box and lowers the residual at every step. Where no halving lowers it (or
+/// the Jacobian is singular), the residual is taken to be at its rounding
+/// level: accepted up to `100 INVERSE_TOL`, else not converged.
+///
+/// Returns the root and the iterations taken.
+fn damped_newton<F, S>(
+    start: [f64; 2],
+    upper: [f64; 2],
+    residual: F,
+    steps: S,
+) -> Result<([f64; 2], u32), InverseError>
+where
+    F: Fn([f64; 2]) -> Result<[f64; 2], InverseError>,
+    S: Fn([f64; 2]) -> [f64; 2],
+{
     let norm = |r: [f64; 2]| r[0].abs().max(r[1].abs());
-    let mut r = residual(j, theta)?;
+    let inside = |x: [f64; 2]| x[0] > 0.0 && x[0] < upper[0] && x[1] > 0.0 && x[1] < upper[1];
+    let mut x = start;
+    let mut r = residual(x)?;
     for it in 1..=INVERSE_MAX_ITER {
         if norm(r) <= INVERSE_TOL {
-            return Ok((j, theta.cos() * h_max(1.0, j), it - 1));
+            return Ok((x, it - 1));
         }
-        // Jacobian by central differences, steps kept inside the domain.
-        let dj = 1e-7 * j.min(1.0 - j);
-        let dt = 1e-7 * theta.min(FRAC_PI_2 - theta);
-        let (rj1, rj0) = (residual(j + dj, theta)?, residual(j - dj, theta)?);
-        let (rt1, rt0) = (residual(j, theta + dt)?, residual(j, theta - dt)?);
-        let jac = [
-            [
-                (rj1[0] - rj0[0]) / (2.0 * dj),
-                (rt1[0] - rt0[0]) / (2.0 * dt),
-            ],
-            [
-                (rj1[1] - rj0[1]) / (2.0 * dj),
-                (rt1[1] - rt0[1]) / (2.0 * dt),
-            ],
-        ];
+        let step = steps(x);
+        let mut jac = [[0.0; 2]; 2];
+        for (c, (&xc, &hc)) in x.iter().zip(&step).enumerate() {
+            let (lo, hi) = inside_around(xc, hc, upper[c]);
+            let (mut x_lo, mut x_hi) = (x, x);
+            x_lo[c] = lo;
+            x_hi[c] = hi;
+            let (r_lo, r_hi) = (residual(x_lo)?, residual(x_hi)?);
+            jac[0][c] = (r_hi[0] - r_lo[0]) / (hi - lo);
+            jac[1][c] = (r_hi[1] - r_lo[1]) / (hi - lo);
+        }
+        // A singular Jacobian gives a step of infinities or NaNs, which no
+        // halving brings inside the box: no descent.
         let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
-        if !(det.is_finite() && det != 0.0) {
-            return Err(InverseError::NotConverged(it));
-        }
-        let step_j = (jac[1][1] * r[0] - jac[0][1] * r[1]) / det;
-        let step_t = (jac[0][0] * r[1] - jac[1][0] * r[0]) / det;
-        // Damping: stay strictly inside, and reduce the residual.
+        let newton_step = [
+            (jac[1][1] * r[0] - jac[0][1] * r[1]) / det,
+            (jac[0][0] * r[1] - jac[1][0] * r[0]) / det,
+        ];
         let mut scale = 1.0;
         let mut accepted = false;
         for _ in 0..60 {
-            let (nj, nt) = (j - scale * step_j, theta - scale * step_t);
-            if nj > 0.0 && nj < 1.0 && nt > 0.0 && nt < FRAC_PI_2 {
-                let nr = residual(nj, nt)?;
-                if norm(nr) < norm(r) {
-                    j = nj;
-                    theta = nt;
-                    r = nr;
+            let next = [x[0] - scale * newton_step[0], x[1] - scale * newton_step[1]];
+            if inside(next) {
+                let next_r = residual(next)?;
+                if norm(next_r) < norm(r) {
+                    x = next;
+                    r = next_r;
                     accepted = true;
                     break;
                 }
@@ -304,14 +334,21 @@ fn newton(p: f64, t: f64, alpha: Alpha) -> Result<(f64, f64, u32), InverseError>
             scale *= 0.5;
         }
         if !accepted {
-            // No descent left: the residual is at the level of rounding.
             if norm(r) <= 100.0 * INVERSE_TOL {
-                return Ok((j, theta.cos() * h_max(1.0, j), it));
+                return Ok((x, it));
             }
             return Err(InverseError::NotConverged(it));
         }
     }
     Err(InverseError::NotConverged(INVERSE_MAX_ITER))
+}
+
+/// The two points `x ± step` of a difference quotient on `(0, end)`, the
+/// one outside replaced by `x` itself (a one-sided difference).
+fn inside_around(x: f64, step: f64, end: f64) -> (f64, f64) {
+    let lo = if x - step > 0.0 { x - step } else { x };
+    let hi = if x + step < end { x + step } else { x };
+    (lo, hi)
 }
 
 #[cfg(test)]
@@ -360,6 +397,63 @@ mod tests {
             }
         }
         assert!(inside >= 10, "{inside} targets inside");
+    }
+
+    /// A difference quotient's points: both sides inside, or the side
+    /// beyond an end of the domain replaced by the point itself.
+    #[test]
+    fn a_difference_next_to_an_end_is_one_sided() {
+        assert_eq!(inside_around(0.5, 0.125, 1.0), (0.375, 0.625));
+        assert_eq!(inside_around(0.125, 0.125, 1.0), (0.125, 0.25));
+        assert_eq!(inside_around(0.875, 0.125, 1.0), (0.75, 0.875));
+    }
+
+    /// Difference steps of 1e-7 of the distance to the box's edge.
+    fn relative_steps(x: [f64; 2]) -> [f64; 2] {
+        [1e-7 * x[0].min(1.0 - x[0]), 1e-7 * x[1].min(1.0 - x[1])]
+    }
+
+    /// `√x − 0.1` from `x = 0.9`: the full Newton step (1.61) leaves the box
+    /// (x < 0, where the residual is NaN); halved, it stays inside, and the
+    /// root 0.01 is found.
+    #[test]
+    fn newton_halves_a_step_that_leaves_the_box() {
+        let residual =
+            |x: [f64; 2]| -> Result<[f64; 2], InverseError> { Ok([x[0].sqrt() - 0.1, x[1] - 0.5]) };
+        let (root, _) =
+            damped_newton([0.9, 0.5], [1.0, 1.0], residual, relative_steps).expect("converges");
+        assert!((root[0] - 0.01).abs() <= 1e-12, "{root:?}");
+        assert_eq!(root[1], 0.5);
+    }
+
+    /// A residual whose least value is `δ > INVERSE_TOL`, at a kink (slopes 2
+    /// and −1): from the kink no step lowers it, so Newton stops at once,
+    /// accepting `δ` up to `100 INVERSE_TOL` and not converged above; a
+    /// singular Jacobian (a residual constant in `x[0]`) ends the same way.
+    #[test]
+    fn newton_without_descent_accepts_only_a_residual_at_rounding_level() {
+        let kink = |delta: f64| {
+            move |x: [f64; 2]| -> Result<[f64; 2], InverseError> {
+                let d = x[0] - 0.5;
+                Ok([(2.0 * d).max(-d) + delta, x[1] - 0.5])
+            }
+        };
+        let start = [0.5, 0.5];
+        let run = |delta: f64| damped_newton(start, [1.0, 1.0], kink(delta), relative_steps);
+        assert_eq!(run(50.0 * INVERSE_TOL).ok(), Some((start, 1)));
+        assert!(matches!(
+            run(200.0 * INVERSE_TOL),
+            Err(InverseError::NotConverged(1))
+        ));
+        let flat = |delta: f64| {
+            move |x: [f64; 2]| -> Result<[f64; 2], InverseError> { Ok([delta, x[1] - 0.5]) }
+        };
+        let singular = |delta: f64| damped_newton(start, [1.0, 1.0], flat(delta), relative_steps);
+        assert_eq!(singular(50.0 * INVERSE_TOL).ok(), Some((start, 1)));
+        assert!(matches!(
+            singular(200.0 * INVERSE_TOL),
+            Err(InverseError::NotConverged(1))
+        ));
     }
 
     /// On a straight line the secant step is exact: `x − 1` on `[0, 3]`

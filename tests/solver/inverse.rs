@@ -377,3 +377,37 @@ fn the_exact_inverse_reaches_targets_next_to_the_corners() {
     }
     assert!(reached >= 4, "{reached} corner targets reached");
 }
+
+/// Every target of a fine grid is reached: `P = (i + ½)/200` and `Δφ` from
+/// 0.1° to 89.9° in 200 steps, 40 000 targets. Newton's iterates may come
+/// within 1e-5 of the elliptic-parabolic edge `θ = 0` (`h = h_max`) on the way
+/// (P = 0.0025, Δφ ≈ 83.58° does), where `h = h_max cos θ` moves by less than
+/// an ulp for a step of 1e-7 θ: the Jacobian's step must still resolve `h`.
+#[test]
+fn the_exact_inverse_reaches_every_target_of_a_fine_grid() {
+    let mut failed = Vec::new();
+    let mut worst: f64 = 0.0;
+    for i in 0..200 {
+        let p = (f64::from(i) + 0.5) / 200.0;
+        for k in 0..200 {
+            let deg = 0.1 + 89.8 * f64::from(k) / 199.0;
+            let target = Target::new(p, deg.to_radians()).expect("a target");
+            match inverse_exact(Scale::ONE, target, Alpha::default()) {
+                Ok(found) => {
+                    let env = Envelope::new(&found.invariants, Alpha::default()).expect("envelope");
+                    let residual = (env.p - p)
+                        .abs()
+                        .max((env.precession_rad - target.precession_rad()).abs());
+                    worst = worst.max(residual);
+                }
+                Err(e) => failed.push(format!("P = {p}, Δφ = {deg}°: {e}")),
+            }
+        }
+    }
+    assert!(
+        failed.is_empty(),
+        "{} targets failed: {failed:?}",
+        failed.len()
+    );
+    assert!(worst <= 1e-12, "worst residual {worst:e}");
+}
