@@ -10,6 +10,12 @@ use swinging_spring::solver::trajectory::{
 };
 use swinging_spring::solver::Amplitudes;
 
+/// Amplitudes from `(modulus, argument)` pairs.
+fn polar(a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> Amplitudes {
+    let z = |(r, theta): (f64, f64)| Complex64::from_polar(r, theta);
+    Amplitudes::new(z(a), z(b), z(c)).expect("valid")
+}
+
 fn amps(a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> Amplitudes {
     Amplitudes::new(
         Complex64::new(a.0, a.1),
@@ -164,6 +170,18 @@ fn degenerate_states_have_finite_solutions() {
                 .expect("amplitudes"),
         ),
         ("tiny H", amps((0.7, 0.0), (0.3, 0.0), (1e-200, 0.2))),
+        // The same with A and B not real: their phases enter C's phase and φ
+        // (H = 0 needs arg A + arg B − arg C = π/2). The homoclinic orbit is
+        // unstable, so its J and H are exactly 0 (|A|² = |B|² term by term,
+        // Re(A B) = 0.18·0.24 − 0.24·0.18).
+        (
+            "H = 0, every phase",
+            polar((0.7, 0.4), (0.3, 0.9), (0.2, 1.3 - FRAC_PI_2)),
+        ),
+        (
+            "homoclinic, A and B not real",
+            amps((0.18, 0.24), (0.24, 0.18), (0.4, 0.0)),
+        ),
     ];
     for (name, state) in states {
         let inv = state.invariants().expect("invariants");
