@@ -383,16 +383,6 @@ fn reconstruct_bob(params: &pendulum::PendulumParams, series: &Series) -> Physic
     }
 }
 
-/// `φ = ½ arg(A B*)`, unwrapped sample to sample (each step taken in `(−π, π]`
-/// of `arg(A B*)`; samples must resolve the rotation of the swing plane).
-pub fn unwrapped_phi(a: &[Complex64], b: &[Complex64]) -> Vec<f64> {
-    let mut swing_plane = ContinuousArg::default();
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| 0.5 * swing_plane.follow(x * y.conj()))
-        .collect()
-}
-
 /// The argument of a complex number followed continuously: each new value is
 /// taken within `(−π, π]` of the previous one.
 #[derive(Debug, Clone, Copy, Default)]
