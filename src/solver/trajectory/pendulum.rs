@@ -45,14 +45,6 @@ impl PendulumParams {
     pub fn omega_r(&self) -> f64 {
         self.omega_r
     }
-    /// Unstretched length `ℓ0 = ℓ − g/ω_Z²` (`3ℓ/4` at resonance).
-    pub fn length0(&self) -> f64 {
-        self.length0
-    }
-    /// `λ = ℓ0 ω_Z²/ℓ²` (`3g/ℓ²` at resonance), eq. (Lag-3D).
-    pub fn lambda(&self) -> f64 {
-        self.lambda
-    }
     /// `κ = λ/(4ω_R)`.
     pub fn kappa(&self) -> f64 {
         self.kappa
