@@ -457,3 +457,34 @@ fn three_wave_model_reconstructs_the_given_bob() {
         assert!(compute(&request(model), &Limits::default()).is_ok());
     }
 }
+
+/// Demodulation (ModSolA–C with the fast phases removed) and reconstruction
+/// are inverse maps at every time, not only at `t = 0` where the fast phases
+/// `e^{iω_R t}`, `e^{2iω_R t}` are 1: the bob from amplitudes and back, and
+/// amplitudes from a bob and back, to rounding. On a detuned spring too (the
+/// cubic and full models demodulate with `ω_R`).
+#[test]
+fn demodulation_and_reconstruction_are_inverse_at_every_time() {
+    use num_complex::Complex64;
+    use swinging_spring::solver::trajectory::pendulum::PhaseState;
+    let a = Complex64::new(0.03, -0.02);
+    let b = Complex64::new(-0.01, 0.015);
+    let c = Complex64::new(0.004, 0.025);
+    let y = PhaseState::from([0.03, -0.01, 0.004, 0.02, 0.05, -0.01]);
+    for p in [
+        resonant(),
+        PendulumParams::new(9.81, 1.0, Some(7.0)).expect("detuned"),
+    ] {
+        let swing = 2.0 * PI / p.omega_r();
+        for t in [0.3, 0.25 * swing, 1.7 * swing, 40.0 * swing + 0.1] {
+            let bob = p.reconstruct(a, b, c, t);
+            let (a2, b2, c2) = p.demodulate(&bob, t);
+            let d = (a2 - a).norm() + (b2 - b).norm() + (c2 - c).norm();
+            assert!(d <= 1e-15, "t = {t}: amplitudes back off by {d:e}");
+            let (a3, b3, c3) = p.demodulate(&y, t);
+            let back = p.reconstruct(a3, b3, c3, t);
+            let e = (back - y).amax();
+            assert!(e <= 1e-15, "t = {t}: bob back off by {e:e}");
+        }
+    }
+}
