@@ -488,3 +488,32 @@ fn demodulation_and_reconstruction_are_inverse_at_every_time() {
         }
     }
 }
+
+/// A spring keeps the `g` and `length` it was given and derives the rest:
+/// `ω_R = √(g/ℓ)`, `ω_Z = 2ω_R` unless given, `κ = 3√g/(4ℓ^{3/2})` at
+/// resonance. Resonance is `ω_Z = 2ω_R` to a relative 1e-12 at every scale
+/// of the frequencies: a few ulps off is resonant, 1e-9 off is not.
+#[test]
+fn a_spring_holds_its_parameters_and_knows_its_resonance_at_every_scale() {
+    for (g, length) in [(9.81, 1.0), (3.7, 2.5), (2.5e7, 1.0), (1e-6, 4.0)] {
+        let p = PendulumParams::new(g, length, None).expect("spring");
+        assert_eq!((p.g(), p.length()), (g, length));
+        let omega_r = (g / length).sqrt();
+        assert_eq!(p.omega_r(), omega_r);
+        assert_eq!(p.omega_z(), 2.0 * omega_r);
+        let kappa = 3.0 * g.sqrt() / (4.0 * length.powf(1.5));
+        assert!(
+            (p.kappa() / kappa - 1.0).abs() <= 8.0 * f64::EPSILON,
+            "κ = {}",
+            p.kappa()
+        );
+        assert!(p.is_resonant());
+        let near = PendulumParams::new(g, length, Some(2.0 * omega_r * (1.0 + 4.0 * f64::EPSILON)))
+            .expect("spring");
+        assert!(near.is_resonant(), "g = {g}, ℓ = {length}: 4 ulps off");
+        let off =
+            PendulumParams::new(g, length, Some(2.0 * omega_r * (1.0 + 1e-9))).expect("spring");
+        assert!(!off.is_resonant(), "g = {g}, ℓ = {length}: 1e-9 off");
+        assert_eq!(off.omega_z(), 2.0 * omega_r * (1.0 + 1e-9));
+    }
+}
