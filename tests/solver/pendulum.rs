@@ -492,7 +492,8 @@ fn demodulation_and_reconstruction_are_inverse_at_every_time() {
 /// A spring keeps the `g` and `length` it was given and derives the rest:
 /// `ω_R = √(g/ℓ)`, `ω_Z = 2ω_R` unless given, `κ = 3√g/(4ℓ^{3/2})` at
 /// resonance. Resonance is `ω_Z = 2ω_R` to a relative 1e-12 at every scale
-/// of the frequencies: a few ulps off is resonant, 1e-9 off is not.
+/// of the frequencies: a few ulps off is resonant, 1e-9 off is not. Zero
+/// `g`, `length` or `omega_z` is refused at its field.
 #[test]
 fn a_spring_holds_its_parameters_and_knows_its_resonance_at_every_scale() {
     for (g, length) in [(9.81, 1.0), (3.7, 2.5), (2.5e7, 1.0), (1e-6, 4.0)] {
@@ -516,4 +517,12 @@ fn a_spring_holds_its_parameters_and_knows_its_resonance_at_every_scale() {
         assert!(!off.is_resonant(), "g = {g}, ℓ = {length}: 1e-9 off");
         assert_eq!(off.omega_z(), 2.0 * omega_r * (1.0 + 1e-9));
     }
+    // Zero is not positive: refused at its own field, not later as a
+    // zero frequency.
+    for (g, length, field) in [(0.0, 1.0, "g"), (9.81, 0.0, "length")] {
+        let e = PendulumParams::new(g, length, None).expect_err("refused");
+        assert_eq!(e.field, field, "g = {g}, ℓ = {length}: {e:?}");
+    }
+    let e = PendulumParams::new(9.81, 1.0, Some(0.0)).expect_err("refused");
+    assert_eq!(e.field, "omega_z");
 }
