@@ -179,6 +179,10 @@ fn degenerate_states_have_finite_solutions() {
             polar((0.7, 0.4), (0.3, 0.9), (0.2, 1.3 - FRAC_PI_2)),
         ),
         (
+            "H = 0, J < 0, every phase",
+            polar((0.3, 0.9), (0.7, 0.4), (0.2, 1.3 - FRAC_PI_2)),
+        ),
+        (
             "homoclinic, A and B not real",
             amps((0.18, 0.24), (0.24, 0.18), (0.4, 0.0)),
         ),
