@@ -10,6 +10,7 @@ pub mod figures;
 pub mod hypot;
 pub mod inverse;
 pub mod map;
+pub mod physical;
 pub mod precession;
 pub mod regime;
 pub mod state;
