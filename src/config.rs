@@ -95,6 +95,11 @@ pub struct Config {
     /// allocator's slack.
     #[arg(long, env = "SPRING_RESPONSE_BUDGET_BYTES", default_value_t = settings::DEFAULT_RESPONSE_BUDGET_BYTES, value_parser = clap::value_parser!(u64).range(1024..))]
     pub response_budget_bytes: u64,
+    /// How long browsers and CDNs may keep a GET answer, in seconds
+    /// (`Cache-Control: public, max-age`, with a strong `ETag` for
+    /// revalidation); every GET answer is a pure function of its URL.
+    #[arg(long, env = "SPRING_CACHE_MAX_AGE_S", default_value_t = settings::DEFAULT_CACHE_MAX_AGE_S, value_parser = clap::value_parser!(u64).range(0..=31_536_000))]
+    pub cache_max_age_s: u64,
     /// Grace period for in-flight requests after SIGTERM / Ctrl-C, in milliseconds.
     #[arg(long, env = "SPRING_SHUTDOWN_GRACE_MS", default_value_t = millis(ServeSettings::DEFAULT.shutdown_grace))]
     pub shutdown_grace_ms: u64,
@@ -145,6 +150,7 @@ impl Config {
             max_pulsation_periods: self.max_pulsation_periods,
             max_pendular_periods: self.max_pendular_periods,
             response_budget_bytes: self.response_budget_bytes,
+            cache_max_age: Duration::from_secs(self.cache_max_age_s),
             fault_routes: self.enable_fault_routes,
         }
     }

@@ -1,11 +1,12 @@
 //! `/envelope`: roots, pulsation, period, exact precession and regime of a state.
 
-use super::dto::{InvariantsOut, StateQuery, StateRequest, StateRequestForms};
+use super::dto::{InvariantsOut, StateOnSpring, StateQuery, StateRequest, StateRequestForms};
 use super::error::{ApiError, ErrorBody};
 use super::extract::{ApiJson, ApiQuery};
+use super::physical::{physical_block, PhysicalOut};
 use super::responses::{JsonBodyRejections, QueryRejections, Unavailable};
 use super::AppState;
-use crate::solver::{Alpha, Envelope, Invariants, Regime};
+use crate::solver::{Alpha, Envelope, Regime};
 use axum::extract::State;
 use axum::Json;
 use serde::Serialize;
@@ -28,6 +29,10 @@ pub struct EnvelopeResponse {
     pub regime: RegimeDto,
     /// The `α` used for `p_approx`.
     pub alpha: f64,
+    /// The envelope in the units of the spring, when one is known (a
+    /// `pendulum` state, or `spring` / `g` and `length` beside the state).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub physical: Option<PhysicalOut>,
 }
 
 /// Roots `C1² ≥ C2² ≥ C3²` of `Φ`; `|C|²` oscillates between `C3²` and `C2²`.
@@ -124,7 +129,7 @@ pub const HOMOCLINIC_PERIOD_NOTE: &str = "infinite: at j = h = 0 the motion is t
 
 impl EnvelopeResponse {
     /// Build the response from a computed envelope.
-    pub fn new(env: &Envelope, alpha: Alpha) -> Self {
+    pub fn new(env: &Envelope, alpha: Alpha, physical: Option<PhysicalOut>) -> Self {
         EnvelopeResponse {
             invariants: InvariantsOut::from(env),
             roots: RootsOut {
@@ -154,18 +159,20 @@ impl EnvelopeResponse {
             },
             regime: env.regime.into(),
             alpha: alpha.value(),
+            physical,
         }
     }
 }
 
 async fn respond(
     state: &AppState,
-    invariants: Invariants,
+    input: StateOnSpring,
     alpha: Alpha,
 ) -> Result<Json<EnvelopeResponse>, ApiError> {
     state.solver.run_inline(move || {
-        let env = Envelope::new(&invariants, alpha)?;
-        Ok(Json(EnvelopeResponse::new(&env, alpha)))
+        let env = Envelope::new(&input.invariants, alpha)?;
+        let physical = physical_block(&env, &input)?;
+        Ok(Json(EnvelopeResponse::new(&env, alpha, physical)))
     })
 }
 
@@ -194,8 +201,8 @@ pub async fn envelope_post(
     State(state): State<AppState>,
     ApiJson(request): ApiJson<StateRequest>,
 ) -> Result<Json<EnvelopeResponse>, ApiError> {
-    let (invariants, alpha) = request.parse()?;
-    respond(&state, invariants, alpha).await
+    let (input, alpha) = request.parse()?;
+    respond(&state, input, alpha).await
 }
 
 /// Envelope of a state given as query parameters.
@@ -219,6 +226,6 @@ pub async fn envelope_get(
     State(state): State<AppState>,
     ApiQuery(query): ApiQuery<StateQuery>,
 ) -> Result<Json<EnvelopeResponse>, ApiError> {
-    let (invariants, alpha) = query.parse()?;
-    respond(&state, invariants, alpha).await
+    let (input, alpha) = query.parse()?;
+    respond(&state, input, alpha).await
 }

@@ -107,6 +107,18 @@ impl ApiError {
         ApiError::new(code, e.message).with_field(field)
     }
 
+    /// This error of a body a query stands for (the GET forms of
+    /// `/trajectory` and `/inverse`), its field named as the query parameter:
+    /// the last part of the body's path (`state.invariants.n` is `n`).
+    pub fn named_by_query_parameter(mut self) -> Self {
+        if let Some(field) = self.field.as_mut() {
+            if let Some((_, last)) = field.rsplit_once('.') {
+                *field = last.to_string();
+            }
+        }
+        self
+    }
+
     /// The default error for a bare status code (used to give framework
     /// responses the same JSON body).
     pub fn from_status(status: StatusCode) -> Self {

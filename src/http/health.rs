@@ -4,6 +4,7 @@ use crate::http::error::{ApiError, ErrorBody};
 use crate::http::error_code::ErrorCode;
 use crate::http::AppState;
 use axum::extract::State;
+use axum::response::IntoResponse;
 use axum::Json;
 use serde::Serialize;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -46,8 +47,8 @@ impl Readiness {
 ///
 /// Always 200 while the process answers; for a liveness probe.
 #[utoipa::path(get, path = "/healthz", operation_id = "get_healthz", tag = "health", responses((status = 200, description = "The process is up and serving", body = Health)))]
-pub async fn healthz() -> Json<Health> {
-    Json(Health { status: "ok" })
+pub async fn healthz() -> impl IntoResponse {
+    (NO_STORE, Json(Health { status: "ok" }))
 }
 
 /// Readiness: ready to take traffic.
@@ -65,12 +66,16 @@ pub async fn healthz() -> Json<Health> {
          example = json!({"error": {"code": "draining", "field": null, "message": "shutting down: send new requests elsewhere"}})),
     )
 )]
-pub async fn readyz(State(state): State<AppState>) -> Result<Json<Health>, ApiError> {
+pub async fn readyz(State(state): State<AppState>) -> Result<impl IntoResponse, ApiError> {
     if state.readiness.is_draining() {
         return Err(ApiError::new(
             ErrorCode::Draining,
             "shutting down: send new requests elsewhere",
         ));
     }
-    Ok(Json(Health { status: "ok" }))
+    Ok((NO_STORE, Json(Health { status: "ok" })))
 }
+
+/// Probes answer for now: never cached.
+const NO_STORE: [(axum::http::HeaderName, &str); 1] =
+    [(axum::http::header::CACHE_CONTROL, "no-store")];

@@ -5,11 +5,12 @@
 #![allow(clippy::approx_constant)]
 
 use super::dto::{
-    parse_alpha, parse_scale, present, AmplitudesDto, InvariantsDto, PendulumDto, SpringDto,
+    parse_alpha, parse_scale, present, required, AmplitudesDto, InvariantsDto, PendulumDto,
+    SpringDto,
 };
 use super::error::{ApiError, ErrorBody};
-use super::extract::ApiJson;
-use super::responses::{JsonBodyRejections, Unavailable};
+use super::extract::{ApiJson, ApiQuery};
+use super::responses::{JsonBodyRejections, QueryRejections, Unavailable};
 use super::AppState;
 use crate::http::error_code::ErrorCode;
 use crate::solver::inverse::{inverse_approximate, inverse_exact, Inverse, InverseError, Target};
@@ -19,7 +20,7 @@ use crate::solver::{Alpha, Envelope, InvalidInput, Scale};
 use axum::extract::State;
 use axum::Json;
 use serde::{Deserialize, Serialize};
-use utoipa::ToSchema;
+use utoipa::{IntoParams, ToSchema};
 
 /// Which inverse.
 #[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema, PartialEq, Eq)]
@@ -220,6 +221,93 @@ pub async fn inverse_post(
 ) -> Result<Json<InverseResponse>, ApiError> {
     let input = request.parse()?;
     Ok(Json(state.solver.run(move || solve(input)).await?))
+}
+
+/// Query form of a target:
+/// `?n=0.001&p=0.9&precession_deg=30[&method=exact][&alpha=0.458][&g=9.81&length=1]`.
+#[derive(Debug, Clone, Copy, Deserialize, IntoParams)]
+#[serde(deny_unknown_fields)]
+#[into_params(parameter_in = Query)]
+pub struct InverseQuery {
+    /// Scale `N` of the three-wave amplitudes, in `[1e-100, 1e100]`.
+    #[param(example = 0.001, minimum = 1e-100, maximum = 1e100)]
+    pub n: f64,
+    /// Pulsation amplitude `P ∈ [0, 1]`.
+    #[param(example = 0.9, minimum = 0.0, maximum = 1.0)]
+    pub p: f64,
+    /// Precession per pulsation in degrees, `|Δφ| ≤ 90` (or `precession_rad`).
+    #[param(example = 30.0, minimum = -90.0, maximum = 90.0)]
+    pub precession_deg: Option<f64>,
+    /// Precession per pulsation in radians, `|Δφ| ≤ π/2` (or `precession_deg`).
+    #[param(minimum = -1.5707963267948966, maximum = 1.5707963267948966)]
+    pub precession_rad: Option<f64>,
+    /// `exact` (default) or `approximate`.
+    #[param(inline)]
+    pub method: Option<InverseMethod>,
+    /// `α ∈ [0, 1]`; default 0.458.
+    #[param(minimum = 0.0, maximum = 1.0)]
+    pub alpha: Option<f64>,
+    /// Gravity > 0 of a spring (with `length`): the answer then has the bob.
+    #[param(exclusive_minimum = 0.0)]
+    pub g: Option<f64>,
+    /// Equilibrium length ℓ > 0 of the spring (with `g`).
+    #[param(exclusive_minimum = 0.0)]
+    pub length: Option<f64>,
+}
+
+impl InverseQuery {
+    /// The `POST /inverse` body this query stands for.
+    fn body(&self) -> Result<InverseRequest, ApiError> {
+        let pendulum = match (self.g, self.length) {
+            (None, None) => None,
+            (g, length) => {
+                let [g, length] = required([("g", g), ("length", length)])?;
+                Some(SpringDto {
+                    g,
+                    length,
+                    omega_z: None,
+                })
+            }
+        };
+        Ok(InverseRequest {
+            n: self.n,
+            p: self.p,
+            precession_deg: self.precession_deg,
+            precession_rad: self.precession_rad,
+            method: self.method,
+            alpha: self.alpha,
+            pendulum,
+        })
+    }
+}
+
+/// Invariants and initial conditions for a target given as query parameters.
+///
+/// The same answer as `POST /inverse` for the body the query stands for (the
+/// spring as `g` and `length`); errors name the parameters. A GET answer has a
+/// strong `ETag` and `Cache-Control: public` and may be cached.
+#[utoipa::path(
+    get,
+    path = "/inverse", operation_id = "get_inverse",
+    tag = "inverse",
+    params(InverseQuery),
+    responses(
+        (status = 200, description = "Invariants, initial conditions, and the envelope they achieve", body = InverseResponse),
+        (status = 422, description = "Invalid or unreachable target; approximate inverse outside the domain (with `details.h`, `details.h_max`)", body = ErrorBody),
+        QueryRejections,
+        Unavailable,
+    )
+)]
+pub async fn inverse_get(
+    State(state): State<AppState>,
+    ApiQuery(query): ApiQuery<InverseQuery>,
+) -> Result<Json<InverseResponse>, ApiError> {
+    let input = query
+        .body()?
+        .parse()
+        .map_err(ApiError::named_by_query_parameter)?;
+    let answer = state.solver.run(move || solve(input)).await;
+    Ok(Json(answer.map_err(ApiError::named_by_query_parameter)?))
 }
 
 /// A validated `POST /inverse` body.

@@ -8,7 +8,7 @@ use super::responses::{QueryRejections, Unavailable};
 use super::AppState;
 use crate::solver::map::{map, Map, MapPoint, Worst};
 use axum::extract::State;
-use axum::http::header;
+use axum::http::{header, HeaderValue};
 use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};
 use serde_json::value::RawValue;
@@ -271,8 +271,16 @@ pub async fn map_get(
             serde_json::to_vec(&response).map_err(ApiError::internal)
         })
         .await?;
+    // Tagged here: the held body must not be collected again to hash it.
+    let tag = super::caching::etag_of(&body);
     Ok((
-        [(header::CONTENT_TYPE, "application/json")],
+        [
+            (
+                header::CONTENT_TYPE,
+                HeaderValue::from_static("application/json"),
+            ),
+            (header::ETAG, tag),
+        ],
         reservation.hold(body),
     )
         .into_response())

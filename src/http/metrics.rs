@@ -78,10 +78,13 @@ pub async fn render() -> Response {
             let dropped = DROPPED_LOG_LINES.get().map_or(0, |source| source());
             metrics::counter!("log_lines_dropped_total").absolute(dropped);
             (
-                [(
-                    header::CONTENT_TYPE,
-                    "text/plain; version=0.0.4; charset=utf-8",
-                )],
+                [
+                    (
+                        header::CONTENT_TYPE,
+                        "text/plain; version=0.0.4; charset=utf-8",
+                    ),
+                    (header::CACHE_CONTROL, "no-store"),
+                ],
                 handle.render(),
             )
                 .into_response()

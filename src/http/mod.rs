@@ -3,6 +3,7 @@
 
 pub mod blocking;
 pub mod budget;
+pub mod caching;
 pub mod doc_conventions;
 pub mod dto;
 pub mod envelope;
@@ -15,12 +16,14 @@ pub mod inverse;
 pub mod map;
 pub mod metrics;
 pub mod page;
+pub mod physical;
 pub mod plot;
 pub mod precession;
 pub mod responses;
 pub mod settings;
 pub mod trajectory;
 pub mod trajectory_forms;
+pub mod trajectory_query;
 
 use axum::http::{header, HeaderName, HeaderValue, Method, Request, StatusCode};
 use axum::response::{IntoResponse, Response};
@@ -55,6 +58,7 @@ pub struct AppState {
     pub responses: budget::ResponseBudget,
     body_limit: usize,
     request_timeout: Duration,
+    cache_max_age: Duration,
     cors_origins: String,
     cors_allow_post: bool,
     fault_routes: bool,
@@ -70,6 +74,7 @@ impl AppState {
             responses: budget::ResponseBudget::new(settings.response_budget_bytes),
             body_limit: settings.body_limit,
             request_timeout: settings.request_timeout,
+            cache_max_age: settings.cache_max_age,
             cors_origins: settings.cors_origins.clone(),
             cors_allow_post: settings.cors_allow_post,
             fault_routes: settings.fault_routes,
@@ -104,9 +109,12 @@ fn routes() -> OpenApiRouter<AppState> {
             precession::precession_post,
             precession::precession_get
         ))
-        .routes(routes!(trajectory::trajectory_post))
+        .routes(routes!(
+            trajectory::trajectory_post,
+            trajectory_query::trajectory_get
+        ))
         .routes(routes!(trajectory::trajectory_csv_post))
-        .routes(routes!(inverse::inverse_post))
+        .routes(routes!(inverse::inverse_post, inverse::inverse_get))
         .routes(routes!(map::map_get))
         .routes(routes!(plot::bloom_get))
         .routes(routes!(plot::map_get))
@@ -137,7 +145,7 @@ pub fn openapi_json() -> String {
 
 /// The application: routes, Swagger UI at `/docs/`, `/openapi.json`, and the
 /// tower-http layers (request id, trace, panic → 500, JSON error bodies, CORS,
-/// gzip, timeout, body limit).
+/// conditional GET, gzip, ETag and caching headers, timeout, body limit).
 pub fn app(state: AppState) -> Router {
     let (router, api) = routes_and_document();
     let request_id = HeaderName::from_static("x-request-id");
@@ -158,9 +166,14 @@ pub fn app(state: AppState) -> Router {
         .layer(CatchPanicLayer::custom(panic_response))
         .layer(axum::middleware::map_response(error::json_error_bodies))
         .layer(cors(&state))
+        .layer(axum::middleware::from_fn(caching::conditional))
         // Fastest gzip: large bodies (maps, trajectories) would otherwise spend
         // far longer in compression than in the solver.
         .layer(CompressionLayer::new().quality(tower_http::CompressionLevel::Fastest))
+        .layer(axum::middleware::from_fn_with_state(
+            state.cache_max_age,
+            caching::validators,
+        ))
         .layer(TimeoutLayer::with_status_code(
             StatusCode::SERVICE_UNAVAILABLE,
             state.request_timeout,

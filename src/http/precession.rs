@@ -1,11 +1,12 @@
 //! `/precession`: the exact precession angle and every approximation, with errors.
 
-use super::dto::{InvariantsOut, StateQuery, StateRequest, StateRequestForms};
+use super::dto::{InvariantsOut, StateOnSpring, StateQuery, StateRequest, StateRequestForms};
 use super::error::{ApiError, ErrorBody};
 use super::extract::{ApiJson, ApiQuery};
+use super::physical::{physical_block, PhysicalOut};
 use super::responses::{JsonBodyRejections, QueryRejections, Unavailable};
 use super::AppState;
-use crate::solver::{Alpha, Envelope, ExactForms, FormValue, Invariants};
+use crate::solver::{Alpha, Envelope, ExactForms, FormValue};
 use axum::extract::State;
 use axum::Json;
 use serde::Serialize;
@@ -23,6 +24,10 @@ pub struct PrecessionResponse {
     pub methods: Vec<MethodResult>,
     /// The `α` used by `optimal`.
     pub alpha: f64,
+    /// The envelope in the units of the spring, when one is known (a
+    /// `pendulum` state, or `spring` / `g` and `length` beside the state).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub physical: Option<PhysicalOut>,
 }
 
 /// An angle in radians and degrees.
@@ -108,7 +113,12 @@ impl MethodResult {
 
 impl PrecessionResponse {
     /// Build the response from a computed envelope and the other exact forms.
-    pub fn new(env: &Envelope, forms: &ExactForms, alpha: Alpha) -> Self {
+    pub fn new(
+        env: &Envelope,
+        forms: &ExactForms,
+        alpha: Alpha,
+        physical: Option<PhysicalOut>,
+    ) -> Self {
         let exact = env.precession_rad;
         let a = env.approximations;
         let m = |method, rad| MethodResult::new(method, rad, exact, "");
@@ -138,19 +148,21 @@ impl PrecessionResponse {
                 m(PrecessionMethod::AppendixC, Some(a.appendix_c)),
             ],
             alpha: alpha.value(),
+            physical,
         }
     }
 }
 
 async fn respond(
     state: &AppState,
-    invariants: Invariants,
+    input: StateOnSpring,
     alpha: Alpha,
 ) -> Result<Json<PrecessionResponse>, ApiError> {
     state.solver.run_inline(move || {
-        let env = Envelope::new(&invariants, alpha)?;
-        let forms = ExactForms::new(&invariants)?;
-        Ok(Json(PrecessionResponse::new(&env, &forms, alpha)))
+        let env = Envelope::new(&input.invariants, alpha)?;
+        let forms = ExactForms::new(&input.invariants)?;
+        let physical = physical_block(&env, &input)?;
+        Ok(Json(PrecessionResponse::new(&env, &forms, alpha, physical)))
     })
 }
 
@@ -179,8 +191,8 @@ pub async fn precession_post(
     State(state): State<AppState>,
     ApiJson(request): ApiJson<StateRequest>,
 ) -> Result<Json<PrecessionResponse>, ApiError> {
-    let (invariants, alpha) = request.parse()?;
-    respond(&state, invariants, alpha).await
+    let (input, alpha) = request.parse()?;
+    respond(&state, input, alpha).await
 }
 
 /// Precession of a state given as query parameters.
@@ -203,6 +215,6 @@ pub async fn precession_get(
     State(state): State<AppState>,
     ApiQuery(query): ApiQuery<StateQuery>,
 ) -> Result<Json<PrecessionResponse>, ApiError> {
-    let (invariants, alpha) = query.parse()?;
-    respond(&state, invariants, alpha).await
+    let (input, alpha) = query.parse()?;
+    respond(&state, input, alpha).await
 }

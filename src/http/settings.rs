@@ -18,6 +18,8 @@ pub const DEFAULT_CORS_ORIGINS: &str = "*";
 /// Default of [`Settings::response_budget_bytes`]: the Deployment's 256 Mi
 /// memory limit minus the baseline and the allocator's slack.
 pub const DEFAULT_RESPONSE_BUDGET_BYTES: u64 = 128 * 1024 * 1024;
+/// Default of [`Settings::cache_max_age`], in seconds: one day.
+pub const DEFAULT_CACHE_MAX_AGE_S: u64 = 86_400;
 
 /// What the router and its handlers need to know.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,6 +45,9 @@ pub struct Settings {
     pub max_pendular_periods: f64,
     /// Bytes of large response bodies in flight.
     pub response_budget_bytes: u64,
+    /// How long browsers and CDNs may keep a GET answer
+    /// (`Cache-Control: public, max-age`).
+    pub cache_max_age: Duration,
     /// Mount the fault-injection routes (robustness tests only).
     pub fault_routes: bool,
 }
@@ -60,6 +65,7 @@ impl Default for Settings {
             max_pulsation_periods: Limits::DEFAULT.max_pulsation_periods,
             max_pendular_periods: Limits::DEFAULT.max_pendular_periods,
             response_budget_bytes: DEFAULT_RESPONSE_BUDGET_BYTES,
+            cache_max_age: Duration::from_secs(DEFAULT_CACHE_MAX_AGE_S),
             fault_routes: false,
         }
     }

@@ -3,6 +3,7 @@
 
 use super::budget::MAX_JSON_NUMBER_BYTES;
 use super::dto::{present, AmplitudesDto, InvariantsDto, InvariantsOut, PendulumDto, SpringDto};
+use super::envelope::RegimeDto;
 use super::error::{ApiError, ErrorBody};
 use super::extract::ApiJson;
 use super::responses::{JsonBodyRejections, Unavailable};
@@ -107,6 +108,8 @@ pub struct EnvelopeSummary {
     pub period: Option<f64>,
     /// Exact precession per pulsation, eq. (dphi).
     pub precession_rad: f64,
+    /// Where the state sits in the domain (the paper's Fig. QED).
+    pub regime: RegimeDto,
 }
 
 /// Columns of the trajectory. Three-wave columns always; the bob's
@@ -406,7 +409,7 @@ pub async fn trajectory_post(
                 .get(header::ACCEPT)
                 .and_then(|v| v.to_str().ok())
                 .is_some_and(|v| v.contains("text/csv")));
-    series_response(state, request, csv).await
+    series_response(state, request, csv, false).await
 }
 
 /// Sample a trajectory, as CSV only.
@@ -431,7 +434,7 @@ pub async fn trajectory_csv_post(
     State(state): State<AppState>,
     ApiJson(request): ApiJson<TrajectoryRequestDto>,
 ) -> Result<Response, ApiError> {
-    series_response(state, request, true).await
+    series_response(state, request, true, false).await
 }
 
 /// A solver error with its field as a path in the request body: the bob's
@@ -450,11 +453,13 @@ fn at_request_path(e: SolverError) -> ApiError {
 }
 
 /// Compute the series of `request` within the limits and the response
-/// budget, and render it as CSV or JSON.
-async fn series_response(
+/// budget, and render it as CSV or JSON; a GET answer (`tagged`) carries the
+/// `ETag` of its bytes.
+pub(super) async fn series_response(
     state: AppState,
     request: TrajectoryRequestDto,
     csv: bool,
+    tagged: bool,
 ) -> Result<Response, ApiError> {
     let request = request.parse()?;
     let limits = state.limits;
@@ -474,6 +479,7 @@ async fn series_response(
                     p: env.p,
                     period: env.period,
                     precession_rad: env.precession_rad,
+                    regime: env.regime.into(),
                 },
                 samples: trajectory.series.t.len(),
                 series: SeriesDto::new(&trajectory),
@@ -495,11 +501,17 @@ async fn series_response(
         })
         .await?;
     reservation.shrink_to(body.len());
-    Ok((
+    // Tagged here: the held body must not be collected again to hash it.
+    let tag = tagged.then(|| super::caching::etag_of(&body));
+    let mut response = (
         [(header::CONTENT_TYPE, content_type)],
         reservation.hold(body),
     )
-        .into_response())
+        .into_response();
+    if let Some(tag) = tag {
+        response.headers_mut().insert(header::ETAG, tag);
+    }
+    Ok(response)
 }
 
 /// Length of a sample's text in JSON, on average (shortest round trip, e.g.

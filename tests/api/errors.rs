@@ -252,10 +252,10 @@ async fn bad_queries_are_400_or_422() {
         Some("h"),
     );
     assert_error(
-        &get("/precession?n=1&j=0&h=0&z=1").await,
+        &get("/precession?n=1&j=0&h=0&zeta=1").await,
         StatusCode::BAD_REQUEST,
         "invalid_query",
-        None,
+        Some("zeta"),
     );
     assert_error(
         &get("/envelope?n=NaN&j=0&h=0").await,

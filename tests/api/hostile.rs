@@ -243,7 +243,8 @@ fn rows() -> Vec<(
             415,
             "",
         ),
-        g("wrong method", TRAJ, 405, ""),
+        g("GET /trajectory without a state", TRAJ, 400, "n"),
+        g("wrong method", "/trajectory.csv", 405, ""),
         g("grid past the limit", "/map?nj=1000&nh=1000", 422, "nj"),
         g("grid of one point", "/map?nj=1&nh=10", 422, "nj"),
         g("negative grid size", "/map?nj=-5&nh=10", 400, "nj"),
@@ -257,9 +258,9 @@ fn rows() -> Vec<(
         g("non-numeric query", "/envelope?n=one&j=0&h=0", 400, "n"),
         g(
             "unknown query parameter",
-            "/envelope?n=1&j=0&h=0&x=1",
+            "/envelope?n=1&j=0&h=0&xi=1",
             400,
-            "x",
+            "xi",
         ),
         g("missing query parameter", "/envelope?n=1&j=0.3", 400, "h"),
         g(

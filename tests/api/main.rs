@@ -3,9 +3,11 @@
 
 mod admission;
 mod budget;
+mod caching;
 mod envelope;
 mod error_mapping;
 mod errors;
+mod get_forms;
 mod helpers;
 mod hostile;
 mod inverse;
@@ -14,6 +16,7 @@ mod metrics;
 mod no_garbage;
 mod openapi;
 mod page;
+mod physical;
 mod plot;
 mod precession;
 mod robustness;

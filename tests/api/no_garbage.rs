@@ -12,9 +12,13 @@ use swinging_spring::solver::h_max;
 /// Keys whose value may be `null`, each for a documented reason: `period` and
 /// `k_complete` at the homoclinic point, a method's `rad`/`deg`/`error_deg`
 /// where it is undefined (with a `note`), the EP error at `h = 0` on a map,
-/// the bob's columns of a trajectory without a bob.
-const NULLABLE: [&str; 13] = [
+/// the bob's columns of a trajectory without a bob; the physical block's
+/// `pulsation_period` at the homoclinic point and `quarter_turn_time` where the
+/// swing plane does not turn.
+const NULLABLE: [&str; 15] = [
     "period",
+    "pulsation_period",
+    "quarter_turn_time",
     "k_complete",
     "rad",
     "deg",
@@ -119,10 +123,13 @@ proptest! {
     fn envelope_and_precession_are_clean((n, j, h) in state()) {
         run(async move {
             for path in ["/envelope", "/precession"] {
-                let reply = get(&format!("{path}?n={n:?}&j={j:?}&h={h:?}")).await;
-                prop_assert_eq!(reply.status, StatusCode::OK, "{} {}", path, reply.json);
-                assert_clean(&reply.json, path)?;
-                assert_invariants(&reply.json, n, j, h, path)?;
+                for spring in ["", "&g=9.81&length=1"] {
+                    let reply = get(&format!("{path}?n={n:?}&j={j:?}&h={h:?}{spring}")).await;
+                    prop_assert_eq!(reply.status, StatusCode::OK, "{} {}", path, reply.json);
+                    assert_clean(&reply.json, path)?;
+                    assert_invariants(&reply.json, n, j, h, path)?;
+                    prop_assert_eq!(reply.json["physical"].is_object(), !spring.is_empty(), "{}", reply.json);
+                }
             }
             Ok(())
         })?;

@@ -232,7 +232,7 @@ async fn invalid_requests_are_422_naming_the_field() {
 #[tokio::test]
 async fn wrong_method_on_trajectory_is_405() {
     let reply = send(
-        Request::get("/trajectory")
+        Request::delete("/trajectory")
             .body(Body::empty())
             .expect("request"),
     )

@@ -51,9 +51,14 @@ from swinging_spring_client.models import (
     PostTrajectoryFormat,
     ModelDto,
     PendulumDto,
+    PhysicalOut,
     PrecessionResponse,
     StateFromAmplitudes,
     StateFromInvariants,
+    StateFromPendulum,
+    SpringDto,
+    GetTrajectoryFormat,
+    GetTrajectoryModel,
     TrajectoryAtTimes,
     TrajectoryOverPeriods,
     TrajectoryResponse,
@@ -201,6 +206,7 @@ def calls(op: str) -> Callable[[Callable[[Any, Client], None]], Callable[[Any, C
 
 
 INV = InvariantsDto(n=1.0, j=0.3, h=0.05)
+BOB = PendulumDto(g=9.81, length=1.0, x=0.02, y=0.0, z=0.03, vx=0.0, vy=0.01, vz=0.0)
 AMPS = AmplitudesDto(
     a=ComplexDto(re=0.6, im=0.0), b=ComplexDto(re=0.3, im=0.1), c=ComplexDto(re=0.2, im=-0.1)
 )
@@ -211,6 +217,9 @@ def _(api: Any, client: Client) -> None:
     ok = expect_ok("get_envelope", api.sync_detailed(client=client, n=1.0, j=0.3, h=0.05), EnvelopeResponse)
     if ok is not None and abs(ok.precession.deg - 65.78816858553246) > 1e-9:
         fail("get_envelope", f"precession.deg = {ok.precession.deg}, README says 65.78816858553246")
+    ok = expect_ok("get_envelope", api.sync_detailed(client=client, n=1.0, j=0.3, h=0.05, g=9.81, length=2.0), EnvelopeResponse)
+    if ok is not None and not (isinstance(ok.physical, PhysicalOut) and ok.physical.length == 2.0):
+        fail("get_envelope", f"with g and length: physical = {ok.physical!r}")
     expect_error("get_envelope", api.sync_detailed(client=client, n=1.0, j=0.5, h=0.2), 422, "h")
 
 
@@ -218,6 +227,14 @@ def _(api: Any, client: Client) -> None:
 def _(api: Any, client: Client) -> None:
     expect_ok("post_envelope", api.sync_detailed(client=client, body=StateFromInvariants(invariants=INV)), EnvelopeResponse)
     expect_ok("post_envelope", api.sync_detailed(client=client, body=StateFromAmplitudes(amplitudes=AMPS)), EnvelopeResponse)
+    # A real spring: the bob's state, or invariants on a spring; both answer `physical`.
+    ok = expect_ok("post_envelope", api.sync_detailed(client=client, body=StateFromPendulum(pendulum=BOB)), EnvelopeResponse)
+    if ok is not None and not isinstance(ok.physical, PhysicalOut):
+        fail("post_envelope", f"a pendulum state's answer has physical = {ok.physical!r}")
+    on_spring = StateFromInvariants(invariants=INV, spring=SpringDto(g=9.81, length=1.0))
+    ok = expect_ok("post_envelope", api.sync_detailed(client=client, body=on_spring), EnvelopeResponse)
+    if ok is not None and not (isinstance(ok.physical, PhysicalOut) and ok.physical.g == 9.81):
+        fail("post_envelope", f"invariants on a spring: physical = {ok.physical!r}")
     bad = StateFromInvariants(invariants=InvariantsDto(n=1.0, j=0.5, h=0.2))
     expect_error("post_envelope", api.sync_detailed(client=client, body=bad), 422, "invariants.h")
 
@@ -278,6 +295,35 @@ def _(api: Any, client: Client) -> None:
     expect_error("post_trajectory", api.sync_detailed(client=client, body=bad), 422, "samples")
 
 
+@calls("get_trajectory")
+def _(api: Any, client: Client) -> None:
+    ok = expect_ok(
+        "get_trajectory",
+        api.sync_detailed(client=client, n=1.0, j=0.3, h=0.05, t_start=1.0, t_end=3.0, samples=5),
+        TrajectoryResponse,
+    )
+    if ok is not None and (ok.series.t[0], ok.series.t[-1], len(ok.series.t)) != (1.0, 3.0, 5):
+        fail("get_trajectory", f"window [1, 3] of 5 sampled as {ok.series.t}")
+    bob = api.sync_detailed(
+        client=client, g=BOB.g, length=BOB.length, x=BOB.x, y=BOB.y, z=BOB.z, vx=BOB.vx, vy=BOB.vy,
+        vz=BOB.vz, model=GetTrajectoryModel.FULL, periods=1.0, samples=4,
+    )
+    ok = expect_ok("get_trajectory", bob, TrajectoryResponse)
+    if ok is not None and len(ok.series.t) != 4:
+        fail("get_trajectory", f"the bob over one period: {len(ok.series.t)} samples, expected 4")
+    # CSV with `format=csv` (the generated parser reads a 200 as JSON: the
+    # request is built by the generated client and the text checked here).
+    kwargs = api._get_kwargs(n=1.0, j=0.3, h=0.05, periods=1.0, samples=3, format_=GetTrajectoryFormat.CSV)
+    csv = client.get_httpx_client().request(**kwargs)
+    if csv.status_code != 200 or not csv.headers.get("content-type", "").startswith("text/csv"):
+        fail("get_trajectory", f"format=csv: {csv.status_code} {csv.headers.get('content-type')!r}")
+    elif len(csv.text.splitlines()) != 4:
+        fail("get_trajectory", f"format=csv: unexpected CSV {csv.text[:120]!r}")
+    expect_error(
+        "get_trajectory", api.sync_detailed(client=client, n=1.0, j=0.3, h=0.05, periods=1.0, samples=0), 422, "samples"
+    )
+
+
 @calls("post_trajectory_csv")
 def _(api: Any, client: Client) -> None:
     body = TrajectoryOverPeriods(state=InitialInvariants(invariants=INV), periods=1.0, samples=3)
@@ -307,6 +353,14 @@ def _(api: Any, client: Client) -> None:
         fail("post_inverse", f"achieved.precession_rad = {ok.achieved.precession_rad}, asked 0.5")
     bad = InverseInDegrees(n=1.0, p=1.5, precession_deg=30.0)
     expect_error("post_inverse", api.sync_detailed(client=client, body=bad), 422, "p")
+
+
+@calls("get_inverse")
+def _(api: Any, client: Client) -> None:
+    ok = expect_ok("get_inverse", api.sync_detailed(client=client, n=1.0, p=0.9, precession_deg=30.0), InverseResponse)
+    if ok is not None and abs(ok.achieved.precession_deg - 30.0) > 1e-9:
+        fail("get_inverse", f"achieved.precession_deg = {ok.achieved.precession_deg}, asked 30")
+    expect_error("get_inverse", api.sync_detailed(client=client, n=1.0, p=1.5, precession_deg=30.0), 422, "p")
 
 
 @calls("get_map")

@@ -77,6 +77,8 @@ const calls: Record<OperationId, () => Promise<void>> = {
   async post_envelope() {
     const ok = expectOk("post_envelope", await client.POST("/envelope", { body: { amplitudes: amps } }));
     if (ok) near("post_envelope", "invariants.j", ok.invariants.j, 0.26);
+    const real = expectOk("post_envelope", await client.POST("/envelope", { body: { invariants: inv, spring: { g: 9.81, length: 2 } } }));
+    if (real && real.physical?.length !== 2) fail("post_envelope", `invariants on a spring: physical = ${JSON.stringify(real.physical)}`);
     const bad = await client.POST("/envelope", { body: { invariants: { n: 1, j: 0.5, h: 0.2 } } });
     expectError("post_envelope", bad, 422, "invariants.h");
   },
@@ -123,6 +125,21 @@ const calls: Record<OperationId, () => Promise<void>> = {
     const bad = await client.POST("/trajectory", { body: { ...body, samples: 0 } });
     expectError("post_trajectory", bad, 422, "samples");
   },
+  async get_trajectory() {
+    const query = { ...inv, t_start: 1, t_end: 3, samples: 5 };
+    const ok = expectOk("get_trajectory", await client.GET("/trajectory", { params: { query } }));
+    if (typeof ok === "string") fail("get_trajectory", "JSON was asked for, text came back");
+    else if (ok && (ok.series.t.length !== 5 || ok.series.t[0] !== 1 || ok.series.t[4] !== 3)) {
+      fail("get_trajectory", `window [1, 3] of 5 sampled at ${JSON.stringify(ok.series.t)}`);
+    }
+    const bob = { g: 9.81, length: 1, x: 0.02, y: 0, z: 0.03, vx: 0, vy: 0.01, vz: 0 };
+    const full = expectOk("get_trajectory", await client.GET("/trajectory", { params: { query: { ...bob, model: "full", periods: 1, samples: 4 } } }));
+    if (typeof full !== "string" && full && full.series.t.length !== 4) fail("get_trajectory", "the bob's 4 samples");
+    const csv = await client.GET("/trajectory", { params: { query: { ...inv, periods: 1, samples: 3, format: "csv" } }, parseAs: "text" });
+    expectText("get_trajectory", csv, "text/csv", "t,a_re,a_im");
+    const bad = await client.GET("/trajectory", { params: { query: { ...inv, periods: 1, samples: 0 } } });
+    expectError("get_trajectory", bad, 422, "samples");
+  },
   async post_trajectory_csv() {
     const body = { state: { invariants: inv }, periods: 1, samples: 3 };
     const csv = await client.POST("/trajectory.csv", { body, parseAs: "text" });
@@ -137,6 +154,12 @@ const calls: Record<OperationId, () => Promise<void>> = {
     if (rad) near("post_inverse", "achieved.precession_rad", rad.achieved.precession_rad, 0.5);
     const bad = await client.POST("/inverse", { body: { n: 1, p: 1.5, precession_deg: 30 } });
     expectError("post_inverse", bad, 422, "p");
+  },
+  async get_inverse() {
+    const ok = expectOk("get_inverse", await client.GET("/inverse", { params: { query: { n: 1, p: 0.9, precession_deg: 30 } } }));
+    if (ok) near("get_inverse", "achieved.precession_deg", ok.achieved.precession_deg, 30);
+    const bad = await client.GET("/inverse", { params: { query: { n: 1, p: 1.5, precession_deg: 30 } } });
+    expectError("get_inverse", bad, 422, "p");
   },
   async get_map() {
     const ok = expectOk("get_map", await client.GET("/map", { params: { query: { n: 1, nj: 6, nh: 5 } } }));

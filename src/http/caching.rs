@@ -1,0 +1,164 @@
+//! Caching of GET answers. Every GET answer of the API is a pure function of
+//! its URL (and of the release), so each `200` gets a strong `ETag`, a hash of
+//! its bytes, and `Cache-Control: public, max-age=…`; a request whose
+//! `If-None-Match` names the current tag gets `304 Not Modified` without a
+//! body. Errors, other methods and answers that set their own
+//! `Cache-Control: no-store` (health, metrics) get neither.
+//!
+//! Two layers, around the compression layer: [`validators`] (inside it) tags
+//! the uncompressed bytes; [`conditional`] (outside it) gives a compressed
+//! body its own tag (`"…-gzip"`: a strong tag names one representation) and
+//! answers `If-None-Match`.
+
+use axum::body::Body;
+use axum::extract::{Request, State};
+use axum::http::{header, HeaderMap, HeaderValue, Method, StatusCode};
+use axum::middleware::Next;
+use axum::response::{IntoResponse, Response};
+use std::time::Duration;
+
+/// The strong `ETag` of a body: 128 bits of XXH3 of its bytes, in quotes.
+pub fn etag_of(bytes: &[u8]) -> HeaderValue {
+    let hash = xxhash_rust::xxh3::xxh3_128(bytes);
+    // 32 hex digits and two quotes: always a valid header value.
+    HeaderValue::from_str(&format!("\"{hash:032x}\"")).unwrap_or(HeaderValue::from_static("\"\""))
+}
+
+/// Whether the request and its answer are a GET answer that may be cached.
+fn cacheable(method: &Method, response: &Response) -> bool {
+    (method == Method::GET || method == Method::HEAD)
+        && response.status() == StatusCode::OK
+        && !response
+            .headers()
+            .get(header::CACHE_CONTROL)
+            .is_some_and(|v| v.as_bytes().windows(8).any(|w| w == b"no-store"))
+}
+
+/// Inside the compression layer: a cacheable answer without an `ETag` (the
+/// bodies held by the response budget set theirs where they are made) gets
+/// the hash of its bytes, and `Cache-Control` unless it has its own.
+pub async fn validators(State(max_age): State<Duration>, request: Request, next: Next) -> Response {
+    let method = request.method().clone();
+    let response = next.run(request).await;
+    if !cacheable(&method, &response) {
+        return response;
+    }
+    let (mut parts, body) = response.into_parts();
+    let body = if parts.headers.contains_key(header::ETAG) {
+        body
+    } else {
+        // The answers collected here are small (envelopes, pictures, pages).
+        match axum::body::to_bytes(body, usize::MAX).await {
+            Ok(bytes) => {
+                parts.headers.insert(header::ETAG, etag_of(&bytes));
+                Body::from(bytes)
+            }
+            Err(e) => return super::error::ApiError::internal(e).into_response(),
+        }
+    };
+    if !parts.headers.contains_key(header::CACHE_CONTROL) {
+        let value = format!("public, max-age={}", max_age.as_secs());
+        if let Ok(value) = HeaderValue::from_str(&value) {
+            parts.headers.insert(header::CACHE_CONTROL, value);
+        }
+    }
+    Response::from_parts(parts, body)
+}
+
+/// Outside the compression layer: a compressed answer's tag names its coding,
+/// and a request whose `If-None-Match` holds the answer's tag gets a `304`
+/// with the answer's validators and caching headers, without its body.
+pub async fn conditional(request: Request, next: Next) -> Response {
+    let method = request.method().clone();
+    let if_none_match = request.headers().get(header::IF_NONE_MATCH).cloned();
+    let mut response = next.run(request).await;
+    if !cacheable(&method, &response) {
+        return response;
+    }
+    let Some(tag) = coded_tag(response.headers()) else {
+        return response;
+    };
+    response.headers_mut().insert(header::ETAG, tag.clone());
+    if if_none_match.is_some_and(|list| matches(&list, &tag)) {
+        let mut not_modified = StatusCode::NOT_MODIFIED.into_response();
+        for name in [
+            header::ETAG,
+            header::CACHE_CONTROL,
+            header::VARY,
+            header::CONTENT_LOCATION,
+        ] {
+            for value in response.headers().get_all(&name) {
+                not_modified
+                    .headers_mut()
+                    .append(name.clone(), value.clone());
+            }
+        }
+        return not_modified;
+    }
+    response
+}
+
+/// The answer's `ETag`, with `-{coding}` inside the quotes when its body is
+/// compressed.
+fn coded_tag(headers: &HeaderMap) -> Option<HeaderValue> {
+    let tag = headers.get(header::ETAG)?.to_str().ok()?;
+    let coding = headers
+        .get(header::CONTENT_ENCODING)
+        .and_then(|v| v.to_str().ok());
+    match coding {
+        None | Some("identity") => HeaderValue::from_str(tag).ok(),
+        Some(coding) => {
+            let opaque = tag.strip_suffix('"')?;
+            HeaderValue::from_str(&format!("{opaque}-{coding}\"")).ok()
+        }
+    }
+}
+
+/// Whether an `If-None-Match` list names `tag` (weak comparison, as the
+/// header is compared: `W/` prefixes are ignored), or is `*`.
+fn matches(list: &HeaderValue, tag: &HeaderValue) -> bool {
+    let Ok(list) = list.to_str() else {
+        return false;
+    };
+    let opaque = |t: &str| t.trim().trim_start_matches("W/").to_string();
+    let tag = tag.to_str().map(opaque).unwrap_or_default();
+    list.trim() == "*" || list.split(',').any(|candidate| opaque(candidate) == tag)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_tag_is_matched_in_a_list_weakly_and_by_star() {
+        let tag = HeaderValue::from_static("\"abc\"");
+        for list in ["\"abc\"", "\"x\", \"abc\"", "W/\"abc\"", "*", " \"abc\" "] {
+            assert!(matches(&HeaderValue::from_static(list), &tag), "{list}");
+        }
+        for list in ["\"abcd\"", "\"ab\"", "abc", "\"x\""] {
+            assert!(!matches(&HeaderValue::from_static(list), &tag), "{list}");
+        }
+    }
+
+    #[test]
+    fn a_compressed_body_has_a_tag_of_its_own() {
+        let mut headers = HeaderMap::new();
+        headers.insert(header::ETAG, HeaderValue::from_static("\"abc\""));
+        assert_eq!(
+            coded_tag(&headers).as_ref().map(|v| v.as_bytes()),
+            Some(&b"\"abc\""[..])
+        );
+        headers.insert(header::CONTENT_ENCODING, HeaderValue::from_static("gzip"));
+        assert_eq!(
+            coded_tag(&headers).as_ref().map(|v| v.as_bytes()),
+            Some(&b"\"abc-gzip\""[..])
+        );
+    }
+
+    #[test]
+    fn the_tag_is_the_hash_of_the_bytes() {
+        assert_eq!(etag_of(b"abc"), etag_of(b"abc"));
+        assert_ne!(etag_of(b"abc"), etag_of(b"abd"));
+        assert_eq!(etag_of(b"").len(), 34);
+    }
+}

@@ -1,0 +1,165 @@
+//! Cacheable GETs: a 200 GET answer has a strong `ETag` (the hash of its
+//! bytes, one per content coding) and `Cache-Control: public, max-age`; the
+//! same URL gives the same tag; `If-None-Match` with it is a 304 without a
+//! body; errors, POSTs and the probes are never cached.
+
+use crate::helpers::{get, send, send_with, Reply};
+use axum::body::Body;
+use axum::http::{Request, StatusCode};
+use std::time::Duration;
+use swinging_spring::http::Settings;
+
+fn request(uri: &str, headers: &[(&str, &str)]) -> Request<Body> {
+    let mut builder = Request::get(uri);
+    for (name, value) in headers {
+        builder = builder.header(*name, *value);
+    }
+    builder.body(Body::empty()).expect("request")
+}
+
+fn header<'a>(reply: &'a Reply, name: &str) -> Option<&'a str> {
+    reply.headers.get(name).and_then(|v| v.to_str().ok())
+}
+
+/// A strong tag: 32 hex digits in quotes, then `-gzip` when compressed.
+fn is_strong_tag(tag: &str, coding: Option<&str>) -> bool {
+    let Some(inner) = tag.strip_prefix('"').and_then(|t| t.strip_suffix('"')) else {
+        return false;
+    };
+    let hex = match coding {
+        Some(c) => inner.strip_suffix(&format!("-{c}")).unwrap_or(""),
+        None => inner,
+    };
+    hex.len() == 32 && hex.bytes().all(|b| b.is_ascii_hexdigit())
+}
+
+#[tokio::test]
+async fn a_get_answer_is_tagged_and_revalidated_with_a_304() {
+    for uri in [
+        "/envelope?n=1&j=0.3&h=0.05",
+        "/precession?n=0.01&j=0.003&h=0&g=9.81&length=1",
+        "/inverse?n=1&p=0.9&precession_deg=30",
+        "/trajectory?n=1&j=0.3&h=0.05&t_start=3&t_end=4&samples=3",
+        "/map?nj=3&nh=2",
+        "/plot/bloom.svg?j=0.3&h=0.05",
+    ] {
+        let first = get(uri).await;
+        assert_eq!(first.status, StatusCode::OK, "{uri}: {}", first.text);
+        let tag = header(&first, "etag").unwrap_or_else(|| panic!("{uri}: no ETag"));
+        assert!(is_strong_tag(tag, None), "{uri}: {tag}");
+        assert_eq!(
+            header(&first, "cache-control"),
+            Some("public, max-age=86400"),
+            "{uri}"
+        );
+        let again = get(uri).await;
+        assert_eq!(
+            header(&again, "etag"),
+            Some(tag),
+            "{uri}: the same URL, the same tag"
+        );
+
+        let revalidated = send(request(uri, &[("if-none-match", tag)])).await;
+        assert_eq!(revalidated.status, StatusCode::NOT_MODIFIED, "{uri}");
+        assert!(revalidated.text.is_empty(), "{uri}: a 304 has no body");
+        assert_eq!(header(&revalidated, "etag"), Some(tag), "{uri}");
+        assert_eq!(
+            header(&revalidated, "cache-control"),
+            Some("public, max-age=86400")
+        );
+        let listed = format!("\"0123\", W/{tag}");
+        let weakly = send(request(uri, &[("if-none-match", &listed)])).await;
+        assert_eq!(
+            weakly.status,
+            StatusCode::NOT_MODIFIED,
+            "{uri}: weak comparison"
+        );
+
+        let other = send(request(
+            uri,
+            &[("if-none-match", "\"0123456789abcdef0123456789abcdef\"")],
+        ))
+        .await;
+        assert_eq!(other.status, StatusCode::OK, "{uri}");
+        assert_eq!(other.text, first.text, "{uri}");
+    }
+}
+
+#[tokio::test]
+async fn different_answers_have_different_tags() {
+    let a = get("/trajectory?n=1&j=0.3&h=0.05&t_start=3&t_end=4&samples=3").await;
+    let b = get("/trajectory?n=1&j=0.3&h=0.05&t_start=3&t_end=5&samples=3").await;
+    assert_ne!(a.text, b.text);
+    assert_ne!(header(&a, "etag"), header(&b, "etag"));
+}
+
+#[tokio::test]
+async fn a_compressed_answer_has_its_own_tag() {
+    let uri = "/trajectory?n=1&j=0.3&h=0.05&periods=1&samples=2000";
+    let plain = get(uri).await;
+    let gzip = send(request(uri, &[("accept-encoding", "gzip")])).await;
+    assert_eq!(header(&gzip, "content-encoding"), Some("gzip"));
+    let tag = header(&gzip, "etag").expect("ETag");
+    assert!(is_strong_tag(tag, Some("gzip")), "{tag}");
+    let plain_tag = header(&plain, "etag").expect("ETag");
+    assert_eq!(
+        tag.replace("-gzip", ""),
+        plain_tag,
+        "one hash, one tag per coding"
+    );
+    let revalidated = send(request(
+        uri,
+        &[("accept-encoding", "gzip"), ("if-none-match", tag)],
+    ))
+    .await;
+    assert_eq!(revalidated.status, StatusCode::NOT_MODIFIED);
+    let other_coding = send(request(uri, &[("if-none-match", tag)])).await;
+    assert_eq!(
+        other_coding.status,
+        StatusCode::OK,
+        "the gzip tag does not validate the identity body"
+    );
+}
+
+#[tokio::test]
+async fn errors_posts_and_probes_are_not_cached() {
+    let error = get("/envelope?n=1&j=2&h=0").await;
+    assert_eq!(error.status, StatusCode::UNPROCESSABLE_ENTITY);
+    assert!(header(&error, "etag").is_none());
+    assert!(header(&error, "cache-control").is_none());
+    let missing = get("/nowhere").await;
+    assert!(header(&missing, "etag").is_none() && header(&missing, "cache-control").is_none());
+    let post = crate::helpers::post_json(
+        "/envelope",
+        r#"{"invariants": {"n": 1, "j": 0.3, "h": 0.05}}"#,
+    )
+    .await;
+    assert_eq!(post.status, StatusCode::OK);
+    assert!(header(&post, "etag").is_none());
+    assert!(header(&post, "cache-control").is_none());
+    for uri in ["/healthz", "/readyz", "/metrics"] {
+        let probe = get(uri).await;
+        assert_eq!(probe.status, StatusCode::OK, "{uri}");
+        assert_eq!(header(&probe, "cache-control"), Some("no-store"), "{uri}");
+        assert!(header(&probe, "etag").is_none(), "{uri}");
+    }
+}
+
+#[tokio::test]
+async fn the_page_keeps_its_own_max_age_and_is_tagged() {
+    let page = get("/").await;
+    assert_eq!(header(&page, "cache-control"), Some("public, max-age=60"));
+    let tag = header(&page, "etag").expect("ETag");
+    let revalidated = send(request("/", &[("if-none-match", tag)])).await;
+    assert_eq!(revalidated.status, StatusCode::NOT_MODIFIED);
+}
+
+#[tokio::test]
+async fn the_max_age_is_the_setting() {
+    let settings = Settings {
+        cache_max_age: Duration::from_secs(60),
+        ..Settings::default()
+    };
+    let reply = send_with(settings, request("/envelope?n=1&j=0.3&h=0.05", &[])).await;
+    assert_eq!(header(&reply, "cache-control"), Some("public, max-age=60"));
+}
