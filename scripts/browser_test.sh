@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
-# Browser test of the teaching page at GET /, against a release build of the service:
-# headless Chromium (Debian's) driven by playwright-core (tests/browser/teaching_page.mjs),
-# then the README's curl examples (scripts/readme_examples.py) against the same service.
+# Browser tests against a release build of the service, in headless Chromium (Debian's)
+# driven by playwright-core: the teaching page at GET / (tests/browser/teaching_page.mjs),
+# the <swinging-spring> element embedded in a page of another origin
+# (tests/browser/embed.mjs), then the README's curl examples (scripts/readme_examples.py).
 #
 #     bash scripts/browser_test.sh
 #
 # Installs Chromium with apt-get when /usr/bin/chromium is absent (needs root), the npm
 # packages from tests/browser/package-lock.json, builds `cargo build --release`, starts the
 # service on a free loopback port and always stops it on exit.
-# Env: SCREENSHOT (where the full-page PNG goes), CHROMIUM (the browser binary).
+# Env: SCREENSHOT, EMBED_SCREENSHOT (where the full-page PNGs go), CHROMIUM (the browser binary).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -94,6 +95,9 @@ export SCREENSHOT="${SCREENSHOT:-$(mktemp -d)/screenshot.png}"
 status=0
 say "teaching page in headless Chromium (screenshot: ${SCREENSHOT})"
 node tests/browser/teaching_page.mjs || status=1
+export EMBED_SCREENSHOT="${EMBED_SCREENSHOT:-$(dirname "$SCREENSHOT")/embed.png}"
+say "<swinging-spring> on a page of another origin (screenshot: ${EMBED_SCREENSHOT})"
+SCREENSHOT="$EMBED_SCREENSHOT" node tests/browser/embed.mjs || status=1
 say "README examples against ${BASE_URL}"
 python3 scripts/readme_examples.py --base "$BASE_URL" || status=1
 

@@ -19,7 +19,8 @@ async fn the_page_and_its_assets_are_served_with_a_strict_policy() {
         r#"id="precession-deg""#,
         r#"href="/docs/""#,
         r#"href="/openapi.json""#,
-        r#"src="/page/app.js""#,
+        r#"<script type="module" src="/page/app.js">"#,
+        r#"<swinging-spring id="spring""#,
         r#"href="/page/style.css""#,
         r#"name="viewport""#,
     ] {
@@ -42,27 +43,123 @@ async fn the_page_and_its_assets_are_served_with_a_strict_policy() {
     );
 }
 
-/// Every endpoint the script calls is in the API document.
+/// The scripts of the page and of the element: every module the page's
+/// script imports, transitively (imports are absolute or relative paths on
+/// this service), with its path.
+async fn modules() -> Vec<(String, String)> {
+    let mut seen: Vec<(String, String)> = Vec::new();
+    let mut queue = vec!["/page/app.js".to_string()];
+    while let Some(path) = queue.pop() {
+        if seen.iter().any(|(p, _)| *p == path) {
+            continue;
+        }
+        let (content_type, _, js) = fetch(&path).await;
+        assert!(
+            content_type.starts_with("text/javascript"),
+            "{path}: {content_type}"
+        );
+        // `import … from "./x.js";` (over one line or several), `import "/x.js";`.
+        for (end, _) in js.match_indices(".js\"") {
+            let open = js[..end].rfind('"').expect("opening quote");
+            let before = js[..open].trim_end();
+            if !(before.ends_with("from") || before.ends_with("import")) {
+                continue;
+            }
+            let target = &js[open + 1..end + 3];
+            let resolved = match target.strip_prefix("./") {
+                Some(sibling) => format!("{}/{sibling}", &path[..path.rfind('/').expect("dir")]),
+                None => target.to_string(),
+            };
+            assert!(
+                resolved.starts_with('/'),
+                "{path} imports {target} from elsewhere"
+            );
+            queue.push(resolved);
+        }
+        seen.push((path, js));
+    }
+    seen
+}
+
 #[tokio::test]
-async fn the_script_calls_only_documented_endpoints() {
-    let (_, _, js) = fetch("/page/app.js").await;
+async fn the_page_is_built_from_the_element_s_modules() {
+    let modules = modules().await;
+    let paths: Vec<&str> = modules.iter().map(|(p, _)| p.as_str()).collect();
+    for (path, _) in swinging_spring::http::page::EMBED_MODULES {
+        assert!(
+            paths.contains(&path),
+            "the page does not load {path}: {paths:?}"
+        );
+    }
+    // No other host: no absolute URL outside comments.
+    for (path, js) in &modules {
+        for line in js.lines().filter(|l| !l.trim_start().starts_with("//")) {
+            assert!(
+                !line.contains("http://") && !line.contains("https://"),
+                "{path}: an absolute URL in {line}"
+            );
+        }
+    }
+}
+
+/// Every endpoint the scripts call is in the API document (calls are
+/// `api.get("name", …)` and `api.post("name", …)` on the API client).
+#[tokio::test]
+async fn the_scripts_call_only_documented_endpoints() {
     let api = swinging_spring::http::openapi();
     let paths: Vec<&String> = api.paths.paths.keys().collect();
-    let mut called = 0;
-    for (start, _) in js.match_indices("api(\"") {
-        let rest = &js[start + 5..];
-        let method_end = rest.find('"').expect("method");
-        let after = &rest[method_end + 1..];
-        let quote = after.find(['"', '`']).expect("path quote");
-        let path: String = after[quote + 1..]
-            .chars()
-            .take_while(|c| *c != '"' && *c != '`' && *c != '?' && *c != '$')
-            .collect();
-        assert!(
-            paths.iter().any(|p| **p == path),
-            "the page calls {path}, which the API document lacks"
-        );
-        called += 1;
+    let mut called = Vec::new();
+    for (module, js) in modules().await {
+        for pattern in ["api.get(\"", "api.post(\""] {
+            for (start, _) in js.match_indices(pattern) {
+                let rest = &js[start + pattern.len()..];
+                let name = &rest[..rest.find('"').expect("closing quote")];
+                let path = format!("/{name}");
+                assert!(
+                    paths.iter().any(|p| **p == path),
+                    "{module} calls {path}, which the API document lacks"
+                );
+                called.push(path);
+            }
+        }
     }
-    assert!(called >= 4, "found only {called} API calls in the script");
+    for path in ["/precession", "/trajectory", "/inverse"] {
+        assert!(
+            called.iter().any(|c| c == path),
+            "no call of {path}: {called:?}"
+        );
+    }
+}
+
+/// A page on another origin loads the element's modules with CORS.
+#[tokio::test]
+async fn the_element_s_modules_answer_cross_origin_requests() {
+    use axum::body::Body;
+    use axum::http::Request;
+    for (path, _) in swinging_spring::http::page::EMBED_MODULES {
+        let reply = crate::helpers::send(
+            Request::get(path)
+                .header("origin", "https://teacher.example")
+                .body(Body::empty())
+                .expect("request"),
+        )
+        .await;
+        assert_eq!(reply.status, axum::http::StatusCode::OK, "{path}");
+        assert_eq!(
+            reply
+                .headers
+                .get("access-control-allow-origin")
+                .and_then(|v| v.to_str().ok()),
+            Some("*"),
+            "{path}"
+        );
+        assert!(reply.content_type.starts_with("text/javascript"), "{path}");
+        assert_eq!(
+            reply
+                .headers
+                .get("x-content-type-options")
+                .map(|v| v.as_bytes()),
+            Some(&b"nosniff"[..])
+        );
+    }
 }

@@ -7,41 +7,20 @@
 // Each step prints one `ok - ...` line; the run ends with `teaching_page: N passed, N failed`
 // and exits non-zero if any step failed. Every wait is bounded (WAIT_MS).
 
-import { chromium } from 'playwright-core';
-import { mkdtempSync, mkdirSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { mkdirSync } from 'node:fs';
 import { dirname, join } from 'node:path';
+import { BASE_URL, Failure, Run, api as apiWithin, assert } from './harness.mjs';
 
-const BASE_URL = (process.env.BASE_URL || 'http://127.0.0.1:8080').replace(/\/+$/, '');
-const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 const WAIT_MS = 20_000;
 const TOL_DEG = 1e-9;
 
-const workDir = mkdtempSync(join(tmpdir(), 'teaching-page-'));
-const SCREENSHOT = process.env.SCREENSHOT || join(workDir, 'screenshot.png');
-const userDataDir = join(workDir, 'profile');
-mkdirSync(userDataDir);
+const run = new Run('teaching_page', WAIT_MS);
+const SCREENSHOT = process.env.SCREENSHOT || join(run.workDir, 'screenshot.png');
 
 // ---------------------------------------------------------------- helpers
 
-class Failure extends Error {}
-
-function assert(cond, message) {
-  if (!cond) throw new Failure(message);
-}
-
-/** GET `path` from the service with Node's fetch; returns {status, body}. */
-async function api(path) {
-  const res = await fetch(BASE_URL + path, { signal: AbortSignal.timeout(WAIT_MS) });
-  const text = await res.text();
-  let body;
-  try {
-    body = JSON.parse(text);
-  } catch {
-    throw new Failure(`GET ${path}: ${res.status}, body is not JSON: ${text.slice(0, 200)}`);
-  }
-  return { status: res.status, body };
-}
+/** GET `path` from the service: {status, body}. */
+const api = (path) => apiWithin(path, WAIT_MS);
 
 function precessionPath(n, j, h) {
   return '/precession?' + new URLSearchParams({ n, j, h }).toString();
@@ -123,10 +102,12 @@ async function enter(page, id, value) {
   await field.press('Enter', { timeout: WAIT_MS });
 }
 
-/** Pixels of a canvas in the page: count of pixels unlike the most common colour. */
+/** Pixels of a canvas in the page: count of pixels unlike the most common colour.
+ *  `host >>> inner` names a canvas inside an element's shadow root. */
 async function canvasStats(page, selector) {
   return page.evaluate((selector) => {
-    const c = document.querySelector(selector);
+    const [outer, inner] = selector.split(' >>> ');
+    const c = inner ? document.querySelector(outer)?.shadowRoot?.querySelector(inner) : document.querySelector(outer);
     if (!c) return { error: `${selector} not found` };
     if (!(c instanceof HTMLCanvasElement)) return { error: `${selector} is a <${c.tagName.toLowerCase()}>, not a <canvas>` };
     if (c.width === 0 || c.height === 0) return { error: `${selector} has size ${c.width}x${c.height}` };
@@ -162,20 +143,14 @@ async function canvasStats(page, selector) {
 
 // ---------------------------------------------------------------- steps
 
-const steps = [];
-/** A step; `independent` ones still run after an earlier step failed. */
-function step(name, fn, { independent = false } = {}) {
-  steps.push({ name, fn, independent });
-}
+const step = (name, fn, options) => run.step(name, fn, options);
 
 const pageErrors = [];
-const foreignRequests = [];
-let context;
 let page; // the 1280×900 page used by steps a–e
 const shared = {}; // values handed from step to step
 
 async function newPage(width, height) {
-  const p = await context.newPage();
+  const p = await run.context.newPage();
   await p.setViewportSize({ width, height });
   p.setDefaultTimeout(WAIT_MS);
   p.on('pageerror', (e) => pageErrors.push(`${p.url()}: ${e.message}`));
@@ -222,17 +197,20 @@ step('a2. the page has every element of the contract', async () => {
       const values = [...model.options].map((o) => o.value);
       for (const v of ['three_wave', 'full']) if (!values.includes(v)) out.push(`#model has no option ${v} (has ${values.join(', ')})`);
     }
-    const speed = byId('speed');
-    if (!speed || speed.tagName !== 'SELECT') out.push('<select id="speed"> missing');
-    for (const id of ['compute', 'run', 'reset']) {
-      const e = byId(id);
-      if (!e) out.push(`#${id} missing`);
-      else if (!(e.tagName === 'BUTTON' || (e.tagName === 'INPUT' && ['submit', 'button'].includes(e.type)))) out.push(`#${id} is <${e.tagName.toLowerCase()}>, not a button`);
-    }
     const compute = byId('compute');
-    if (compute && compute.type !== 'submit') out.push(`#compute has type=${compute.type}, expected submit`);
+    if (!compute || compute.tagName !== 'BUTTON') out.push('<button id="compute"> missing');
+    else if (compute.type !== 'submit') out.push(`#compute has type=${compute.type}, expected submit`);
     for (const id of ['form-error', 'precession-deg']) if (!byId(id)) out.push(`#${id} missing`);
-    for (const id of ['spring-canvas', 'bloom-canvas', 'amplitudes-canvas', 'phi-canvas']) {
+    // The spring and the bloom are the embeddable element's, with its controls.
+    const spring = byId('spring');
+    if (!spring || spring.tagName !== 'SWINGING-SPRING') out.push('<swinging-spring id="spring"> missing');
+    else if (!spring.shadowRoot) out.push('#spring has no shadow root: the element is not defined');
+    else {
+      for (const inner of ['canvas.spring', 'canvas.bloom', 'button.play', 'button.reset', 'select.speed']) {
+        if (!spring.shadowRoot.querySelector(inner)) out.push(`#spring has no ${inner}`);
+      }
+    }
+    for (const id of ['amplitudes-canvas', 'phi-canvas']) {
       const e = byId(id);
       if (!e) out.push(`#${id} missing`);
       else if (e.tagName !== 'CANVAS') out.push(`#${id} is <${e.tagName.toLowerCase()}>, not <canvas>`);
@@ -315,7 +293,38 @@ step('d. h = 1 (far above h_max) shows the API message in #err-h, state error', 
   return `#err-h: ${snap.errH}`;
 });
 
-step('e. 1280×900 full-page screenshot is not blank; #spring-canvas is drawn', async () => {
+step('d2. a g that is not a number is an error at #err-g, never a quiet 9.81', async () => {
+  const before = (await snapshot(page)).trajectories;
+  await enter(page, 'h', shared.h);
+  await waitFor(page, 'a good h again', (n) => document.body.dataset.state === 'ready' && Number(document.body.dataset.trajectories) > n, before);
+  const ready = (await snapshot(page)).trajectories;
+  await enter(page, 'g', 'nine');
+  await waitFor(page, '#err-g non-empty after g=nine + Enter', () => {
+    const e = document.getElementById('err-g');
+    return e !== null && e.textContent.trim() !== '' && document.body.dataset.state === 'error';
+  });
+  const text = await page.evaluate(() => document.getElementById('err-g').textContent);
+  assert(/\bg\b|number|float/i.test(text), `#err-g says ${JSON.stringify(text)}`);
+  assert((await snapshot(page)).trajectories === ready, 'a trajectory was loaded with g=nine');
+  await enter(page, 'g', '9.81');
+  await waitFor(page, 'ready after g=9.81', (n) => document.body.dataset.state === 'ready' && Number(document.body.dataset.trajectories) > n, ready);
+  return `#err-g: ${text}`;
+});
+
+step('d3. measure: Compute to the first frame (median of 5)', async () => {
+  const times = [];
+  for (let k = 0; k < 5; k++) {
+    const before = (await snapshot(page)).trajectories;
+    const started = Date.now();
+    await page.click('#compute');
+    await waitFor(page, 'a new trajectory after Compute', (n) => Number(document.body.dataset.trajectories) > n, before);
+    times.push(Date.now() - started);
+  }
+  times.sort((a, b) => a - b);
+  console.log(`measure - page: Compute to the first frame, median ${times[2]} ms (all: ${times.join(', ')} ms)`);
+});
+
+step('e. 1280×900 full-page screenshot is not blank; the spring is drawn', async () => {
   if (!page) page = await newPage(1280, 900);
   await loadReady(page);
   // Let the page paint its canvases (two animation frames), then wait for the spring.
@@ -323,18 +332,18 @@ step('e. 1280×900 full-page screenshot is not blank; #spring-canvas is drawn', 
   let spring;
   const deadline = Date.now() + WAIT_MS;
   for (;;) {
-    spring = await canvasStats(page, '#spring-canvas');
+    spring = await canvasStats(page, '#spring >>> canvas.spring');
     if (spring.error || spring.foreground >= 100 || Date.now() > deadline) break;
     await page.waitForTimeout(200);
   }
   assert(!spring.error, spring.error);
   assert(spring.foreground >= 100,
-    `#spring-canvas (${spring.width}x${spring.height}) has only ${spring.foreground} pixels unlike its background ${spring.background} within ${WAIT_MS / 1000} s, expected ≥ 100`);
+    `#spring canvas.spring (${spring.width}x${spring.height}) has only ${spring.foreground} pixels unlike its background ${spring.background} within ${WAIT_MS / 1000} s, expected ≥ 100`);
 
   mkdirSync(dirname(SCREENSHOT), { recursive: true });
   const png = await page.screenshot({ path: SCREENSHOT, fullPage: true, timeout: WAIT_MS });
   // Decode the PNG in a blank page (no CSP of the service's page applies there).
-  const probe = await context.newPage();
+  const probe = await run.context.newPage();
   let stats;
   try {
     stats = await probe.evaluate(async (b64) => {
@@ -362,7 +371,7 @@ step('e. 1280×900 full-page screenshot is not blank; #spring-canvas is drawn', 
   assert(stats.nonWhite >= 1000, `screenshot ${SCREENSHOT} looks blank: ${stats.nonWhite} non-white pixels, expected ≥ 1000`);
   assert(stats.colours >= 50, `screenshot ${SCREENSHOT} looks blank: ${stats.colours} distinct colours, expected ≥ 50`);
   return `${SCREENSHOT}: ${stats.width}x${stats.height}, ${stats.nonWhite} non-white pixels, ${stats.colours} colours; ` +
-    `#spring-canvas ${spring.width}x${spring.height}: ${spring.foreground} drawn pixels, ${spring.colours} colours`;
+    `#spring canvas.spring ${spring.width}x${spring.height}: ${spring.foreground} drawn pixels, ${spring.colours} colours`;
 }, { independent: true });
 
 step('f. 390×844 (phone): ready, no horizontal scroll', async () => {
@@ -390,58 +399,12 @@ step('g. no uncaught script errors on the page', async () => {
   assert(pageErrors.length === 0, `uncaught errors: ${pageErrors.join(' | ')}`);
 }, { independent: true });
 
+step('h. no request outside the service (the page is self-contained)', async () => {
+  assert(run.foreign.length === 0, `refused requests: ${[...new Set(run.foreign)].slice(0, 5).join(', ')}`);
+}, { independent: true });
+
 // ---------------------------------------------------------------- run
 
-let passed = 0;
-let failed = 0;
-let skipped = 0;
-let exitCode = 0;
-try {
-  context = await chromium.launchPersistentContext(userDataDir, {
-    executablePath: CHROMIUM,
-    headless: true,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
-      '--disable-component-update', '--disable-sync', '--no-first-run'],
-    viewport: { width: 1280, height: 900 },
-    timeout: WAIT_MS,
-  });
-  // The page must be self-contained: anything outside BASE_URL is refused and reported.
-  const origin = new URL(BASE_URL).origin;
-  await context.route('**/*', (route) => {
-    const url = route.request().url();
-    if (url.startsWith('data:') || url.startsWith('blob:') || url.startsWith('about:') || new URL(url).origin === origin) {
-      return route.continue();
-    }
-    foreignRequests.push(url);
-    return route.abort();
-  });
-  let broken = false;
-  for (const s of steps) {
-    if (broken && !s.independent) {
-      console.log(`skip - ${s.name} (an earlier step failed)`);
-      skipped++;
-      continue;
-    }
-    try {
-      const detail = await s.fn();
-      console.log(`ok - ${s.name}${detail ? ': ' + detail : ''}`);
-      passed++;
-    } catch (e) {
-      console.log(`FAIL - ${s.name}: ${e instanceof Failure ? e.message : (e && e.stack) || e}`);
-      failed++;
-      broken = true;
-    }
-  }
-  if (foreignRequests.length) {
-    console.log(`note - the page asked for ${foreignRequests.length} resource(s) outside ${origin} (refused): ${[...new Set(foreignRequests)].slice(0, 5).join(', ')}`);
-  }
-} catch (e) {
-  console.log(`FAIL - could not run the browser (${CHROMIUM}): ${(e && e.stack) || e}`);
-  failed++;
-} finally {
-  if (context) await context.close().catch(() => {});
-  rmSync(userDataDir, { recursive: true, force: true });
-}
-if (failed) exitCode = 1;
-console.log(`teaching_page: ${passed} passed, ${failed} failed${skipped ? `, ${skipped} skipped` : ''}`);
-process.exit(exitCode);
+// The page must be self-contained: anything outside BASE_URL is refused and
+// reported.
+await run.start({ origins: [new URL(BASE_URL).origin], viewport: { width: 1280, height: 900 } });
