@@ -4,7 +4,8 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use swinging_spring::solver::cubic::{roots, Reduced};
-use swinging_spring::solver::precession::jacobi::{precession_reduced, Modulus};
+use swinging_spring::solver::envelope::EnvelopeCore;
+use swinging_spring::solver::precession::jacobi::{modulus_and_precession, Modulus};
 use swinging_spring::solver::precession::lattice::Lattice;
 use swinging_spring::solver::precession::theta::precession_theta;
 use swinging_spring::solver::precession::weierstrass::precession_weierstrass;
@@ -45,6 +46,21 @@ fn bench(c: &mut Criterion) {
             black_box(sum)
         })
     });
+    // The core fields of `POST /envelopes` (P, T, Δφ, regime) on the same grid,
+    // the states validated in the loop as the batch does.
+    let columns: Vec<(f64, f64, f64)> = grid.iter().map(|s| (s.n(), s.j(), s.h())).collect();
+    c.bench_function("envelope core fields grid 200 x 200, one core", |b| {
+        b.iter(|| {
+            let mut sum = 0.0;
+            for &(n, j, h) in &columns {
+                let state = Invariants::new(black_box(n), j, h).expect("valid");
+                let core = EnvelopeCore::new(&state).expect("envelope");
+                sum += core.p() + core.period().unwrap_or(0.0) + core.precession_rad();
+                sum += core.regime() as u8 as f64;
+            }
+            black_box(sum)
+        })
+    });
     let reduced: Vec<Reduced> = states.iter().map(Reduced::new).collect();
     c.bench_function("roots of the cubic", |b| {
         let mut i = 0;
@@ -69,8 +85,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             i = (i + 1) % prepared.len();
             let (r, rs, _, _) = &prepared[i];
-            let modulus = Modulus::new(rs).expect("K");
-            black_box(precession_reduced(r, rs, &modulus))
+            black_box(modulus_and_precession(r, rs))
         })
     });
     c.bench_function("lattice (K', kappa, d) from roots", |b| {

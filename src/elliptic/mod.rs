@@ -19,6 +19,7 @@
 
 mod complete;
 pub mod double_double;
+mod gauss;
 mod incomplete;
 mod jacobi;
 mod jacobi_complementary;
@@ -28,6 +29,7 @@ mod third_kind;
 mod weierstrass;
 
 pub use complete::{complete_e, complete_k};
+pub use gauss::complete_k_and_lambda_pi;
 pub use incomplete::incomplete_f;
 pub use jacobi::{JacobiElliptic, JacobiValues};
 pub use jacobi_zeta::jacobi_zeta;

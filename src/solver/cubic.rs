@@ -47,9 +47,10 @@ pub struct Reduced {
     pub(crate) q: i32,
 }
 
-/// `2^k` for `|k| ≤ 1000` (exact).
+/// `2^k` for `|k| ≤ 1000` (exact), written as the double's exponent bits.
 pub(crate) fn pow2(k: i32) -> f64 {
-    2f64.powi(k)
+    debug_assert!((-1022..=1023).contains(&k));
+    f64::from_bits(((1023 + k) as u64) << 52)
 }
 
 impl Reduced {
@@ -119,21 +120,69 @@ fn largest_root_and_steps(n: f64, j: f64, h: f64) -> (f64, usize) {
     let half_n = 0.5 * n;
     let half_j = 0.5 * j;
     let mut z = half_n + half_j;
+    let squares = Squares::of(half_j, h);
     for steps in 0..super::tol::ROOT_MAX_ITER {
-        let y = distance_to_half_n(half_j, h, z);
+        let y = squares.distance_to_half_n(z);
         if y == 0.0 {
             return (half_n, steps); // J = H = 0: the double root N/2.
         }
         let g = (z - half_n) - y;
-        let slope = 1.0 + (h / z) * (h / z) / (2.0 * y);
-        let step = g / slope;
+        // G′ = 1 + H²/(2Z²y): the step G/G′ = G·2Z²y/(2Z²y + H²), one division.
+        let step = match squares.h_sq {
+            Some(h_sq) => {
+                let w = 2.0 * z * z * y;
+                g * w / (w + h_sq)
+            }
+            None => g / (1.0 + (h / z) * (h / z) / (2.0 * y)),
+        };
         let next = z - step;
-        if step.abs() <= 2.0 * f64::EPSILON * z {
+        if step.abs() <= NEWTON_LAST_STEP * z {
             return (next, steps + 1);
         }
         z = next;
     }
     (z, super::tol::ROOT_MAX_ITER)
+}
+
+/// A Newton step below this fraction of `Z` is the last one needed: with
+/// `|G″| ≤ 1.25 y/Z² ≤ 1.25/Z` (from `H²/Z ≤ y²` and `y < Z`) and `G′ ≥ 1`, the
+/// error after a step `s` is at most `0.625 s²/Z`, which for `|s| ≤ 10⁻⁸ Z` is
+/// below `0.3 ε Z`: the step that would confirm it (about a third of the
+/// solve) is not taken.
+const NEWTON_LAST_STEP: f64 = 1e-8;
+
+/// `J²/4` and `H²` where squaring loses nothing (`H²` a normal double): then
+/// `√(J²/4 + H²/Z)` costs one division and one root; `None` (tiny or zero
+/// `H`) falls back to [`super::hypot::hypot`], which forms no square.
+#[derive(Debug, Clone, Copy)]
+struct Squares {
+    half_j: f64,
+    h: f64,
+    quarter_j_sq: f64,
+    h_sq: Option<f64>,
+}
+
+/// Above this `H` (and below 1, as every reduced state is) `H²` and `H²/Z`
+/// are normal doubles, and `J²/4` is either normal or negligible beside them.
+const H_SQUARE_MIN: f64 = 1e-140;
+
+impl Squares {
+    fn of(half_j: f64, h: f64) -> Squares {
+        Squares {
+            half_j,
+            h,
+            quarter_j_sq: half_j * half_j,
+            h_sq: (h >= H_SQUARE_MIN).then_some(h * h),
+        }
+    }
+
+    /// `|Z − N/2| = √(J²/4 + H²/Z)` at a root `Z` of `Φ`.
+    fn distance_to_half_n(&self, z: f64) -> f64 {
+        match self.h_sq {
+            Some(h_sq) => (self.quarter_j_sq + h_sq / z).sqrt(),
+            None => distance_to_half_n(self.half_j, self.h, z),
+        }
+    }
 }
 
 /// `|Z − N/2| = √(J²/4 + H²/Z)` at a root `Z` of `Φ` (no `H²` formed, so no underflow).
@@ -148,7 +197,7 @@ fn distance_to_half_n(half_j: f64, h: f64, z: f64) -> f64 {
 /// Solve for the roots of `Φ` of a reduced state.
 pub fn roots(state: &Reduced) -> Roots {
     let (n, j, h) = (state.n, state.j, state.h);
-    let half_j = 0.5 * j;
+    let squares = Squares::of(0.5 * j, h);
     let c1_sq = largest_root(n, j, h);
     let z = z_max(n, j);
     let (phi0, phi1) = shifted_coefficients(n, j, h, z);
@@ -160,9 +209,9 @@ pub fn roots(state: &Reduced) -> Roots {
     } else {
         deflate(phi0, phi1, w1)
     };
-    let y1 = distance_to_half_n(half_j, h, c1_sq);
+    let y1 = squares.distance_to_half_n(c1_sq);
     // C1² − C2² = (C1² − N/2) + (N/2 − C2²), both terms from the root identity.
-    let d12_estimate = y1 + distance_to_half_n(half_j, h, z + w2);
+    let d12_estimate = y1 + squares.distance_to_half_n(z + w2);
     // C2²: from C1² where that subtraction is benign (C2² ≥ C1²/2; this makes
     // C2² = C1² exact at the homoclinic point), else from the shifted cubic.
     let c2_sq = if d12_estimate <= 0.5 * c1_sq {
@@ -170,7 +219,7 @@ pub fn roots(state: &Reduced) -> Roots {
     } else {
         z + w2
     };
-    let y2 = distance_to_half_n(half_j, h, c2_sq);
+    let y2 = squares.distance_to_half_n(c2_sq);
     let d12 = y1 + y2;
     // C3² and C2² − C3²: near the double root (h → h_max) from w2 − w3, which
     // keeps C3² ≤ C2²; elsewhere from Vieta's C1²C2²C3² = H².
@@ -280,9 +329,10 @@ mod tests {
         assert_eq!(largest_root_and_steps(3.0, 0.0, 0.0), (1.5, 0));
     }
 
-    /// Quadratic convergence from `N+` reaches `2ε` in this many steps on
-    /// the grid of the test (measured: 5, at `j = 0`, `h = h_max/2`).
-    const MAX_NEWTON_STEPS: usize = 5;
+    /// Quadratic convergence from `N+` reaches a last step (below
+    /// `NEWTON_LAST_STEP · Z`) in this many steps on the grid of the test
+    /// (measured: 4; 5 while the iteration took one more step to confirm).
+    const MAX_NEWTON_STEPS: usize = 4;
 
     #[test]
     fn homoclinic_roots_are_exact() {

@@ -2,9 +2,9 @@
 //! approximations and regime — the answer to the paper's Question 1.
 
 use super::alpha::Alpha;
-use super::cubic::{pow2, roots, Reduced};
+use super::cubic::{pow2, roots, Reduced, Roots};
 use super::error::SolverError;
-use super::precession::jacobi::{precession_reduced, Modulus};
+use super::precession::jacobi::{modulus_and_precession, Modulus};
 use super::precession::{approximations::pulsation_approx, sign_factor, Approximations, Signs};
 use super::regime::Regime;
 use super::state::Invariants;
@@ -61,44 +61,149 @@ impl Envelope {
     /// assert_eq!(env.period, None); // homoclinic: infinite period
     /// ```
     pub fn new(invariants: &Invariants, alpha: Alpha) -> Result<Envelope, SolverError> {
-        let (n, j, h) = (invariants.n(), invariants.j(), invariants.h());
-        let reduced = Reduced::new(invariants);
-        let r = roots(&reduced);
-        let modulus = Modulus::new(&r)?;
-        let precession_abs = precession_reduced(&reduced, &r, &modulus)?;
-        let precession_rad = sign_factor(j, h) * precession_abs;
-        let time_scale = pow2(-reduced.q); // T = T′ · 2^{−q}
-        let root_scale = pow2(2 * reduced.q);
-        let period = modulus
-            .k_complete
-            .map(|k| 2.0 * k / r.d13.sqrt() * time_scale);
-        let (frequency, precession_rate) = match period {
-            Some(t) => (2.0 * PI / t, precession_rad / t),
-            None => (0.0, 0.0),
-        };
-        let ep_frequency =
-            SQRT_2 * (reduced.n * reduced.n + 3.0 * reduced.j * reduced.j).powf(0.25) / time_scale;
-        let h_max = invariants.h_max();
+        let core = EnvelopeCore::new(invariants)?;
+        let h_max = core.h_max();
+        let [c1_sq, c2_sq, c3_sq] = core.roots();
+        let period = core.period();
         Ok(Envelope {
             invariants: *invariants,
             h_max,
-            c1_sq: r.c1_sq * root_scale,
-            c2_sq: r.c2_sq * root_scale,
-            c3_sq: r.c3_sq * root_scale,
-            p: 2.0 * r.d21 / reduced.n,
-            p_approx: pulsation_approx(reduced.n, reduced.j, reduced.h, alpha),
+            c1_sq,
+            c2_sq,
+            c3_sq,
+            p: core.p(),
+            p_approx: core.p_approx(alpha),
             period,
-            frequency,
-            ep_frequency,
-            precession_rad,
-            precession_rate,
-            m: modulus.m,
-            k_complete: modulus.k_complete,
-            approximations: {
-                let (j_reduced, h_reduced) = Signs::of(j, h).restore(reduced.j, reduced.h);
-                Approximations::new(reduced.n, j_reduced, h_reduced, alpha)
-            },
-            regime: Regime::classify(n, j, h, h_max),
+            frequency: core.frequency(),
+            ep_frequency: core.ep_frequency(),
+            precession_rad: core.precession_rad(),
+            precession_rate: core.precession_rate(),
+            m: core.m(),
+            k_complete: core.k_complete(),
+            approximations: core.approximations(alpha),
+            regime: core.regime_given(h_max),
         })
+    }
+}
+
+/// What every quantity of an envelope is computed from: the reduced state, the
+/// roots of `Φ`, the modulus and the exact `Δφ`. Each other quantity is a
+/// method, computed only when asked for (the batch of
+/// [`crate::solver::batch`] asks for a few); [`Envelope::new`] calls them
+/// all, so both give the same numbers, bit for bit.
+#[derive(Debug, Clone, Copy)]
+pub struct EnvelopeCore {
+    invariants: Invariants,
+    reduced: Reduced,
+    roots: Roots,
+    modulus: Modulus,
+    /// `Δφ`, eq. (dphi), signed by the convention.
+    precession_rad: f64,
+}
+
+impl EnvelopeCore {
+    /// Roots, modulus and `Δφ` of a state.
+    pub fn new(invariants: &Invariants) -> Result<EnvelopeCore, SolverError> {
+        let reduced = Reduced::new(invariants);
+        let roots = roots(&reduced);
+        let (modulus, precession_abs) = modulus_and_precession(&reduced, &roots)?;
+        Ok(EnvelopeCore {
+            invariants: *invariants,
+            reduced,
+            roots,
+            modulus,
+            precession_rad: sign_factor(invariants.j(), invariants.h()) * precession_abs,
+        })
+    }
+
+    /// The state.
+    pub fn invariants(&self) -> &Invariants {
+        &self.invariants
+    }
+
+    /// `2^{−q}`: lengths of time of the reduced state times this are the state's.
+    fn time_scale(&self) -> f64 {
+        pow2(-self.reduced.q)
+    }
+
+    /// `h_max(n, j)`.
+    pub fn h_max(&self) -> f64 {
+        self.invariants.h_max()
+    }
+
+    /// `[C1², C2², C3²]`.
+    pub fn roots(&self) -> [f64; 3] {
+        let scale = pow2(2 * self.reduced.q);
+        let r = &self.roots;
+        [r.c1_sq * scale, r.c2_sq * scale, r.c3_sq * scale]
+    }
+
+    /// `P = 2(C2²−C3²)/N`, eq. (Pana).
+    pub fn p(&self) -> f64 {
+        2.0 * self.roots.d21 / self.reduced.n
+    }
+
+    /// `P` of eq. (Papprox) with `Z0 = (N+α|J|)/2`.
+    pub fn p_approx(&self, alpha: Alpha) -> f64 {
+        let r = &self.reduced;
+        pulsation_approx(r.n, r.j, r.h, alpha)
+    }
+
+    /// `T = 2K(k)/(ν√N)`, eq. (Period-T); `None` at the homoclinic point.
+    pub fn period(&self) -> Option<f64> {
+        let time_scale = self.time_scale();
+        let d13 = self.roots.d13;
+        self.modulus
+            .k_complete
+            .map(|k| 2.0 * k / d13.sqrt() * time_scale)
+    }
+
+    /// `2π/T` (0 at the homoclinic point).
+    pub fn frequency(&self) -> f64 {
+        self.period().map_or(0.0, |t| 2.0 * PI / t)
+    }
+
+    /// `ω_P = √2 (N²+3J²)^{1/4}`, eq. (pulsefreq).
+    pub fn ep_frequency(&self) -> f64 {
+        let r = &self.reduced;
+        SQRT_2 * (r.n * r.n + 3.0 * r.j * r.j).powf(0.25) / self.time_scale()
+    }
+
+    /// `Δφ`, eq. (dphi), signed by the convention.
+    pub fn precession_rad(&self) -> f64 {
+        self.precession_rad
+    }
+
+    /// `Δφ/T` (0 at the homoclinic point).
+    pub fn precession_rate(&self) -> f64 {
+        self.period().map_or(0.0, |t| self.precession_rad / t)
+    }
+
+    /// `m = k²`.
+    pub fn m(&self) -> f64 {
+        self.modulus.m
+    }
+
+    /// `K(k)`; `None` at the homoclinic point.
+    pub fn k_complete(&self) -> Option<f64> {
+        self.modulus.k_complete
+    }
+
+    /// The approximate precession angles.
+    pub fn approximations(&self, alpha: Alpha) -> Approximations {
+        let (j, h) = (self.invariants.j(), self.invariants.h());
+        let (j_reduced, h_reduced) = Signs::of(j, h).restore(self.reduced.j, self.reduced.h);
+        Approximations::new(self.reduced.n, j_reduced, h_reduced, alpha)
+    }
+
+    /// The regime (Fig. QED).
+    pub fn regime(&self) -> Regime {
+        self.regime_given(self.h_max())
+    }
+
+    /// The regime, given this state's `h_max`.
+    fn regime_given(&self, h_max: f64) -> Regime {
+        let i = &self.invariants;
+        Regime::classify(i.n(), i.j(), i.h(), h_max)
     }
 }

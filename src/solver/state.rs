@@ -17,6 +17,8 @@ pub struct Invariants {
     n: f64,
     j: f64,
     h: f64,
+    /// `h_max(n, j)`, computed once by the validation that needs it.
+    h_max: f64,
 }
 
 impl Invariants {
@@ -65,7 +67,7 @@ impl Invariants {
                 ),
             ));
         }
-        Ok(Invariants { n, j, h })
+        Ok(Invariants { n, j, h, h_max })
     }
 
     /// `N`.
@@ -90,7 +92,7 @@ impl Invariants {
     }
     /// `h_max(n, j)` of this state.
     pub fn h_max(&self) -> f64 {
-        h_max(self.n, self.j)
+        self.h_max
     }
 }
 

@@ -1,7 +1,10 @@
 //! Exact precession angle per pulsation, Jacobi form, eq. (dphi):
 //! `Δφ = −(λ+ Π(γ+², k) − λ− Π(γ−², k))`.
 
-use crate::elliptic::{complete_e, complete_k, lambda_pi, lambda_pi_heuman, EllipticError};
+use crate::elliptic::{
+    complete_e, complete_k_and_lambda_pi, lambda_pi, lambda_pi_heuman, EllipticError,
+    BULIRSCH_MIN_MC,
+};
 use crate::solver::cubic::{Reduced, Roots};
 use crate::solver::tol::HEUMAN_SWITCH_NC;
 use std::f64::consts::FRAC_PI_2;
@@ -20,15 +23,37 @@ pub struct Modulus {
 }
 
 impl Modulus {
+    /// `m`, `mc` and `K(m)` (by the AGM) of the roots.
     pub fn new(roots: &Roots) -> Result<Modulus, EllipticError> {
-        let m = roots.d21 / roots.d13;
-        let mc = roots.d12 / roots.d13;
-        let k_complete = if mc > 0.0 {
-            Some(complete_k(mc)?)
-        } else {
-            None
+        Ok(modulus_and_integrals(roots, [], [])?.0)
+    }
+}
+
+/// The modulus of the roots and, in the same Gauss transformation, `λᵢ Π(nᵢ, m)`
+/// for the sides given by `(λᵢ, 1 − nᵢ)` (all of them finite, `1 − nᵢ > 0`).
+/// At the homoclinic point (`mc = 0`) the integrals are not formed (`None`).
+fn modulus_and_integrals<const C: usize>(
+    roots: &Roots,
+    lambda: [f64; C],
+    nc: [f64; C],
+) -> Result<(Modulus, Option<[f64; C]>), EllipticError> {
+    let m = roots.d21 / roots.d13;
+    let mc = roots.d12 / roots.d13;
+    if mc > 0.0 {
+        let (k, integrals) = complete_k_and_lambda_pi(mc, lambda, nc)?;
+        let modulus = Modulus {
+            m,
+            mc,
+            k_complete: Some(k),
         };
-        Ok(Modulus { m, mc, k_complete })
+        Ok((modulus, Some(integrals)))
+    } else {
+        let modulus = Modulus {
+            m,
+            mc,
+            k_complete: None,
+        };
+        Ok((modulus, None))
     }
 }
 
@@ -160,7 +185,9 @@ pub(crate) fn wave_constants(state: &Reduced, roots: &Roots) -> [WaveConstants; 
     })
 }
 
-/// `Δφ ≥ 0` of a reduced state (`J ≥ 0`, `H ≥ 0`), eq. (dphi).
+/// The modulus of a reduced state (`J ≥ 0`, `H ≥ 0`) and its `Δφ ≥ 0`,
+/// eq. (dphi), `K` and both `λ Π` from one Gauss transformation
+/// ([`complete_k_and_lambda_pi`]) wherever Bulirsch's form applies.
 ///
 /// # Special cases
 /// - `J = 0` (planar, including the homoclinic point): `λ+ = λ−`, `γ+ = γ−`, so `Δφ = 0`.
@@ -169,24 +196,37 @@ pub(crate) fn wave_constants(state: &Reduced, roots: &Roots) -> [WaveConstants; 
 /// - `H → 0`: `λ− Π(γ−², k) → π/2` while `λ+ Π(γ+², k) → 0`, so `Δφ → π/2`
 ///   (eq. dphihalfpi). This is not a special case in the code: Heuman's form
 ///   of `λ Π` is regular there (see [`crate::elliptic::lambda_pi_heuman`]).
-pub fn precession_reduced(
+/// - `m` within `BULIRSCH_MIN_MC` of 1: Carlson's form of each `λ Π`
+///   ([`lambda_pi`] chooses), with `K` from the same mean.
+pub fn modulus_and_precession(
     state: &Reduced,
     roots: &Roots,
-    modulus: &Modulus,
-) -> Result<f64, EllipticError> {
+) -> Result<(Modulus, f64), EllipticError> {
     let (n, j) = (state.n, state.j);
-    if j == 0.0 {
-        return Ok(0.0);
+    if j == 0.0 || n - j == 0.0 {
+        let modulus = Modulus::new(roots)?;
+        return Ok((modulus, if j == 0.0 { 0.0 } else { FRAC_PI_2 }));
     }
-    if n - j == 0.0 {
-        return Ok(FRAC_PI_2);
-    }
-    let k = modulus.k_complete.ok_or(EllipticError(
-        "precession: K infinite off the homoclinic point",
-    ))?;
     let [plus, minus] = sides(state, roots);
-    Ok(minus.lambda_pi(modulus, k)? - plus.lambda_pi(modulus, k)?)
+    let bulirsch = |side: &Side| side.nc >= HEUMAN_SWITCH_NC;
+    let mc = roots.d12 / roots.d13;
+    if mc >= BULIRSCH_MIN_MC && bulirsch(&plus) && bulirsch(&minus) {
+        // The production path: one transformation for K and both sides.
+        let (modulus, integrals) =
+            modulus_and_integrals(roots, [plus.lambda, minus.lambda], [plus.nc, minus.nc])?;
+        let [pi_plus, pi_minus] = integrals.ok_or(NO_K)?;
+        return Ok((modulus, pi_minus - pi_plus));
+    }
+    let modulus = Modulus::new(roots)?;
+    let k = modulus.k_complete.ok_or(NO_K)?;
+    Ok((
+        modulus,
+        minus.lambda_pi(&modulus, k)? - plus.lambda_pi(&modulus, k)?,
+    ))
 }
+
+/// `K` is finite wherever `J > 0` (the homoclinic point has `J = 0`).
+const NO_K: EllipticError = EllipticError("precession: K infinite off the homoclinic point");
 
 #[cfg(test)]
 mod tests {
@@ -256,7 +296,7 @@ mod tests {
                 let state =
                     Reduced::new(&crate::solver::Invariants::new(1.0, j, h).expect("valid"));
                 let r = roots(&state);
-                precession_reduced(&state, &r, &Modulus::new(&r).expect("K")).expect("dphi")
+                modulus_and_precession(&state, &r).expect("dphi").1
             };
             let mut previous_gap = f64::INFINITY;
             for k in 1..=40 {
