@@ -3,6 +3,7 @@
 //! envelope and the precession angle. Pure functions, no HTTP.
 
 pub mod alpha;
+pub mod batch;
 pub mod cubic;
 pub mod envelope;
 pub mod error;
