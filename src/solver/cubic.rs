@@ -105,43 +105,60 @@ fn shifted_coefficients(n: f64, j: f64, h: f64, z: f64) -> (f64, f64) {
     (phi0.to_f64(), phi1.to_f64())
 }
 
-/// `C1²`: Newton's method on `G(Z) = (Z − N/2) − √(J²/4 + H²/Z)`.
-fn largest_root(n: f64, j: f64, h: f64) -> f64 {
-    largest_root_and_steps(n, j, h).0
+/// The largest root and what its solve found on the way.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LargestRoot {
+    /// `C1²`.
+    c1_sq: f64,
+    /// `C1² − N/2 = √(J²/4 + H²/C1²)`.
+    y1: f64,
+    /// Newton steps taken.
+    steps: usize,
 }
 
-/// `C1²` and the number of Newton steps taken.
+/// `C1²` by Newton's method on `G(Z) = (Z − N/2) − √(J²/4 + H²/Z)`, with
+/// `C1² − N/2` and the number of Newton steps taken.
 ///
 /// `G` is increasing and concave on `Z > N/2` (`G′ = 1 + H²/(2Z²√(…)) ≥ 1`
 /// decreases), and the start `N+ ≤ C1²` lies left of the root, so every
 /// tangent step lands between the iterate and the root: the iterates increase
 /// to `C1²`, none falls to `N/2`, and convergence is quadratic.
-fn largest_root_and_steps(n: f64, j: f64, h: f64) -> (f64, usize) {
+///
+/// `y1 = √(J²/4 + H²/C1²)` comes from the last iterate `Z` and its step `s`:
+/// `y(Z − s) = y(Z) + s H²/(2Z²y) + O(s²)` (the `O(s²)` below `10⁻¹⁶ y`), the
+/// correction sharing the step's division.
+fn largest_root_and_steps(n: f64, j: f64, h: f64) -> LargestRoot {
     let half_n = 0.5 * n;
     let half_j = 0.5 * j;
     let mut z = half_n + half_j;
     let squares = Squares::of(half_j, h);
+    let done = |c1_sq: f64, y1: f64, steps: usize| LargestRoot { c1_sq, y1, steps };
     for steps in 0..super::tol::ROOT_MAX_ITER {
         let y = squares.distance_to_half_n(z);
         if y == 0.0 {
-            return (half_n, steps); // J = H = 0: the double root N/2.
+            return done(half_n, 0.0, steps); // J = H = 0: the double root N/2.
         }
         let g = (z - half_n) - y;
-        // G′ = 1 + H²/(2Z²y): the step G/G′ = G·2Z²y/(2Z²y + H²), one division.
-        let step = match squares.h_sq {
+        // G′ = 1 + H²/(2Z²y): the step G/G′ = G·2Z²y/(2Z²y + H²).
+        let (step, y_next) = match squares.h_sq {
             Some(h_sq) => {
                 let w = 2.0 * z * z * y;
-                g * w / (w + h_sq)
+                let d = g / (w + h_sq);
+                (w * d, y + h_sq * d)
             }
-            None => g / (1.0 + (h / z) * (h / z) / (2.0 * y)),
+            None => {
+                let step = g / (1.0 + (h / z) * (h / z) / (2.0 * y));
+                (step, squares.distance_to_half_n(z - step))
+            }
         };
         let next = z - step;
         if step.abs() <= NEWTON_LAST_STEP * z {
-            return (next, steps + 1);
+            return done(next, y_next, steps + 1);
         }
         z = next;
     }
-    (z, super::tol::ROOT_MAX_ITER)
+    let y = squares.distance_to_half_n(z);
+    done(z, y, super::tol::ROOT_MAX_ITER)
 }
 
 /// A Newton step below this fraction of `Z` is the last one needed: with
@@ -198,9 +215,11 @@ fn distance_to_half_n(half_j: f64, h: f64, z: f64) -> f64 {
 pub fn roots(state: &Reduced) -> Roots {
     let (n, j, h) = (state.n, state.j, state.h);
     let squares = Squares::of(0.5 * j, h);
-    let c1_sq = largest_root(n, j, h);
+    // The shifted cubic does not depend on C1²: formed first, it runs beside
+    // the Newton iteration's chain of divisions and roots.
     let z = z_max(n, j);
     let (phi0, phi1) = shifted_coefficients(n, j, h, z);
+    let LargestRoot { c1_sq, y1, .. } = largest_root_and_steps(n, j, h);
     let w1 = c1_sq - z;
     let (w2, w3) = if phi0 <= 0.0 {
         // Only a state accepted within rounding of h_max (tol::H_MAX_ACCEPT_REL)
@@ -209,7 +228,6 @@ pub fn roots(state: &Reduced) -> Roots {
     } else {
         deflate(phi0, phi1, w1)
     };
-    let y1 = squares.distance_to_half_n(c1_sq);
     // C1² − C2² = (C1² − N/2) + (N/2 − C2²), both terms from the root identity.
     let d12_estimate = y1 + squares.distance_to_half_n(z + w2);
     // C2²: from C1² where that subtraction is benign (C2² ≥ C1²/2; this makes
@@ -227,10 +245,10 @@ pub fn roots(state: &Reduced) -> Roots {
     let (c3_sq, d21) = if near_double_root {
         (c2_sq - (w2 - w3), w2 - w3)
     } else {
-        let c3_sq = if h == 0.0 {
-            0.0
-        } else {
-            (h / c1_sq) * (h / c2_sq)
+        let c3_sq = match squares.h_sq {
+            Some(h_sq) => h_sq / (c1_sq * c2_sq),
+            None if h == 0.0 => 0.0,
+            None => (h / c1_sq) * (h / c2_sq),
         };
         (c3_sq, c2_sq - c3_sq)
     };
@@ -252,8 +270,9 @@ pub fn roots(state: &Reduced) -> Roots {
 /// root `w1` and `φ0 > 0`: `w2 + w3 = (φ1 w1 + φ0)/w1²`, `w2 w3 = −φ0/w1`,
 /// solved in the stable form of the quadratic.
 fn deflate(phi0: f64, phi1: f64, w1: f64) -> (f64, f64) {
-    let sum = (phi1 * w1 + phi0) / (w1 * w1);
-    let prod = phi0 / w1;
+    let inverse = 1.0 / w1;
+    let prod = phi0 * inverse;
+    let sum = (phi1 + prod) * inverse;
     let r = (sum * sum + 4.0 * prod).sqrt();
     if sum >= 0.0 {
         let w2 = 0.5 * (sum + r);
@@ -305,7 +324,12 @@ mod tests {
             let h_max = crate::solver::h_max(3.0, j);
             for u in [0.0, 1e-12, 1e-6, 0.01, 0.1, 0.3, 0.5, 0.7, 0.9, 0.99, 1.0] {
                 let h = u * h_max;
-                let (c1_sq, steps) = largest_root_and_steps(3.0, j, h);
+                let LargestRoot { c1_sq, y1, steps } = largest_root_and_steps(3.0, j, h);
+                let y1_direct = Squares::of(0.5 * j, h).distance_to_half_n(c1_sq);
+                assert!(
+                    (y1 - y1_direct).abs() <= 2.0 * f64::EPSILON * y1_direct,
+                    "y1 at j = {j}, h = {h}"
+                );
                 assert!(phi(3.0, j, h, c1_sq).abs() <= 1e-14, "j = {j}, h = {h}");
                 if steps > worst.0 {
                     worst = (steps, j, h);
@@ -325,8 +349,22 @@ mod tests {
     /// iteration; at `J = H = 0` the double root `N/2` is found before any.
     #[test]
     fn a_start_on_the_root_takes_one_step() {
-        assert_eq!(largest_root_and_steps(3.0, 1.0, 0.0), (2.0, 1));
-        assert_eq!(largest_root_and_steps(3.0, 0.0, 0.0), (1.5, 0));
+        assert_eq!(
+            largest_root_and_steps(3.0, 1.0, 0.0),
+            LargestRoot {
+                c1_sq: 2.0,
+                y1: 0.5,
+                steps: 1
+            }
+        );
+        assert_eq!(
+            largest_root_and_steps(3.0, 0.0, 0.0),
+            LargestRoot {
+                c1_sq: 1.5,
+                y1: 0.0,
+                steps: 0
+            }
+        );
     }
 
     /// Quadratic convergence from `N+` reaches a last step (below

@@ -66,10 +66,6 @@ pub(crate) struct Side {
     pub gamma_sq: f64,
     /// `1 − γ² = (N± − C2²)/(N± − C3²)`.
     pub nc: f64,
-    /// `√(1 − γ²)`, formed without squaring `H`.
-    pub sqrt_nc: f64,
-    /// `γ² − m = (C2²−C3²)(C1² − N±)/((N± − C3²)(C1²−C3²))`.
-    pub gamma_sq_minus_m: f64,
     /// `C1² − N±`.
     pub gap1: f64,
     /// `√(N± − C2²)`, formed without squaring `H`.
@@ -95,8 +91,6 @@ impl Side {
             lambda: h / (roots.d13.sqrt() * to_c3),
             gamma_sq: roots.d21 / to_c3,
             nc: gap / to_c3,
-            sqrt_nc: sqrt_gap / to_c3.sqrt(),
-            gamma_sq_minus_m: roots.d21 * gap1 / (to_c3 * roots.d13),
             gap1,
             sqrt_gap,
             to_c3,
@@ -111,6 +105,16 @@ impl Side {
                 0.0
             },
         }
+    }
+
+    /// `√(1 − γ²)`, formed without squaring `H`.
+    pub fn sqrt_nc(&self) -> f64 {
+        self.sqrt_gap / self.to_c3.sqrt()
+    }
+
+    /// `γ² − m = (C2²−C3²)(C1² − N±)/((N± − C3²)(C1²−C3²))`.
+    pub fn gamma_sq_minus_m(&self, roots: &Roots) -> f64 {
+        roots.d21 * self.gap1 / (self.to_c3 * roots.d13)
     }
 
     /// `λ Π(γ², m)`, in Bulirsch's (or, next to `m = 1`, Carlson's) form, or
@@ -253,7 +257,7 @@ mod tests {
         let mut smallest_nc = f64::INFINITY;
         for &j in &[0.05, 0.2, 0.5, 0.8, 0.97] {
             for &f in &[1e-150, 1e-60, 1e-20, 1e-4, 0.01, 0.1, 0.4, 0.8, 0.99] {
-                let (_, modulus, plus, minus) = state_sides(j, f * h_max(1.0, j));
+                let (r, modulus, plus, minus) = state_sides(j, f * h_max(1.0, j));
                 let k = modulus.k_complete.expect("K");
                 let e = complete_e(modulus.mc).expect("E");
                 for side in [&plus, &minus] {
@@ -266,8 +270,8 @@ mod tests {
                     let heuman = lambda_pi_heuman(
                         side.lambda,
                         side.gamma_sq,
-                        side.sqrt_nc / modulus.mc.sqrt(),
-                        side.gamma_sq_minus_m / modulus.mc,
+                        side.sqrt_nc() / modulus.mc.sqrt(),
+                        side.gamma_sq_minus_m(&r) / modulus.mc,
                         modulus.mc,
                         k,
                         e,

@@ -53,8 +53,8 @@ impl Lattice {
             // sn²(K + is | m) = 1/dn²(s | mc) = γ²/m  ⇔
             // sn²(s | mc) = (γ² − m)/(γ² mc), with complement m (1 − γ²)/(γ² mc).
             d_im[i] = incomplete_f(
-                side.gamma_sq_minus_m,
-                modulus.m * side.sqrt_nc * side.sqrt_nc,
+                side.gamma_sq_minus_m(roots),
+                modulus.m * side.sqrt_nc() * side.sqrt_nc(),
                 modulus.m,
             )?;
         }
