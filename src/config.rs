@@ -61,6 +61,12 @@ pub struct Config {
     /// Largest accepted request body, in bytes (larger: 413).
     #[arg(long, env = "SPRING_BODY_LIMIT", default_value_t = settings::DEFAULT_BODY_LIMIT)]
     pub body_limit: usize,
+    /// Most states of one `POST /envelopes` (more: 422).
+    #[arg(long, env = "SPRING_MAX_BATCH_STATES", default_value_t = settings::DEFAULT_MAX_BATCH_STATES, value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
+    pub max_batch_states: u64,
+    /// Largest body of `POST /envelopes`, in bytes (larger: 413).
+    #[arg(long, env = "SPRING_BATCH_BODY_LIMIT", default_value_t = settings::DEFAULT_BATCH_BODY_LIMIT)]
+    pub batch_body_limit: usize,
     /// Time limit of a request, in milliseconds (exceeded: 503).
     #[arg(long, env = "SPRING_REQUEST_TIMEOUT_MS", default_value_t = settings::DEFAULT_REQUEST_TIMEOUT_MS, value_parser = clap::value_parser!(u64).range(1..))]
     pub request_timeout_ms: u64,
@@ -143,6 +149,8 @@ impl Config {
             solver_slots: self.max_concurrent_solves as usize,
             solver_queue: self.max_queued_solves as usize,
             body_limit: self.body_limit,
+            max_batch_states: self.max_batch_states,
+            batch_body_limit: self.batch_body_limit,
             request_timeout: Duration::from_millis(self.request_timeout_ms),
             cors_origins: self.cors_origins.clone(),
             cors_allow_post: self.cors_allow_post,

@@ -9,7 +9,7 @@ use super::AppState;
 use crate::solver::{Alpha, Envelope, Regime};
 use axum::extract::State;
 use axum::Json;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 /// The envelope of a state (the paper's Question 1).
@@ -91,7 +91,7 @@ pub struct EllipticOut {
 }
 
 /// The regime of a state (Fig. QED), each equality to a relative 1e-10.
-#[derive(Debug, Clone, Copy, Serialize, ToSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum RegimeDto {
     /// `j = h = 0`: homoclinic orbit, infinite period.
@@ -108,6 +108,21 @@ pub enum RegimeDto {
     EllipticParabolic,
     /// Pulsation with stepwise precession.
     Pulsating,
+}
+
+impl RegimeDto {
+    /// The name the JSON answers use.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RegimeDto::Homoclinic => "homoclinic",
+            RegimeDto::Conical => "conical",
+            RegimeDto::Cup => "cup",
+            RegimeDto::Cap => "cap",
+            RegimeDto::Planar => "planar",
+            RegimeDto::EllipticParabolic => "elliptic_parabolic",
+            RegimeDto::Pulsating => "pulsating",
+        }
+    }
 }
 
 impl From<Regime> for RegimeDto {

@@ -13,6 +13,8 @@ use utoipa::openapi::RefOr;
 pub enum ErrorCode {
     /// 400: the body is not valid JSON.
     MalformedJson,
+    /// 400: the body is not an Arrow IPC stream of the expected columns.
+    MalformedArrow,
     /// 400: the request could not be read (e.g. a broken body stream).
     BadRequest,
     /// 400: a query parameter is missing, unknown or not a number.
@@ -44,8 +46,11 @@ pub enum ErrorCode {
     MethodNotAllowed,
     /// 413: the request body is larger than the configured limit.
     PayloadTooLarge,
-    /// 415: the body is not `application/json`.
+    /// 415: the body is not `application/json` (or, where an operation takes
+    /// it, `application/vnd.apache.arrow.stream`).
     UnsupportedMediaType,
+    /// 406: the operation cannot answer in any media type `Accept` allows.
+    NotAcceptable,
     /// 500: a fault of the service (logged with the request id).
     Internal,
     /// 503: the request did not complete within the time limit.
@@ -59,8 +64,9 @@ pub enum ErrorCode {
 
 impl ErrorCode {
     /// Every code, in the order of the documentation.
-    pub const ALL: [ErrorCode; 20] = [
+    pub const ALL: [ErrorCode; 22] = [
         ErrorCode::MalformedJson,
+        ErrorCode::MalformedArrow,
         ErrorCode::BadRequest,
         ErrorCode::InvalidQuery,
         ErrorCode::InvalidBody,
@@ -76,6 +82,7 @@ impl ErrorCode {
         ErrorCode::MethodNotAllowed,
         ErrorCode::PayloadTooLarge,
         ErrorCode::UnsupportedMediaType,
+        ErrorCode::NotAcceptable,
         ErrorCode::Internal,
         ErrorCode::Timeout,
         ErrorCode::Overloaded,
@@ -86,6 +93,7 @@ impl ErrorCode {
     pub fn as_str(self) -> &'static str {
         match self {
             ErrorCode::MalformedJson => "malformed_json",
+            ErrorCode::MalformedArrow => "malformed_arrow",
             ErrorCode::BadRequest => "bad_request",
             ErrorCode::InvalidQuery => "invalid_query",
             ErrorCode::InvalidBody => "invalid_body",
@@ -101,6 +109,7 @@ impl ErrorCode {
             ErrorCode::MethodNotAllowed => "method_not_allowed",
             ErrorCode::PayloadTooLarge => "payload_too_large",
             ErrorCode::UnsupportedMediaType => "unsupported_media_type",
+            ErrorCode::NotAcceptable => "not_acceptable",
             ErrorCode::Internal => "internal",
             ErrorCode::Timeout => "timeout",
             ErrorCode::Overloaded => "overloaded",
@@ -111,9 +120,10 @@ impl ErrorCode {
     /// The HTTP status this code is sent with.
     pub fn status(self) -> StatusCode {
         match self {
-            ErrorCode::MalformedJson | ErrorCode::BadRequest | ErrorCode::InvalidQuery => {
-                StatusCode::BAD_REQUEST
-            }
+            ErrorCode::MalformedJson
+            | ErrorCode::MalformedArrow
+            | ErrorCode::BadRequest
+            | ErrorCode::InvalidQuery => StatusCode::BAD_REQUEST,
             ErrorCode::InvalidBody
             | ErrorCode::NotFinite
             | ErrorCode::OutOfRange
@@ -127,6 +137,7 @@ impl ErrorCode {
             ErrorCode::MethodNotAllowed => StatusCode::METHOD_NOT_ALLOWED,
             ErrorCode::PayloadTooLarge => StatusCode::PAYLOAD_TOO_LARGE,
             ErrorCode::UnsupportedMediaType => StatusCode::UNSUPPORTED_MEDIA_TYPE,
+            ErrorCode::NotAcceptable => StatusCode::NOT_ACCEPTABLE,
             ErrorCode::Internal => StatusCode::INTERNAL_SERVER_ERROR,
             ErrorCode::Timeout | ErrorCode::Overloaded | ErrorCode::Draining => {
                 StatusCode::SERVICE_UNAVAILABLE
@@ -138,6 +149,9 @@ impl ErrorCode {
     pub fn meaning(self) -> &'static str {
         match self {
             ErrorCode::MalformedJson => "the body is not valid JSON",
+            ErrorCode::MalformedArrow => {
+                "the body is not an Arrow IPC stream of the expected float64 columns"
+            }
             ErrorCode::BadRequest => "the request could not be read",
             ErrorCode::InvalidQuery => "a query parameter is missing, unknown or not a number",
             ErrorCode::InvalidBody => {
@@ -158,7 +172,10 @@ impl ErrorCode {
             ErrorCode::NotFound => "no such resource",
             ErrorCode::MethodNotAllowed => "method not allowed here (see Allow)",
             ErrorCode::PayloadTooLarge => "the request body exceeds the configured limit",
-            ErrorCode::UnsupportedMediaType => "the body is not application/json",
+            ErrorCode::UnsupportedMediaType => {
+                "the body is not application/json (or Arrow, where an operation takes it)"
+            }
+            ErrorCode::NotAcceptable => "no media type that Accept allows can be sent",
             ErrorCode::Internal => "a fault of the service, logged with the request id",
             ErrorCode::Timeout => "the request did not complete within the time limit",
             ErrorCode::Overloaded => "at a limit of work, memory or connections; see Retry-After",

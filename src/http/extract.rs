@@ -45,29 +45,36 @@ where
                     ApiError::new(ErrorCode::BadRequest, rejection.body_text())
                 }
             })?;
-        let mut de = serde_json::Deserializer::from_slice(&bytes);
-        let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-            let path = e.path().to_string();
-            let inner = e.into_inner();
-            use serde_json::error::Category;
-            match inner.classify() {
-                Category::Syntax | Category::Eof | Category::Io => malformed(&inner),
-                Category::Data => {
-                    let message = inner.to_string();
-                    let err = ApiError::new(
-                        ErrorCode::InvalidBody,
-                        format!("request body does not match the schema: {message}"),
-                    );
-                    match field_of(&path, &message) {
-                        Some(field) => err.with_field(field),
-                        None => err,
-                    }
-                }
-            }
-        })?;
-        de.end().map_err(|e| malformed(&e))?;
+        let value = from_json_slice(&bytes)?;
         Ok(ApiJson(value))
     }
+}
+
+/// A JSON body already read, as `T`: not JSON, 400 `malformed_json`; JSON of
+/// the wrong shape, 422 `invalid_body` naming the field.
+pub fn from_json_slice<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, ApiError> {
+    let mut de = serde_json::Deserializer::from_slice(bytes);
+    let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        use serde_json::error::Category;
+        match inner.classify() {
+            Category::Syntax | Category::Eof | Category::Io => malformed(&inner),
+            Category::Data => {
+                let message = inner.to_string();
+                let err = ApiError::new(
+                    ErrorCode::InvalidBody,
+                    format!("request body does not match the schema: {message}"),
+                );
+                match field_of(&path, &message) {
+                    Some(field) => err.with_field(field),
+                    None => err,
+                }
+            }
+        }
+    })?;
+    de.end().map_err(|e| malformed(&e))?;
+    Ok(value)
 }
 
 fn malformed(e: &serde_json::Error) -> ApiError {

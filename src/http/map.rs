@@ -1,21 +1,27 @@
 //! `/map`: the grid of the paper's contour figures, as data.
 
+use super::arrow_ipc;
 use super::budget::MAX_JSON_NUMBER_BYTES;
+use super::columns::{number_text, Column, Table, Values};
 use super::dto::{parse_alpha, parse_scale};
+use super::envelopes::ArrowStream;
 use super::error::{ApiError, ErrorBody};
+use super::error_code::ErrorCode;
 use super::extract::ApiQuery;
+use super::media::Encoding;
 use super::responses::{QueryRejections, Unavailable};
 use super::AppState;
 use crate::solver::map::{map, Map, MapPoint, Worst};
 use axum::extract::State;
-use axum::http::{header, HeaderValue};
+use axum::http::{header, HeaderMap, HeaderValue};
 use axum::response::{IntoResponse, Response};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::value::RawValue;
 use utoipa::{IntoParams, ToSchema};
 
 /// Query of `GET /map`.
-#[derive(Debug, Clone, Copy, Deserialize, IntoParams)]
+#[derive(Debug, Clone, Deserialize, IntoParams)]
 #[serde(deny_unknown_fields)]
 #[into_params(parameter_in = Query)]
 pub struct MapQuery {
@@ -35,6 +41,108 @@ pub struct MapQuery {
     #[param(example = 0.458)]
     #[param(minimum = 0.0, maximum = 1.0)]
     pub alpha: Option<f64>,
+    /// The arrays to answer, comma-separated (default: all ten; the names of
+    /// `MapResponse`'s arrays, e.g. `precession_rad,p`). The axes (JSON) or
+    /// the `j`, `u`, `h` columns (Arrow) always come.
+    #[param(example = "precession_rad,p,error_deg_dgc")]
+    pub fields: Option<String>,
+}
+
+/// One array of the map: a value per grid point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MapField {
+    /// Exact `Δφ`.
+    PrecessionRad,
+    /// Exact `P`.
+    P,
+    /// (Papprox).
+    PApprox,
+    /// The period.
+    Period,
+    /// (DulCush) − exact, degrees.
+    ErrorDegDgc,
+    /// (Altform) − exact.
+    ErrorDegAlternative,
+    /// (Optform) − exact.
+    ErrorDegOptimal,
+    /// (delphiEP) − exact.
+    ErrorDegEllipticParabolic,
+    /// Appendix C − exact.
+    ErrorDegAppendixC,
+    /// `p_approx − p`.
+    ErrorPApprox,
+}
+
+impl MapField {
+    /// Every array, in the order of the answer.
+    pub const ALL: [MapField; 10] = [
+        MapField::PrecessionRad,
+        MapField::P,
+        MapField::PApprox,
+        MapField::Period,
+        MapField::ErrorDegDgc,
+        MapField::ErrorDegAlternative,
+        MapField::ErrorDegOptimal,
+        MapField::ErrorDegEllipticParabolic,
+        MapField::ErrorDegAppendixC,
+        MapField::ErrorPApprox,
+    ];
+
+    /// The array's name in both encodings.
+    pub fn name(self) -> &'static str {
+        match self {
+            MapField::PrecessionRad => "precession_rad",
+            MapField::P => "p",
+            MapField::PApprox => "p_approx",
+            MapField::Period => "period",
+            MapField::ErrorDegDgc => "error_deg_dgc",
+            MapField::ErrorDegAlternative => "error_deg_alternative",
+            MapField::ErrorDegOptimal => "error_deg_optimal",
+            MapField::ErrorDegEllipticParabolic => "error_deg_elliptic_parabolic",
+            MapField::ErrorDegAppendixC => "error_deg_appendix_c",
+            MapField::ErrorPApprox => "error_p_approx",
+        }
+    }
+
+    /// The value at a point (`None` where it is undefined).
+    fn value(self, p: &MapPoint) -> Option<f64> {
+        match self {
+            MapField::PrecessionRad => Some(p.precession_rad),
+            MapField::P => Some(p.p),
+            MapField::PApprox => Some(p.p_approx),
+            MapField::Period => p.period,
+            MapField::ErrorDegDgc => Some(p.error_deg_dgc),
+            MapField::ErrorDegAlternative => Some(p.error_deg_alternative),
+            MapField::ErrorDegOptimal => Some(p.error_deg_optimal),
+            MapField::ErrorDegEllipticParabolic => p.error_deg_elliptic_parabolic,
+            MapField::ErrorDegAppendixC => Some(p.error_deg_appendix_c),
+            MapField::ErrorPApprox => Some(p.error_p_approx),
+        }
+    }
+
+    /// The arrays a query's `fields` names (all when absent).
+    fn parse_list(list: Option<&str>) -> Result<Vec<MapField>, ApiError> {
+        let Some(list) = list else {
+            return Ok(MapField::ALL.to_vec());
+        };
+        let fields = list
+            .split(',')
+            .map(|name| {
+                let name = name.trim();
+                MapField::ALL
+                    .into_iter()
+                    .find(|f| f.name() == name)
+                    .ok_or_else(|| {
+                        ApiError::new(
+                            ErrorCode::InvalidQuery,
+                            format!("fields: {name:?} is not an array of the map"),
+                        )
+                        .with_field("fields")
+                    })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(fields)
+    }
 }
 
 /// Where an approximation is worst.
@@ -98,34 +206,44 @@ pub struct MapResponse {
     pub u: Vec<f64>,
     /// Exact `Δφ`, eq. (dphi), radians.
     #[schema(value_type = Vec<Vec<f64>>)]
-    pub precession_rad: Box<RawValue>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub precession_rad: Option<Box<RawValue>>,
     /// Exact `P`, eq. (Pana).
     #[schema(value_type = Vec<Vec<f64>>)]
-    pub p: Box<RawValue>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub p: Option<Box<RawValue>>,
     /// (Papprox).
     #[schema(value_type = Vec<Vec<f64>>)]
-    pub p_approx: Box<RawValue>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub p_approx: Option<Box<RawValue>>,
     /// Period, eq. (Period-T).
     #[schema(value_type = Vec<Vec<Option<f64>>>)]
-    pub period: Box<RawValue>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub period: Option<Box<RawValue>>,
     /// Errors (approximation − exact) in degrees.
     #[schema(value_type = Vec<Vec<f64>>)]
-    pub error_deg_dgc: Box<RawValue>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error_deg_dgc: Option<Box<RawValue>>,
     /// See `error_deg_dgc`.
     #[schema(value_type = Vec<Vec<f64>>)]
-    pub error_deg_alternative: Box<RawValue>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error_deg_alternative: Option<Box<RawValue>>,
     /// See `error_deg_dgc`.
     #[schema(value_type = Vec<Vec<f64>>)]
-    pub error_deg_optimal: Box<RawValue>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error_deg_optimal: Option<Box<RawValue>>,
     /// See `error_deg_dgc`; `null` at `h = 0`, where (delphiEP) diverges.
     #[schema(value_type = Vec<Vec<Option<f64>>>)]
-    pub error_deg_elliptic_parabolic: Box<RawValue>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error_deg_elliptic_parabolic: Option<Box<RawValue>>,
     /// See `error_deg_dgc`.
     #[schema(value_type = Vec<Vec<f64>>)]
-    pub error_deg_appendix_c: Box<RawValue>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error_deg_appendix_c: Option<Box<RawValue>>,
     /// `p_approx − p`.
     #[schema(value_type = Vec<Vec<f64>>)]
-    pub error_p_approx: Box<RawValue>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error_p_approx: Option<Box<RawValue>>,
     /// Summary.
     pub summary: MapSummary,
 }
@@ -156,65 +274,36 @@ fn worst(w: Worst) -> WorstOut {
 }
 
 impl MapResponse {
-    pub fn new(m: &Map) -> MapResponse {
+    /// The answer with the arrays `fields` (rendered side by side: they are
+    /// most of the work of a large response).
+    pub fn new(m: &Map, fields: &[MapField]) -> MapResponse {
         let [dgc, alternative, optimal, ep, appendix_c, worst_p_approx] = m.worst;
-        // The ten arrays are most of the work of a large response (about 40 %
-        // of a 200 × 200 request): render them side by side.
-        let ((precession_rad, p, p_approx), (period, error_deg_dgc, error_deg_alternative)) =
-            rayon::join(
-                || {
-                    let (a, (b, c)) = rayon::join(
-                        || grid(m, |p| p.precession_rad),
-                        || rayon::join(|| grid(m, |p| p.p), || grid(m, |p| p.p_approx)),
-                    );
-                    (a, b, c)
-                },
-                || {
-                    let (a, (b, c)) = rayon::join(
-                        || grid(m, |p| p.period),
-                        || {
-                            rayon::join(
-                                || grid(m, |p| p.error_deg_dgc),
-                                || grid(m, |p| p.error_deg_alternative),
-                            )
-                        },
-                    );
-                    (a, b, c)
-                },
-            );
-        let (
-            (error_deg_optimal, error_deg_elliptic_parabolic),
-            (error_deg_appendix_c, error_p_approx),
-        ) = rayon::join(
-            || {
-                rayon::join(
-                    || grid(m, |p| p.error_deg_optimal),
-                    || grid(m, |p| p.error_deg_elliptic_parabolic),
-                )
-            },
-            || {
-                rayon::join(
-                    || grid(m, |p| p.error_deg_appendix_c),
-                    || grid(m, |p| p.error_p_approx),
-                )
-            },
-        );
+        let mut arrays: Vec<(MapField, Box<RawValue>)> = fields
+            .par_iter()
+            .map(|&f| (f, grid(m, |p| f.value(p))))
+            .collect();
+        let mut take = |field: MapField| {
+            arrays
+                .iter()
+                .position(|(f, _)| *f == field)
+                .map(|i| arrays.swap_remove(i).1)
+        };
         MapResponse {
             n: m.n,
             alpha: m.alpha,
             j: m.j.clone(),
             h_max: m.h_max.clone(),
             u: m.u.clone(),
-            precession_rad,
-            p,
-            p_approx,
-            period,
-            error_deg_dgc,
-            error_deg_alternative,
-            error_deg_optimal,
-            error_deg_elliptic_parabolic,
-            error_deg_appendix_c,
-            error_p_approx,
+            precession_rad: take(MapField::PrecessionRad),
+            p: take(MapField::P),
+            p_approx: take(MapField::PApprox),
+            period: take(MapField::Period),
+            error_deg_dgc: take(MapField::ErrorDegDgc),
+            error_deg_alternative: take(MapField::ErrorDegAlternative),
+            error_deg_optimal: take(MapField::ErrorDegOptimal),
+            error_deg_elliptic_parabolic: take(MapField::ErrorDegEllipticParabolic),
+            error_deg_appendix_c: take(MapField::ErrorDegAppendixC),
+            error_p_approx: take(MapField::ErrorPApprox),
             summary: MapSummary {
                 max_abs_error_deg: MaxErrors {
                     dgc: worst(dgc),
@@ -233,6 +322,49 @@ impl MapResponse {
     }
 }
 
+/// The map as a table of one row per grid point (row-major: every `h` of the
+/// first `j`, then the next): `j`, `u`, `h`, then the arrays `fields`; the
+/// grid's shape, `n`, `alpha` and the summary (as JSON text) in the metadata.
+pub fn map_table(m: &Map, fields: &[MapField], summary: &MapSummary) -> Table {
+    let (nj, nh) = (m.j.len(), m.u.len());
+    let points = nj * nh;
+    let mut j = Vec::with_capacity(points);
+    let mut u = Vec::with_capacity(points);
+    let mut h = Vec::with_capacity(points);
+    for (&ji, &edge) in m.j.iter().zip(&m.h_max) {
+        for &uk in &m.u {
+            j.push(ji);
+            u.push(uk);
+            h.push(uk * edge);
+        }
+    }
+    let mut columns = vec![
+        Column::new("j", Values::Numbers(j)),
+        Column::new("u", Values::Numbers(u)),
+        Column::new("h", Values::Numbers(h)),
+    ];
+    columns.extend(fields.iter().map(|&f| {
+        let values = m
+            .points
+            .iter()
+            .flatten()
+            .map(|p| f.value(p).unwrap_or(f64::NAN))
+            .collect();
+        Column::new(f.name(), Values::Numbers(values))
+    }));
+    let metadata = vec![
+        ("nj".to_string(), nj.to_string()),
+        ("nh".to_string(), nh.to_string()),
+        ("n".to_string(), number_text(m.n)),
+        ("alpha".to_string(), number_text(m.alpha)),
+        (
+            "summary".to_string(),
+            serde_json::to_string(summary).unwrap_or_default(),
+        ),
+    ];
+    Table { columns, metadata }
+}
+
 /// The exact precession, pulsation and the approximations' errors on a grid.
 ///
 /// The grid covers the accessible domain (Figs. NumAna, DgcAna, Pamp): `nj`
@@ -245,7 +377,11 @@ impl MapResponse {
     tag = "map",
     params(MapQuery),
     responses(
-        (status = 200, description = "The grid", body = MapResponse),
+        (status = 200, description = "The grid: JSON arrays `[nj][nh]`, or (when `Accept` prefers it) an Arrow IPC stream of one row per point with columns `j`, `u`, `h` and the arrays, and schema metadata `nj`, `nh`, `n`, `alpha`, `summary` (the JSON summary as text)", content(
+            (MapResponse = "application/json"),
+            (ArrowStream = "application/vnd.apache.arrow.stream"),
+        )),
+        (status = 406, description = "Accept allows neither JSON nor Arrow", body = ErrorBody),
         (status = 422, description = "Grid too large or parameters out of range", body = ErrorBody),
         QueryRejections,
         Unavailable,
@@ -254,44 +390,54 @@ impl MapResponse {
 pub async fn map_get(
     State(state): State<AppState>,
     ApiQuery(query): ApiQuery<MapQuery>,
+    headers: HeaderMap,
 ) -> Result<Response, ApiError> {
+    let encoding = Encoding::accepted(&headers)?;
     let alpha = parse_alpha(query.alpha)?;
     let n = parse_scale(query.n)?;
-    crate::solver::map::check_grid(query.nj, query.nh).map_err(|e| ApiError::invalid("", e))?;
+    let fields = MapField::parse_list(query.fields.as_deref())?;
+    let (nj, nh) = (query.nj, query.nh);
+    crate::solver::map::check_grid(nj, nh).map_err(|e| ApiError::invalid("", e))?;
     let reservation = state
         .responses
-        .reserve(predicted_bytes(query.nj * query.nh), "nj")?;
+        .reserve(predicted_bytes(nj * nh, fields.len() as u64), "nj")?;
     let body = state
         .solver
         .run(move || {
-            let grid = map(n, query.nj, query.nh, alpha)?;
-            let response = MapResponse::new(&grid);
-            drop(grid);
+            let grid = map(n, nj, nh, alpha)?;
+            let response = MapResponse::new(&grid, &[]);
             // Rendered on the blocking pool: tens of MB for the largest grids.
-            serde_json::to_vec(&response).map_err(ApiError::internal)
+            match encoding {
+                Encoding::Json => {
+                    let response = MapResponse::new(&grid, &fields);
+                    drop(grid);
+                    serde_json::to_vec(&response).map_err(ApiError::internal)
+                }
+                Encoding::Arrow => {
+                    let table = map_table(&grid, &fields, &response.summary);
+                    drop(grid);
+                    arrow_ipc::encode(table).map_err(ApiError::internal)
+                }
+            }
         })
         .await?;
     // Tagged here: the held body must not be collected again to hash it.
     let tag = super::caching::etag_of(&body);
     Ok((
         [
-            (
-                header::CONTENT_TYPE,
-                HeaderValue::from_static("application/json"),
-            ),
+            (header::CONTENT_TYPE, encoding.content_type()),
             (header::ETAG, tag),
+            (header::VARY, HeaderValue::from_static("accept")),
         ],
         reservation.hold(body),
     )
         .into_response())
 }
 
-/// Arrays of one value per grid point in the response.
-const ARRAYS_PER_POINT: u64 = 10;
-
 /// Memory a map may take until its body is sent: per point, each array's
 /// JSON text twice (the arrays are rendered, then copied into the body; the
-/// solver's points, about fifteen doubles, are dropped before the copy).
-fn predicted_bytes(points: u64) -> u64 {
-    points * 2 * ARRAYS_PER_POINT * MAX_JSON_NUMBER_BYTES
+/// solver's points, about fifteen doubles, are dropped before the copy). The
+/// Arrow answer (8 bytes a value, and the three coordinates) takes less.
+fn predicted_bytes(points: u64, arrays: u64) -> u64 {
+    points * 2 * arrays.max(3) * MAX_JSON_NUMBER_BYTES
 }

@@ -1,12 +1,15 @@
 //! The HTTP layer: routes, DTOs, errors and the OpenAPI document. Handlers are
 //! thin: extract → validated solver types → solver on the blocking pool → DTO.
 
+pub mod arrow_ipc;
 pub mod blocking;
 pub mod budget;
 pub mod caching;
+pub mod columns;
 pub mod doc_conventions;
 pub mod dto;
 pub mod envelope;
+pub mod envelopes;
 pub mod error;
 pub mod error_code;
 pub mod extract;
@@ -14,6 +17,7 @@ pub mod fault;
 pub mod health;
 pub mod inverse;
 pub mod map;
+pub mod media;
 pub mod metrics;
 pub mod page;
 pub mod physical;
@@ -56,6 +60,10 @@ pub struct AppState {
     pub readiness: health::Readiness,
     /// Bytes of large responses in flight.
     pub responses: budget::ResponseBudget,
+    /// Most states of one `POST /envelopes`.
+    pub max_batch_states: u64,
+    /// Largest body of `POST /envelopes`, in bytes.
+    pub batch_body_limit: usize,
     body_limit: usize,
     request_timeout: Duration,
     cache_max_age: Duration,
@@ -72,6 +80,8 @@ impl AppState {
             limits: settings.trajectory_limits(),
             readiness: health::Readiness::new(),
             responses: budget::ResponseBudget::new(settings.response_budget_bytes),
+            max_batch_states: settings.max_batch_states,
+            batch_body_limit: settings.batch_body_limit,
             body_limit: settings.body_limit,
             request_timeout: settings.request_timeout,
             cache_max_age: settings.cache_max_age,
@@ -123,17 +133,30 @@ fn routes() -> OpenApiRouter<AppState> {
         .routes(routes!(health::readyz))
 }
 
-/// The OpenAPI 3.1 document of the service.
-pub fn openapi() -> utoipa::openapi::OpenApi {
-    routes_and_document().1
+/// The operations whose bodies may be large (`POST /envelopes`): their own
+/// body limit.
+fn batch_routes() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new().routes(routes!(envelopes::envelopes_post))
 }
 
-/// The router and its document, the document's conventions applied once all
-/// operations are in it.
-fn routes_and_document() -> (axum::Router<AppState>, utoipa::openapi::OpenApi) {
+/// The OpenAPI 3.1 document of the service.
+pub fn openapi() -> utoipa::openapi::OpenApi {
+    routes_and_document().2
+}
+
+/// The routers (with the body limit, and with the batch body limit) and
+/// their document, the document's conventions applied once all operations
+/// are in it.
+fn routes_and_document() -> (
+    axum::Router<AppState>,
+    axum::Router<AppState>,
+    utoipa::openapi::OpenApi,
+) {
     let (router, mut api) = routes().split_for_parts();
+    let (batch_router, batch_api) = batch_routes().split_for_parts();
+    api.merge(batch_api);
     utoipa::Modify::modify(&ResponseConventions, &mut api);
-    (router, api)
+    (router, batch_router, api)
 }
 
 /// The OpenAPI document as pretty JSON (the committed `openapi/openapi.json`).
@@ -147,7 +170,7 @@ pub fn openapi_json() -> String {
 /// tower-http layers (request id, trace, panic → 500, JSON error bodies, CORS,
 /// conditional GET, gzip, ETag and caching headers, timeout, body limit).
 pub fn app(state: AppState) -> Router {
-    let (router, api) = routes_and_document();
+    let (router, batch_router, api) = routes_and_document();
     let request_id = HeaderName::from_static("x-request-id");
     let layers = ServiceBuilder::new()
         .layer(SetRequestIdLayer::new(request_id.clone(), MakeRequestUuid))
@@ -177,9 +200,11 @@ pub fn app(state: AppState) -> Router {
         .layer(TimeoutLayer::with_status_code(
             StatusCode::SERVICE_UNAVAILABLE,
             state.request_timeout,
-        ))
-        .layer(RequestBodyLimitLayer::new(state.body_limit));
+        ));
     metrics::init();
+    let batch_router = batch_router
+        .route_layer(axum::middleware::from_fn(metrics::track))
+        .layer(RequestBodyLimitLayer::new(state.batch_body_limit));
     let router = router
         .route("/metrics", axum::routing::get(metrics::render))
         .route_layer(axum::middleware::from_fn(metrics::track));
@@ -192,6 +217,8 @@ pub fn app(state: AppState) -> Router {
         .merge(page::routes())
         .merge(SwaggerUi::new("/docs").url("/openapi.json", api))
         .fallback(error::not_found)
+        .layer(RequestBodyLimitLayer::new(state.body_limit))
+        .merge(batch_router)
         .with_state(state)
         .layer(layers)
 }

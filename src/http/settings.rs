@@ -11,6 +11,13 @@ pub const DEFAULT_SOLVER_SLOTS: u32 = 16;
 pub const DEFAULT_SOLVER_QUEUE: u32 = 64;
 /// Default of [`Settings::body_limit`], in bytes.
 pub const DEFAULT_BODY_LIMIT: usize = 64 * 1024;
+/// Default of [`Settings::max_batch_states`]: a million states, about 24 MB
+/// as Arrow columns.
+pub const DEFAULT_MAX_BATCH_STATES: u64 = 1_000_000;
+/// Default of [`Settings::batch_body_limit`], in bytes: the limit's million
+/// states as Arrow (24 MB) with room, or about 700 000 as JSON; a request at
+/// this size and at the state limit stays within the response budget.
+pub const DEFAULT_BATCH_BODY_LIMIT: usize = 48 * 1024 * 1024;
 /// Default of [`Settings::request_timeout`], in milliseconds.
 pub const DEFAULT_REQUEST_TIMEOUT_MS: u64 = 10_000;
 /// Default of [`Settings::cors_origins`]: any origin.
@@ -30,6 +37,10 @@ pub struct Settings {
     pub solver_queue: usize,
     /// Largest request body, in bytes (larger: 413).
     pub body_limit: usize,
+    /// Most states of one `POST /envelopes` (more: 422 `out_of_range`).
+    pub max_batch_states: u64,
+    /// Largest body of `POST /envelopes`, in bytes (larger: 413).
+    pub batch_body_limit: usize,
     /// Time limit of a request (exceeded: 503 `timeout`); also the budget of
     /// a trajectory's predicted cost.
     pub request_timeout: Duration,
@@ -58,6 +69,8 @@ impl Default for Settings {
             solver_slots: DEFAULT_SOLVER_SLOTS as usize,
             solver_queue: DEFAULT_SOLVER_QUEUE as usize,
             body_limit: DEFAULT_BODY_LIMIT,
+            max_batch_states: DEFAULT_MAX_BATCH_STATES,
+            batch_body_limit: DEFAULT_BATCH_BODY_LIMIT,
             request_timeout: Duration::from_millis(DEFAULT_REQUEST_TIMEOUT_MS),
             cors_origins: DEFAULT_CORS_ORIGINS.to_string(),
             cors_allow_post: false,

@@ -1,0 +1,181 @@
+//! The Arrow IPC stream encoding of a [`Table`] (answers), and the float64
+//! columns of an Arrow IPC stream (requests), with Arrow's own crates
+//! (`arrow-ipc`, `arrow-array`).
+
+use super::columns::{Table, Values};
+use super::error::ApiError;
+use super::error_code::ErrorCode;
+use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch, StringArray};
+use arrow_buffer::{NullBuffer, ScalarBuffer};
+use arrow_ipc::reader::StreamReader;
+use arrow_ipc::writer::StreamWriter;
+use arrow_schema::{ArrowError, DataType, Field, Schema};
+use std::collections::HashMap;
+use std::sync::Arc;
+
+/// The table as an Arrow IPC stream: one record batch, numbers as nullable
+/// `float64` (null where the JSON answer has `null`), labels and text as
+/// nullable `utf8`, the metadata as the schema's.
+pub fn encode(table: Table) -> Result<Vec<u8>, ArrowError> {
+    let mut fields = Vec::with_capacity(table.columns.len());
+    let mut arrays: Vec<ArrayRef> = Vec::with_capacity(table.columns.len());
+    for column in table.columns {
+        let (data_type, array): (DataType, ArrayRef) = match column.values {
+            Values::Numbers(v) => {
+                let valid: Vec<bool> = v.iter().map(|x| x.is_finite()).collect();
+                let nulls = NullBuffer::from(valid);
+                let nulls = (nulls.null_count() > 0).then_some(nulls);
+                let array = Float64Array::new(ScalarBuffer::from(v), nulls);
+                (DataType::Float64, Arc::new(array))
+            }
+            Values::Labels(v) => (DataType::Utf8, Arc::new(StringArray::from(v))),
+            Values::Text(v) => (DataType::Utf8, Arc::new(StringArray::from(v))),
+        };
+        fields.push(Field::new(column.name, data_type, true));
+        arrays.push(array);
+    }
+    let metadata: HashMap<String, String> = table.metadata.into_iter().collect();
+    let schema = Arc::new(Schema::new_with_metadata(fields, metadata));
+    let batch = RecordBatch::try_new(schema.clone(), arrays)?;
+    let mut writer = StreamWriter::try_new(Vec::new(), &schema)?;
+    writer.write(&batch)?;
+    writer.finish()?;
+    writer.into_inner()
+}
+
+/// The columns `names` of an Arrow IPC stream, in that order, concatenated over
+/// its record batches, nulls as NaN (refused, per row, as not finite).
+///
+/// The stream's schema must hold exactly the columns of one of `forms` (each a
+/// list of names), each `float64`; anything else is a 400 `malformed_arrow`
+/// (not a stream) or a 422 `invalid_body` naming the column.
+pub fn decode_columns(
+    body: &[u8],
+    forms: &[&[&'static str]],
+) -> Result<(usize, Vec<Vec<f64>>), ApiError> {
+    // The reader validates what it reads; a panic on a hostile stream would
+    // still be a bug of the reader, answered as a malformed body, not a 500.
+    let read = std::panic::catch_unwind(|| read_batches(body));
+    let (schema, batches) = match read {
+        Ok(result) => result.map_err(malformed)?,
+        Err(_) => {
+            return Err(ApiError::new(
+                ErrorCode::MalformedArrow,
+                "the body could not be read as an Arrow IPC stream",
+            ))
+        }
+    };
+    let names: Vec<&str> = schema.fields().iter().map(|f| f.name().as_str()).collect();
+    let form = forms
+        .iter()
+        .position(|form| form.len() == names.len() && form.iter().all(|n| names.contains(n)))
+        .ok_or_else(|| {
+            let listed = forms
+                .iter()
+                .map(|form| form.join(", "))
+                .collect::<Vec<_>>()
+                .join("; or ");
+            ApiError::new(
+                ErrorCode::InvalidBody,
+                format!(
+                    "the stream's columns are [{}]; expected exactly one set of: {listed}",
+                    names.join(", ")
+                ),
+            )
+        })?;
+    for field in schema.fields() {
+        if field.data_type() != &DataType::Float64 {
+            return Err(ApiError::new(
+                ErrorCode::InvalidBody,
+                format!(
+                    "column {} is {}; every state column must be float64",
+                    field.name(),
+                    field.data_type()
+                ),
+            )
+            .with_field(field.name().clone()));
+        }
+    }
+    let rows: usize = batches.iter().map(RecordBatch::num_rows).sum();
+    let mut columns = Vec::with_capacity(forms[form].len());
+    for name in forms[form] {
+        let mut values = Vec::with_capacity(rows);
+        for batch in &batches {
+            let array = batch
+                .column_by_name(name)
+                .and_then(|a| a.as_any().downcast_ref::<Float64Array>())
+                .ok_or_else(|| ApiError::internal(format!("column {name} vanished")))?;
+            match array.nulls() {
+                None => values.extend_from_slice(array.values()),
+                Some(nulls) => {
+                    values.extend(array.values().iter().zip(nulls.iter()).map(|(&v, valid)| {
+                        if valid {
+                            v
+                        } else {
+                            f64::NAN
+                        }
+                    }))
+                }
+            }
+        }
+        columns.push(values);
+    }
+    Ok((form, columns))
+}
+
+fn read_batches(body: &[u8]) -> Result<(Arc<Schema>, Vec<RecordBatch>), ArrowError> {
+    let reader = StreamReader::try_new(body, None)?;
+    let schema = reader.schema();
+    let batches = reader.collect::<Result<Vec<_>, _>>()?;
+    Ok((schema, batches))
+}
+
+fn malformed(e: ArrowError) -> ApiError {
+    ApiError::new(
+        ErrorCode::MalformedArrow,
+        format!("the body is not a readable Arrow IPC stream: {e}"),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::http::columns::Column;
+
+    #[test]
+    fn a_table_reads_back_through_the_stream_reader() {
+        let table = Table {
+            columns: vec![
+                Column::new("n", Values::Numbers(vec![1.0, 2.0, f64::NAN])),
+                Column::new("j", Values::Numbers(vec![0.5, -0.25, 0.0])),
+                Column::new("h", Values::Numbers(vec![0.0, 1e-300, 3.0])),
+            ],
+            metadata: vec![("rows".into(), "3".into())],
+        };
+        let bytes = encode(table).expect("encode");
+        let (form, columns) = decode_columns(&bytes, &[&["a"], &["h", "n", "j"]]).expect("decode");
+        assert_eq!(form, 1);
+        assert_eq!(columns[0], vec![0.0, 1e-300, 3.0]);
+        assert_eq!(columns[1][..2], [1.0, 2.0]);
+        assert!(columns[1][2].is_nan());
+    }
+
+    #[test]
+    fn other_bodies_are_refused_with_the_reason() {
+        let err = decode_columns(b"{\"n\": [1]}", &[&["n"]]).expect_err("not arrow");
+        assert_eq!(err.code, ErrorCode::MalformedArrow);
+        let table = Table {
+            columns: vec![Column::new("x", Values::Numbers(vec![1.0]))],
+            metadata: vec![],
+        };
+        let bytes = encode(table).expect("encode");
+        let err = decode_columns(&bytes, &[&["n"]]).expect_err("wrong columns");
+        assert_eq!(err.code, ErrorCode::InvalidBody);
+        let text = Table {
+            columns: vec![Column::new("n", Values::Labels(vec![Some("1")]))],
+            metadata: vec![],
+        };
+        let err = decode_columns(&encode(text).expect("encode"), &[&["n"]]).expect_err("utf8");
+        assert_eq!(err.field.as_deref(), Some("n"));
+    }
+}

@@ -1,0 +1,178 @@
+//! A table of named columns, the one shape of the column answers
+//! (`POST /envelopes`, the Arrow form of `GET /map`), and its JSON encoding;
+//! [`super::arrow_ipc`] is its Arrow encoding. Both encode the same columns,
+//! so the two answers of a request hold the same values.
+
+/// A column's values.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Values {
+    /// Numbers; NaN marks a row without a value (sent as `null`), which no
+    /// value of the service is.
+    Numbers(Vec<f64>),
+    /// Names from a fixed set (regimes, error codes); `None` is `null`.
+    Labels(Vec<Option<&'static str>>),
+    /// Free text (error messages); `None` is `null`.
+    Text(Vec<Option<String>>),
+}
+
+impl Values {
+    /// Rows of the column.
+    pub fn len(&self) -> usize {
+        match self {
+            Values::Numbers(v) => v.len(),
+            Values::Labels(v) => v.len(),
+            Values::Text(v) => v.len(),
+        }
+    }
+
+    /// Whether the column has no rows.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Bytes the column's JSON text takes at most, per row.
+    fn json_bytes_per_row(&self) -> usize {
+        match self {
+            // `-1.2345678901234567e-100,`
+            Values::Numbers(_) => 25,
+            Values::Labels(_) => 28,
+            Values::Text(v) => {
+                let longest = v.iter().flatten().map(String::len).max().unwrap_or(0);
+                // Escapes at most double a message; most rows are `null,`.
+                2 * longest + 8
+            }
+        }
+    }
+}
+
+/// A named column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Column {
+    /// The column's name in both encodings.
+    pub name: String,
+    /// Its values.
+    pub values: Values,
+}
+
+impl Column {
+    /// A column of `values` named `name`.
+    pub fn new(name: impl Into<String>, values: Values) -> Column {
+        Column {
+            name: name.into(),
+            values,
+        }
+    }
+}
+
+/// Columns of equal length and the table's metadata (key/value text: Arrow's
+/// schema metadata; the JSON answers carry the same facts as their own keys).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Table {
+    /// The columns, in order.
+    pub columns: Vec<Column>,
+    /// Schema metadata of the Arrow encoding.
+    pub metadata: Vec<(String, String)>,
+}
+
+impl Table {
+    /// Rows of the table.
+    pub fn rows(&self) -> usize {
+        self.columns.first().map_or(0, |c| c.values.len())
+    }
+
+    /// An upper bound of the bytes of [`Table::write_json_columns`].
+    pub fn json_bytes_bound(&self) -> usize {
+        let per_row: usize = self
+            .columns
+            .iter()
+            .map(|c| c.values.json_bytes_per_row())
+            .sum();
+        per_row.saturating_mul(self.rows()) + 64 * self.columns.len() + 2
+    }
+
+    /// The columns as one JSON object, `{"name": [v, …], …}`, numbers in the
+    /// shortest form that reads back as the same double (`ryu`, as
+    /// `serde_json` writes them), `null` where a row has no value.
+    pub fn write_json_columns(&self, out: &mut Vec<u8>) {
+        out.push(b'{');
+        for (c, column) in self.columns.iter().enumerate() {
+            if c > 0 {
+                out.push(b',');
+            }
+            write_json_string(out, &column.name);
+            out.extend_from_slice(b":[");
+            match &column.values {
+                Values::Numbers(v) => {
+                    let mut buffer = ryu::Buffer::new();
+                    for (i, x) in v.iter().enumerate() {
+                        if i > 0 {
+                            out.push(b',');
+                        }
+                        if x.is_finite() {
+                            out.extend_from_slice(buffer.format_finite(*x).as_bytes());
+                        } else {
+                            out.extend_from_slice(b"null");
+                        }
+                    }
+                }
+                Values::Labels(v) => write_json_strings(out, v.iter().map(|s| s.as_deref())),
+                Values::Text(v) => write_json_strings(out, v.iter().map(|s| s.as_deref())),
+            }
+            out.push(b']');
+        }
+        out.push(b'}');
+    }
+}
+
+fn write_json_strings<'a>(out: &mut Vec<u8>, values: impl Iterator<Item = Option<&'a str>>) {
+    for (i, value) in values.enumerate() {
+        if i > 0 {
+            out.push(b',');
+        }
+        match value {
+            Some(s) => write_json_string(out, s),
+            None => out.extend_from_slice(b"null"),
+        }
+    }
+}
+
+/// A JSON string literal, escaped by `serde_json`.
+fn write_json_string(out: &mut Vec<u8>, s: &str) {
+    // Writing a `&str` into a `Vec` cannot fail.
+    let _ = serde_json::to_writer(&mut *out, s);
+}
+
+/// `ryu`'s text of a finite double, for metadata values.
+pub fn number_text(x: f64) -> String {
+    ryu::Buffer::new().format(x).to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn json_columns_read_back_as_the_same_values() {
+        let table = Table {
+            columns: vec![
+                Column::new("x", Values::Numbers(vec![0.1, f64::NAN, -2.5e-300, 1.0])),
+                Column::new(
+                    "r",
+                    Values::Labels(vec![Some("cup"), None, Some("cap"), None]),
+                ),
+                Column::new(
+                    "e",
+                    Values::Text(vec![None, Some("h \"quoted\"\n".into()), None, None]),
+                ),
+            ],
+            metadata: vec![],
+        };
+        let mut out = Vec::new();
+        table.write_json_columns(&mut out);
+        assert!(out.len() <= table.json_bytes_bound());
+        let value: serde_json::Value = serde_json::from_slice(&out).expect("JSON");
+        assert_eq!(value["x"], serde_json::json!([0.1, null, -2.5e-300, 1.0]));
+        assert_eq!(value["r"], serde_json::json!(["cup", null, "cap", null]));
+        assert_eq!(value["e"][1], "h \"quoted\"\n");
+    }
+}
