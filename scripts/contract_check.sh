@@ -8,7 +8,10 @@
 #      alternatives and the service accept and refuse the same bodies;
 #   4. openapi-typescript generates types from it, and
 #      tests/clients/typescript/call_every_operation.ts (openapi-fetch) passes
-#      tsc --strict and then calls every operation.
+#      tsc --strict and then calls every operation;
+#   5. tests/clients/python/arrow_batch.py (pyarrow, pinned) posts Arrow batches to
+#      POST /envelopes and reads GET /map as Arrow, comparing with the JSON answers
+#      and with the single-state endpoints.
 #
 #     bash scripts/contract_check.sh      # about a minute once the tools are installed
 #
@@ -25,6 +28,9 @@ if [ ! -x "$venv/bin/openapi-python-client" ] || [ ! -x "$venv/bin/openapi-spec-
   python3 -m venv "$venv"
   "$venv/bin/pip" install -q --disable-pip-version-check \
     "openapi-spec-validator==0.9.0" "openapi-python-client==0.29.1" "jsonschema==4.26.0"
+fi
+if ! "$venv/bin/python" -c 'import pyarrow' 2>/dev/null; then
+  "$venv/bin/pip" install -q --disable-pip-version-check -r tests/clients/python/requirements-arrow.txt
 fi
 (cd "$ts" && npm ci --no-audit --no-fund --loglevel=error)
 mkdir -p "$work"
@@ -73,6 +79,9 @@ rm -rf "$ts/generated" "$ts/dist"
 "$ts/node_modules/.bin/openapi-typescript" "$work/openapi.json" -o "$ts/generated/schema.d.ts"
 "$ts/node_modules/.bin/tsc" -p "$ts/tsconfig.json" --strict
 node "$ts/dist/call_every_operation.js" "$base"
+
+step "Arrow IPC in and out with pyarrow: POST /envelopes, GET /map"
+"$venv/bin/python" tests/clients/python/arrow_batch.py --base "$base"
 
 if grep -q "ERROR" "$log"; then
   echo "the service logged errors during the contract checks:" >&2

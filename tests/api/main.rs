@@ -5,6 +5,7 @@ mod admission;
 mod budget;
 mod caching;
 mod envelope;
+mod envelopes;
 mod error_mapping;
 mod errors;
 mod get_forms;

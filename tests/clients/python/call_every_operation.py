@@ -37,6 +37,9 @@ from swinging_spring_client.models import (
     AmplitudesDto,
     ComplexDto,
     EnvelopeResponse,
+    EnvelopesFromAmplitudes,
+    EnvelopesFromInvariants,
+    EnvelopesResponse,
     ErrorBody,
     Health,
     InitialAmplitudes,
@@ -361,6 +364,21 @@ def _(api: Any, client: Client) -> None:
     if ok is not None and abs(ok.achieved.precession_deg - 30.0) > 1e-9:
         fail("get_inverse", f"achieved.precession_deg = {ok.achieved.precession_deg}, asked 30")
     expect_error("get_inverse", api.sync_detailed(client=client, n=1.0, p=1.5, precession_deg=30.0), 422, "p")
+
+
+@calls("post_envelopes")
+def _(api: Any, client: Client) -> None:
+    body = EnvelopesFromInvariants(n=[1.0, 1.0, 2.0], j=[0.3, 0.5, -1.0], h=[0.05, 0.2, 0.1])
+    ok = expect_ok("post_envelopes", api.sync_detailed(client=client, body=body), EnvelopesResponse)
+    if ok is not None:
+        if ok.rows != 3 or ok.columns.error[1] != "outside_accessible_domain" or ok.summary.failed != 1:
+            fail("post_envelopes", f"rows {ok.rows}, errors {ok.columns.error}, failed {ok.summary.failed}")
+        if ok.columns.precession_rad[0] != 1.1482201506746421:
+            fail("post_envelopes", f"precession_rad[0] = {ok.columns.precession_rad[0]}, /envelope says 1.1482201506746421")
+    amplitudes = EnvelopesFromAmplitudes(a_re=[0.6], a_im=[0.0], b_re=[0.3], b_im=[0.1], c_re=[0.2], c_im=[-0.1])
+    expect_ok("post_envelopes", api.sync_detailed(client=client, body=amplitudes), EnvelopesResponse)
+    ragged = EnvelopesFromInvariants(n=[1.0, 1.0], j=[0.3], h=[0.05, 0.1])
+    expect_error("post_envelopes", api.sync_detailed(client=client, body=ragged), 422, "j")
 
 
 @calls("get_map")

@@ -18,6 +18,9 @@ type ErrorBody = components["schemas"]["ErrorBody"];
 
 const base = (process.argv[2] ?? "").replace(/\/$/, "");
 const client = createClient<paths>({ baseUrl: base });
+// The column answers (/envelopes, /map) are JSON or Arrow: this client's types
+// are those of their JSON form.
+const jsonClient = createClient<paths, "application/json">({ baseUrl: base });
 const failures: string[] = [];
 
 function fail(op: OperationId | string, what: string): void {
@@ -161,10 +164,23 @@ const calls: Record<OperationId, () => Promise<void>> = {
     const bad = await client.GET("/inverse", { params: { query: { n: 1, p: 1.5, precession_deg: 30 } } });
     expectError("get_inverse", bad, 422, "p");
   },
+  async post_envelopes() {
+    const body = { n: [1, 1, 2], j: [0.3, 0.5, -1], h: [0.05, 0.2, 0.1], fields: ["p" as const, "period" as const, "precession_rad" as const, "regime" as const] };
+    const ok = expectOk("post_envelopes", await jsonClient.POST("/envelopes", { body }));
+    if (ok) {
+      if (ok.rows !== 3 || ok.columns.error[1] !== "outside_accessible_domain" || ok.summary.failed !== 1) {
+        fail("post_envelopes", `rows ${ok.rows}, errors ${JSON.stringify(ok.columns.error)}, failed ${ok.summary.failed}`);
+      }
+      near("post_envelopes", "columns.precession_rad[0]", ok.columns.precession_rad?.[0], 1.1482201506746421);
+      if (ok.columns.regime?.[2] !== "pulsating") fail("post_envelopes", `regime ${JSON.stringify(ok.columns.regime)}`);
+    }
+    const bad = await jsonClient.POST("/envelopes", { body: { n: [1, 1], j: [0.3], h: [0.05, 0.1] } });
+    expectError("post_envelopes", bad, 422, "j");
+  },
   async get_map() {
-    const ok = expectOk("get_map", await client.GET("/map", { params: { query: { n: 1, nj: 6, nh: 5 } } }));
+    const ok = expectOk("get_map", await jsonClient.GET("/map", { params: { query: { n: 1, nj: 6, nh: 5 } } }));
     if (ok && (ok.u.length !== 5 || !isNumber(ok.summary.best_alpha?.alpha))) fail("get_map", "no u grid or best alpha");
-    const bad = await client.GET("/map", { params: { query: { n: 1, nj: 1000, nh: 1000 } } });
+    const bad = await jsonClient.GET("/map", { params: { query: { n: 1, nj: 1000, nh: 1000 } } });
     expectError("get_map", bad, 422, "nj");
   },
   async plot_bloom_svg() {
