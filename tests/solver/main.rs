@@ -1,6 +1,7 @@
 //! Solver tests: reference table, numerical integration, properties.
 
 mod approximations;
+mod batch;
 mod dop853;
 mod exact_forms;
 mod figures;
