@@ -11,7 +11,7 @@
 #      tsc --strict and then calls every operation;
 #   5. tests/clients/python/arrow_batch.py (pyarrow, pinned) posts Arrow batches to
 #      POST /envelopes and reads GET /map as Arrow, comparing with the JSON answers
-#      and with the single-state endpoints.
+#      and with the single-state endpoints, and runs the README's Python example.
 #
 #     bash scripts/contract_check.sh      # about a minute once the tools are installed
 #
@@ -29,7 +29,7 @@ if [ ! -x "$venv/bin/openapi-python-client" ] || [ ! -x "$venv/bin/openapi-spec-
   "$venv/bin/pip" install -q --disable-pip-version-check \
     "openapi-spec-validator==0.9.0" "openapi-python-client==0.29.1" "jsonschema==4.26.0"
 fi
-if ! "$venv/bin/python" -c 'import pyarrow' 2>/dev/null; then
+if ! "$venv/bin/python" -c 'import pyarrow, pandas' 2>/dev/null; then
   "$venv/bin/pip" install -q --disable-pip-version-check -r tests/clients/python/requirements-arrow.txt
 fi
 (cd "$ts" && npm ci --no-audit --no-fund --loglevel=error)

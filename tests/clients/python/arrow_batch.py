@@ -512,6 +512,37 @@ def section_refusals():
     return "refusals: %s" % ", ".join(seen)
 
 
+def section_readme() -> str:
+    """The README's Python example (Arrow -> pandas), run as written against BASE."""
+    import pathlib
+    import re
+
+    readme = (pathlib.Path(__file__).resolve().parents[3] / "README.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"```python\n(.*?)```", readme, re.S)
+    block = next((b for b in blocks if "/envelopes" in b), None)
+    if block is None:
+        raise Fatal("README.md has no Python example of POST /envelopes")
+    lines = [line for line in block.splitlines() if line.strip()]
+    R.check(len(lines) <= 5, "the README's example is %d lines, not five" % len(lines))
+    scope: dict = {}
+    exec(block.replace("http://127.0.0.1:8080", BASE), scope)
+    df = scope.get("df")
+    if df is None:
+        raise Fatal("the README's example made no `df`")
+    R.check(list(df.columns) == ["p", "period", "precession_deg", "regime", "error", "error_detail"],
+            "README example: columns %s" % list(df.columns))
+    body = json.dumps({"n": [1, 1, 2], "j": [0.3, 0.5, -1], "h": [0.05, 0.2, 0.1],
+                       "fields": ["p", "period", "precession_deg", "regime"]}).encode()
+    st, _, raw = http("POST", "/envelopes", body, {"Content-Type": "application/json"})
+    if st != 200:
+        raise Fatal("JSON twin of the README example: %d" % st)
+    cols = json.loads(raw)["columns"]
+    for name in ("p", "period", "precession_deg", "regime", "error"):
+        got = [None if (v is None or v != v) else v for v in df[name].tolist()]
+        R.check(got == cols[name], "README example: %s %r vs JSON %r" % (name, got, cols[name]))
+    return "readme: the Python example gives a %d x %d DataFrame equal to the JSON answer" % df.shape
+
+
 def main() -> int:
     global BASE
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -527,7 +558,8 @@ def main() -> int:
     rng = random.Random(args.seed)
     done = []
     for name, fn in (("invariants", lambda: section_invariants(rng)), ("amplitudes", lambda: section_amplitudes(rng)),
-                     ("alpha", lambda: section_alpha(rng)), ("map", section_map), ("refusals", section_refusals)):
+                     ("alpha", lambda: section_alpha(rng)), ("map", section_map), ("refusals", section_refusals),
+                     ("readme", section_readme)):
         R.section = name
         try:
             done.append(fn())
