@@ -43,8 +43,10 @@ const MAX_STEPS: usize = 40;
 /// transformation of Bulirsch (1969).
 ///
 /// # Accuracy
-/// `K`: within 1.9 ε relative of `tests/data/jacobi_reference.csv` (`m` from
-/// 0 to `1 − 2⁻⁴⁰`; measured in `tests/elliptic/`, which allows 4 ε). Each
+/// `K`: within 0.97 ε relative of `tests/data/jacobi_reference.csv` (11
+/// parameters, `m` from 0 to `1 − 2⁻⁴⁰`; measured worst at `m = 0.999999`, as
+/// [`super::complete_k`]'s; `tests/elliptic/jacobi_table.rs` allows 4 ε), and
+/// within 4 ε of `R_F`'s from `mc = 1` to `10⁻⁶⁰` (a unit test). Each
 /// `λ Π` equals `ellip::cel`'s (a unit test checks the bits), whose accuracy
 /// in eq. (dphi) [`super::lambda_pi`] states.
 ///

@@ -2,8 +2,10 @@
 //! (mpmath at 50 digits).
 
 use crate::table::{parse, report, Row, Worst};
-use crate::tolerances::{ULPS_AM, ULPS_F, ULPS_K, ULPS_SN_CN_DN};
-use swinging_spring::elliptic::{complete_k, incomplete_f, JacobiElliptic};
+use crate::tolerances::{ULPS_AM, ULPS_F, ULPS_K, ULPS_K_AGM, ULPS_SN_CN_DN};
+use swinging_spring::elliptic::{
+    complete_k, complete_k_and_lambda_pi, incomplete_f, JacobiElliptic,
+};
 
 /// Error in units of ε relative to `want` (with a floor of ε for values at a zero).
 fn ulps(got: f64, want: f64) -> f64 {
@@ -61,6 +63,7 @@ fn complete_k_and_the_quarter_period_match_the_reference_table() {
     let mut checks = [
         Worst::new("complete_k (ulps)", ULPS_K),
         Worst::new("quarter_period (ulps)", ULPS_K),
+        Worst::new("complete_k_and_lambda_pi K (ulps)", ULPS_K_AGM),
     ];
     let mut found = 0;
     for row in &table() {
@@ -74,6 +77,8 @@ fn complete_k_and_the_quarter_period_match_the_reference_table() {
         let k = complete_k(1.0 - m).expect("K");
         checks[0].record(&label, ulps(k, u), k, u);
         checks[1].record(&label, ulps(f.quarter_period(), u), f.quarter_period(), u);
+        let (k_agm, []) = complete_k_and_lambda_pi(1.0 - m, [], []).expect("K");
+        checks[2].record(&label, ulps(k_agm, u), k_agm, u);
     }
     assert_eq!(found, 11, "one row at u = K(m) for each parameter");
     report(&checks);

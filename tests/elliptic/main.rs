@@ -19,6 +19,9 @@ mod tolerances {
     /// `K(m)`, relative in units of ε, against the double nearest the
     /// table's `K` (measured: within 1 ulp of it).
     pub const ULPS_K: f64 = 2.0;
+    /// `K(m)` by the AGM of the Gauss transformation
+    /// (`complete_k_and_lambda_pi`, the envelope's path), relative in units of ε.
+    pub const ULPS_K_AGM: f64 = 4.0;
     /// `F(φ | m)`, relative in units of ε, with `φ` from the table's rounded
     /// `sn`, `cn` (measured: ≤ 1.5 ε).
     pub const ULPS_F: f64 = 4.0;
