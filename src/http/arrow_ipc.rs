@@ -2,7 +2,7 @@
 //! columns of an Arrow IPC stream (requests), with Arrow's own crates
 //! (`arrow-ipc`, `arrow-array`).
 
-use super::columns::{Table, Values};
+use super::columns::{sparse_rows, Table, Values};
 use super::error::ApiError;
 use super::error_code::ErrorCode;
 use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch, StringArray};
@@ -29,7 +29,10 @@ pub fn encode(table: Table) -> Result<Vec<u8>, ArrowError> {
                 (DataType::Float64, Arc::new(array))
             }
             Values::Labels(v) => (DataType::Utf8, Arc::new(StringArray::from(v))),
-            Values::Text(v) => (DataType::Utf8, Arc::new(StringArray::from(v))),
+            Values::Sparse { rows, entries } => (
+                DataType::Utf8,
+                Arc::new(StringArray::from_iter(sparse_rows(rows, &entries))),
+            ),
         };
         fields.push(Field::new(column.name, data_type, true));
         arrays.push(array);

@@ -64,7 +64,7 @@ impl ResponseBudget {
             return Err(ApiError::new(
                 ErrorCode::OutOfRange,
                 format!(
-                    "the response would take about {} MB, more than this server's budget for responses in flight ({} MB): ask for fewer samples or points",
+                    "the response would take about {} MB, more than this server's budget for responses in flight ({} MB): ask for fewer samples, points, states or fields, or for Arrow instead of JSON",
                     bytes.div_ceil(1_000_000),
                     self.total_bytes() / 1_000_000
                 ),

@@ -11,8 +11,15 @@ pub enum Values {
     Numbers(Vec<f64>),
     /// Names from a fixed set (regimes, error codes); `None` is `null`.
     Labels(Vec<Option<&'static str>>),
-    /// Free text (error messages); `None` is `null`.
-    Text(Vec<Option<String>>),
+    /// Text in a few rows (the errors of a batch's failed rows), `null` in
+    /// every other: `rows` rows, the `(row, text)` entries in increasing row
+    /// order. Kept apart so that a million fine rows cost nothing here.
+    Sparse {
+        /// Rows of the column.
+        rows: usize,
+        /// The rows that have text, in increasing order, and their text.
+        entries: Vec<(usize, String)>,
+    },
 }
 
 impl Values {
@@ -21,7 +28,7 @@ impl Values {
         match self {
             Values::Numbers(v) => v.len(),
             Values::Labels(v) => v.len(),
-            Values::Text(v) => v.len(),
+            Values::Sparse { rows, .. } => *rows,
         }
     }
 
@@ -30,16 +37,16 @@ impl Values {
         self.len() == 0
     }
 
-    /// Bytes the column's JSON text takes at most, per row.
-    fn json_bytes_per_row(&self) -> usize {
+    /// Bytes the column's JSON text takes at most.
+    fn json_bytes(&self) -> usize {
         match self {
             // `-1.2345678901234567e-100,`
-            Values::Numbers(_) => 25,
-            Values::Labels(_) => 28,
-            Values::Text(v) => {
-                let longest = v.iter().flatten().map(String::len).max().unwrap_or(0);
-                // Escapes at most double a message; most rows are `null,`.
-                2 * longest + 8
+            Values::Numbers(v) => 25 * v.len(),
+            Values::Labels(v) => 28 * v.len(),
+            // `null,` in most rows; escapes at most double a text (`\uXXXX`
+            // is 6 bytes for 1, but the messages are printable text).
+            Values::Sparse { rows, entries } => {
+                5 * rows + entries.iter().map(|(_, t)| 2 * t.len() + 2).sum::<usize>()
             }
         }
     }
@@ -82,12 +89,8 @@ impl Table {
 
     /// An upper bound of the bytes of [`Table::write_json_columns`].
     pub fn json_bytes_bound(&self) -> usize {
-        let per_row: usize = self
-            .columns
-            .iter()
-            .map(|c| c.values.json_bytes_per_row())
-            .sum();
-        per_row.saturating_mul(self.rows()) + 64 * self.columns.len() + 2
+        let values: usize = self.columns.iter().map(|c| c.values.json_bytes()).sum();
+        values + 64 * self.columns.len() + 2
     }
 
     /// The columns as one JSON object, `{"name": [v, …], …}`, numbers in the
@@ -115,13 +118,27 @@ impl Table {
                         }
                     }
                 }
-                Values::Labels(v) => write_json_strings(out, v.iter().map(|s| s.as_deref())),
-                Values::Text(v) => write_json_strings(out, v.iter().map(|s| s.as_deref())),
+                Values::Labels(v) => write_json_strings(out, v.iter().copied()),
+                Values::Sparse { rows, entries } => {
+                    write_json_strings(out, sparse_rows(*rows, entries))
+                }
             }
             out.push(b']');
         }
         out.push(b'}');
     }
+}
+
+/// Every row of a sparse column: its text or `None`.
+pub fn sparse_rows(rows: usize, entries: &[(usize, String)]) -> impl Iterator<Item = Option<&str>> {
+    let mut next = entries.iter().peekable();
+    (0..rows).map(move |row| match next.peek() {
+        Some((at, text)) if *at == row => {
+            next.next();
+            Some(text.as_str())
+        }
+        _ => None,
+    })
 }
 
 fn write_json_strings<'a>(out: &mut Vec<u8>, values: impl Iterator<Item = Option<&'a str>>) {
@@ -162,7 +179,10 @@ mod tests {
                 ),
                 Column::new(
                     "e",
-                    Values::Text(vec![None, Some("h \"quoted\"\n".into()), None, None]),
+                    Values::Sparse {
+                        rows: 4,
+                        entries: vec![(1, "h \"quoted\"\n".into()), (3, "last".into())],
+                    },
                 ),
             ],
             metadata: vec![],
@@ -173,6 +193,9 @@ mod tests {
         let value: serde_json::Value = serde_json::from_slice(&out).expect("JSON");
         assert_eq!(value["x"], serde_json::json!([0.1, null, -2.5e-300, 1.0]));
         assert_eq!(value["r"], serde_json::json!(["cup", null, "cap", null]));
-        assert_eq!(value["e"][1], "h \"quoted\"\n");
+        assert_eq!(
+            value["e"],
+            serde_json::json!([null, "h \"quoted\"\n", null, "last"])
+        );
     }
 }

@@ -534,28 +534,44 @@ fn parse(
     })
 }
 
-/// Bytes an answer of `rows` rows and these fields may take until it is sent:
-/// the solver's columns, the table, the encoded body (JSON text is the
-/// larger), and the state columns still held while the answer is built.
-fn predicted_bytes(rows: usize, fields: usize, state_columns: usize) -> u64 {
-    const PER_VALUE: u64 = 8 + 8 + 25; // solver column, table column, JSON text
-    const PER_ROW: u64 = 16; // the error columns' nulls, in both encodings
-    let rows = rows as u64;
-    rows * (fields as u64 * PER_VALUE + PER_ROW + state_columns as u64 * 8)
+/// Bytes a batch of `rows` rows may take at its peak: while it is computed,
+/// the state columns and the solver's columns; while it is encoded, the
+/// solver's columns (numbers move into the table; regimes become labels of 16
+/// bytes) and the encoded answer (JSON text at most 25 bytes a number and 28
+/// a label, Arrow 8 and 24; `null` errors 12 and 9). The failed rows' messages
+/// come on top (about 100 bytes each).
+fn predicted_bytes(
+    rows: usize,
+    fields: &[EnvelopeField],
+    state_columns: usize,
+    encoding: Encoding,
+) -> u64 {
+    let labels = fields
+        .iter()
+        .filter(|f| **f == EnvelopeField::Regime)
+        .count() as u64;
+    let numbers = fields.len() as u64 - labels;
+    let (per_number, per_label, per_errors) = match encoding {
+        Encoding::Json => (25, 28, 12),
+        Encoding::Arrow => (8, 24, 9),
+    };
+    let computing = state_columns as u64 * 8 + numbers * 8 + labels;
+    let encoding = numbers * (8 + per_number) + labels * (16 + per_label) + per_errors;
+    rows as u64 * computing.max(encoding)
 }
 
 /// The batch as a table: the fields, then `error` and `error_detail`.
 fn table(batch: Batch, fields: &[EnvelopeField]) -> Table {
     let rows = batch.rows;
     let mut columns: Vec<Column> = Vec::with_capacity(fields.len() + 2);
-    let mut codes: BTreeMap<String, u64> = BTreeMap::new();
-    let mut error = vec![None; rows];
-    let mut detail = vec![None; rows];
+    let mut codes: BTreeMap<&'static str, u64> = BTreeMap::new();
+    let mut error = Vec::with_capacity(batch.failures.len());
+    let mut detail = Vec::with_capacity(batch.failures.len());
     for (row, failure) in batch.failures {
         let api: ApiError = failure.into();
-        *codes.entry(api.code.as_str().to_string()).or_default() += 1;
-        error[row] = Some(api.code.as_str());
-        detail[row] = Some(api.message);
+        *codes.entry(api.code.as_str()).or_default() += 1;
+        error.push((row, api.code.as_str().to_string()));
+        detail.push((row, api.message));
     }
     for (&field, column) in fields.iter().zip(batch.columns) {
         let values = match column {
@@ -574,8 +590,20 @@ fn table(batch: Batch, fields: &[EnvelopeField]) -> Table {
         columns.push(Column::new(field.name(), values));
     }
     let failed: u64 = codes.values().sum();
-    columns.push(Column::new("error", Values::Labels(error)));
-    columns.push(Column::new("error_detail", Values::Text(detail)));
+    columns.push(Column::new(
+        "error",
+        Values::Sparse {
+            rows,
+            entries: error,
+        },
+    ));
+    columns.push(Column::new(
+        "error_detail",
+        Values::Sparse {
+            rows,
+            entries: detail,
+        },
+    ));
     let mut metadata = vec![
         ("rows".to_string(), rows.to_string()),
         ("ok".to_string(), (rows as u64 - failed).to_string()),
@@ -727,7 +755,7 @@ pub async fn envelopes_post(
             drop(body_reservation);
             let rows = parsed.columns.first().map_or(0, Vec::len);
             let mut reservation: Reservation = budget.reserve(
-                predicted_bytes(rows, parsed.fields.len(), parsed.columns.len()),
+                predicted_bytes(rows, &parsed.fields, parsed.columns.len(), answer_encoding),
                 "fields",
             )?;
             let quantities: Vec<Quantity> = parsed.fields.iter().map(|f| f.quantity()).collect();
