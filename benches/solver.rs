@@ -3,6 +3,7 @@
 //! Run: `cargo bench --bench solver`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use swinging_spring::solver::batch::{envelopes, Quantity, StateColumns};
 use swinging_spring::solver::cubic::{roots, Reduced};
 use swinging_spring::solver::envelope::EnvelopeCore;
 use swinging_spring::solver::precession::jacobi::{modulus_and_precession, Modulus};
@@ -61,6 +62,33 @@ fn bench(c: &mut Criterion) {
             black_box(sum)
         })
     });
+    // The batch kernel of `POST /envelopes` on the 400 × 250 grid of
+    // `benches/peer/batch_peer.py`, core fields, rayon on every core.
+    let (mut bn, mut bj, mut bh) = (vec![], vec![], vec![]);
+    for i in 0..400 {
+        let j = f64::from(i + 1) / 401.0;
+        let edge = h_max(1.0, j);
+        for k in 0..250 {
+            bn.push(1.0);
+            bj.push(j);
+            bh.push(f64::from(k) / 249.0 * edge);
+        }
+    }
+    let core = [
+        Quantity::P,
+        Quantity::Period,
+        Quantity::PrecessionRad,
+        Quantity::Regime,
+    ];
+    c.bench_function(
+        "batch envelopes 100 000 states, core fields, all cores",
+        |b| {
+            b.iter(|| {
+                let states = StateColumns::Invariants([&bn, &bj, &bh]);
+                black_box(envelopes(black_box(states), &core, Alpha::default()))
+            })
+        },
+    );
     let reduced: Vec<Reduced> = states.iter().map(Reduced::new).collect();
     c.bench_function("roots of the cubic", |b| {
         let mut i = 0;

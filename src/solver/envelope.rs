@@ -164,6 +164,10 @@ impl EnvelopeCore {
     }
 
     /// `ω_P = √2 (N²+3J²)^{1/4}`, eq. (pulsefreq).
+    ///
+    /// Not inlined: where a caller chooses among quantities by a `match`,
+    /// the compiler would otherwise evaluate this `powf` for every one.
+    #[inline(never)]
     pub fn ep_frequency(&self) -> f64 {
         let r = &self.reduced;
         SQRT_2 * (r.n * r.n + 3.0 * r.j * r.j).powf(0.25) / self.time_scale()
