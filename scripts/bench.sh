@@ -3,7 +3,7 @@
 # with wrk against a release build, and the service's peak memory; prints a table
 # of the numbers and ratios against the targets of BENCHMARKS.md.
 #
-#     bash scripts/bench.sh            # about 4 minutes on the 2-core VM
+#     bash scripts/bench.sh            # about 6 minutes on the 2-core VM
 #     DURATION=10 bash scripts/bench.sh  # seconds per wrk run (default 5)
 #
 # Needs: the Rust toolchain, python3 (a venv with benches/peer/requirements.txt is
@@ -43,6 +43,7 @@ envelope_ns=$(criterion_median "envelope (roots, P, T, dphi, approximations), pe
 jacobi_ns=$(criterion_median "dphi Jacobi form from roots (K + 2 lambda_Pi)")
 ellippi_ns=$(criterion_median "two ellip__ellippi calls")
 grid_ns=$(criterion_median "envelope grid 200 x 200, one core")
+core_ns=$(criterion_median "envelope core fields grid 200 x 200, one core")
 map_ns=$(criterion_median "map 200 x 200 (envelopes in parallel, errors, best alpha)")
 dop_ns=$(criterion_median "three-wave DOP853, 10 periods/100 samples")
 analytic_ns=$(criterion_median "three-wave analytic, 10 periods/10000 samples")
@@ -87,6 +88,17 @@ say "/map round trip vs the map peer"
 (cd benches/peer && "../../$venv/bin/python" map_peer.py --url "$base") >"$results/map_peer.txt"
 peak_rss_kb=$(awk '/VmHWM/ {print $2}' "/proc/$pid/status")
 end_rss_kb=$(rss_kb)
+say "POST /envelopes (100 000 states, Arrow and JSON) and GET /map in Arrow vs the peers"
+(cd benches/peer && "../../$venv/bin/python" batch_peer.py --url "$base" --json) >"$results/batch_peer.json"
+say "POST /envelopes, Arrow, 1e3 .. 1e6 states (the limit); peak RSS of a service that only serves these"
+kill "$pid" 2>/dev/null || true
+wait "$pid" 2>/dev/null || true
+target/release/swinging-spring --bind "127.0.0.1:${port}" >"$results/service-batch.log" 2>&1 &
+pid=$!
+for _ in $(seq 1 60); do curl -fsS "$base/healthz" >/dev/null 2>&1 && break; sleep 0.5; done
+batch_baseline_kb=$(rss_kb)
+(cd benches/peer && "../../$venv/bin/python" batch_peer.py --url "$base" --sizes --json) >"$results/batch_sizes.json"
+batch_peak_kb=$(awk '/VmHWM/ {print $2}' "/proc/$pid/status")
 
 # ---- the table
 python3 - "$results" <<PY
@@ -104,6 +116,8 @@ h_rps, h_p99, h_bad = wrk("healthz")
 p_rps, p_p99, p_bad = wrk("precession")
 e_rps, e_p99, e_bad = wrk("envelope")
 t_rps, t_p99, t_bad = wrk("trajectory")
+import json
+b = json.loads((r / "batch_peer.json").read_text())
 m = (r / "map_peer.txt").read_text()
 peer_map = float(re.search(r"map: ([\d.]+) ms", m).group(1))
 http_map = float(re.search(r"round trip \(bytes received\): ([\d.]+) ms", m).group(1))
@@ -113,6 +127,12 @@ rows = [
   ("three-wave DOP853, 10 periods (criterion)", f"{$dop_ns/1e3:.0f} us", "<= 200 us", $dop_ns <= 200e3),
   ("analytic trajectory per sample", f"{$analytic_ns/1e4:.0f} ns", "<= 1000 ns", $analytic_ns/1e4 <= 1000),
   ("40 000-state grid: NumPy/SciPy / ours (one core)", f"{$envelope_peer_ms:.1f} / {$grid_ns/1e6:.1f} ms = {$envelope_peer_ms/($grid_ns/1e6):.2f}x", ">= 3x", $envelope_peer_ms/($grid_ns/1e6) >= 3),
+  ("envelope, core fields, per state (criterion, one core, validation included)", f"{$core_ns/4e4:.0f} ns", "<= 200 ns", $core_ns/4e4 <= 200),
+  ("40 000 states, core fields: NumPy/SciPy / ours (one core)", f"{b['peer_core_40k_ms']:.1f} / {$core_ns/1e6:.1f} ms = {b['peer_core_40k_ms']/($core_ns/1e6):.2f}x", ">= 3x", b['peer_core_40k_ms']/($core_ns/1e6) >= 3),
+  ("POST /envelopes 100 000 states, Arrow round trip vs peer in memory", f"{b['peer_core_100k_ms']:.1f} / {b['envelopes_arrow_ms']:.1f} ms = {b['peer_core_100k_ms']/b['envelopes_arrow_ms']:.2f}x", ">= 3x", b['peer_core_100k_ms']/b['envelopes_arrow_ms'] >= 3),
+  ("POST /envelopes 100 000 states, JSON round trip vs peer in memory", f"{b['peer_core_100k_ms']:.1f} / {b['envelopes_json_ms']:.1f} ms = {b['peer_core_100k_ms']/b['envelopes_json_ms']:.2f}x", "(stated)", True),
+  ("GET /map 200 x 200 in Arrow vs the map peer", f"{b['map_peer_ms']:.1f} / {b['map_arrow_ms']:.1f} ms = {b['map_peer_ms']/b['map_arrow_ms']:.2f}x", ">= 2x", b['map_peer_ms']/b['map_arrow_ms'] >= 2),
+  ("peak RSS, POST /envelopes up to 1e6 states (Arrow)", f"{$batch_peak_kb/1024:.1f} MB (baseline {$batch_baseline_kb/1024:.1f})", "<= 256 MiB (the Deployment's limit)", $batch_peak_kb/1024 <= 256),
   ("solve_ivp(DOP853) / ours, same trajectory", f"{$ivp_peer_ms:.1f} ms / {$dop_ns/1e3:.0f} us = {$ivp_peer_ms/($dop_ns/1e6):.0f}x", ">= 100x", $ivp_peer_ms/($dop_ns/1e6) >= 100),
   ("200 x 200 map compute (criterion, 2 threads)", f"{$map_ns/1e6:.1f} ms", "<= 20 ms", $map_ns/1e6 <= 20),
   ("/map round trip vs NumPy map peer", f"{peer_map:.1f} / {http_map:.1f} ms = {peer_map/http_map:.2f}x", ">= 2x", peer_map/http_map >= 2),
@@ -131,8 +151,8 @@ print(f"also: GET /envelope {sum(e_rps)/len(e_rps):.0f} req/s, p99 {max(e_p99):.
       f"POST /trajectory (200 samples) {sum(t_rps)/len(t_rps):.0f} req/s, p99 {max(t_p99):.2f} ms")
 PY
 # ---- how cost grows: least-squares lines through the scaling bench's points
-python3 - <<'PY'
-import json, pathlib
+python3 - "$results" <<'PY'
+import json, pathlib, sys
 root = pathlib.Path("target/criterion")
 groups = [
     ("analytic trajectory, 10 periods, by samples", "samples", [1000, 10000, 100000]),
@@ -152,5 +172,14 @@ for group, unit, params in groups:
     icpt = my - slope * mx
     points = ", ".join(f"{x}: {y:.0f} us" for x, y in zip(xs, ys))
     print(f"{group}: {icpt:.1f} us + {slope:.4f} us per {unit[:-1]}  ({points})")
+sizes = json.loads((pathlib.Path(sys.argv[1]) / "batch_sizes.json").read_text())["envelopes_arrow_sizes"]
+done = [s for s in sizes if s["ms"] is not None]
+xs, ys = [s["states"] for s in done], [s["ms"] * 1e3 for s in done]
+n = len(xs)
+mx, my = sum(xs) / n, sum(ys) / n
+slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+icpt = my - slope * mx
+points = ", ".join(f"{x}: {y / 1e3:.1f} ms ({s['ns_per_state']:.0f} ns/state)" for x, y, s in zip(xs, ys, done))
+print(f"POST /envelopes (Arrow in and out, 2 cores), by states: {icpt:.0f} us + {slope * 1e3:.0f} ns per state  ({points})")
 PY
 say "raw outputs in $results"

@@ -16,6 +16,12 @@ data:
   # the container's 256Mi memory limit; the rest is the baseline (~10 MB), the
   # allocator's slack and the small requests. Past it, 503 overloaded at once.
   SPRING_RESPONSE_BUDGET_BYTES: "134217728"
+  # POST /envelopes: a million states a request, bodies up to 48 MiB (a million
+  # states as Arrow take 24 MB), the body held in the response budget while it
+  # is read. A request at these limits peaked at about 120 MB RSS (BENCHMARKS.md),
+  # inside the 256Mi limit.
+  SPRING_MAX_BATCH_STATES: "1000000"
+  SPRING_BATCH_BODY_LIMIT: "50331648"
   # After SIGTERM: /readyz answers 503 draining while the pod serves on for the
   # delay (3 s), then the listener closes and in-flight requests drain for the
   # grace (20 s). preStop pause (5 s) + delay + grace = 28 s, inside

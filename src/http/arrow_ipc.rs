@@ -5,8 +5,11 @@
 use super::columns::{sparse_rows, Table, Values};
 use super::error::ApiError;
 use super::error_code::ErrorCode;
-use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch, StringArray};
-use arrow_buffer::{NullBuffer, ScalarBuffer};
+use arrow_array::types::Int8Type;
+use arrow_array::{
+    Array, ArrayRef, DictionaryArray, Float64Array, Int8Array, RecordBatch, StringArray,
+};
+use arrow_buffer::{BooleanBuffer, NullBuffer, ScalarBuffer};
 use arrow_ipc::reader::StreamReader;
 use arrow_ipc::writer::StreamWriter;
 use arrow_schema::{ArrowError, DataType, Field, Schema};
@@ -14,21 +17,25 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 /// The table as an Arrow IPC stream: one record batch, numbers as nullable
-/// `float64` (null where the JSON answer has `null`), labels and text as
-/// nullable `utf8`, the metadata as the schema's.
+/// `float64` (null where the JSON answer has `null`), labels as a dictionary
+/// of `utf8` names with `int8` keys (pandas reads it as a categorical), text
+/// as nullable `utf8`, the metadata as the schema's.
 pub fn encode(table: Table) -> Result<Vec<u8>, ArrowError> {
     let mut fields = Vec::with_capacity(table.columns.len());
     let mut arrays: Vec<ArrayRef> = Vec::with_capacity(table.columns.len());
     for column in table.columns {
         let (data_type, array): (DataType, ArrayRef) = match column.values {
             Values::Numbers(v) => {
-                let valid: Vec<bool> = v.iter().map(|x| x.is_finite()).collect();
-                let nulls = NullBuffer::from(valid);
+                let valid = BooleanBuffer::collect_bool(v.len(), |i| v[i].is_finite());
+                let nulls = NullBuffer::new(valid);
                 let nulls = (nulls.null_count() > 0).then_some(nulls);
                 let array = Float64Array::new(ScalarBuffer::from(v), nulls);
                 (DataType::Float64, Arc::new(array))
             }
-            Values::Labels(v) => (DataType::Utf8, Arc::new(StringArray::from(v))),
+            Values::Labels(v) => {
+                let array = dictionary(&v)?;
+                (array.data_type().clone(), Arc::new(array))
+            }
             Values::Sparse { rows, entries } => (
                 DataType::Utf8,
                 Arc::new(StringArray::from_iter(sparse_rows(rows, &entries))),
@@ -124,6 +131,31 @@ pub fn decode_columns(
         columns.push(values);
     }
     Ok((form, columns))
+}
+
+/// Labels as a dictionary: the distinct names in the order they first
+/// appear, and each row's key (null where the row has none).
+fn dictionary(labels: &[Option<&'static str>]) -> Result<DictionaryArray<Int8Type>, ArrowError> {
+    let mut names: Vec<&str> = Vec::new();
+    let keys: Vec<Option<i8>> = labels
+        .iter()
+        .map(|label| {
+            label.map(|name| {
+                let at = names.iter().position(|n| *n == name).unwrap_or_else(|| {
+                    names.push(name);
+                    names.len() - 1
+                });
+                // Labels come from small fixed sets (7 regimes, 22 codes).
+                i8::try_from(at).unwrap_or(i8::MAX)
+            })
+        })
+        .collect();
+    if names.len() > i8::MAX as usize {
+        return Err(ArrowError::InvalidArgumentError(
+            "more than 127 distinct labels".to_string(),
+        ));
+    }
+    DictionaryArray::try_new(Int8Array::from(keys), Arc::new(StringArray::from(names)))
 }
 
 fn read_batches(body: &[u8]) -> Result<(Arc<Schema>, Vec<RecordBatch>), ArrowError> {

@@ -3,7 +3,8 @@
 //! per row, every limit a 4xx.
 
 use crate::helpers::{assert_error, get, send, Reply};
-use arrow_array::{Array, Float64Array, RecordBatch, StringArray};
+use arrow_array::types::Int8Type;
+use arrow_array::{Array, DictionaryArray, Float64Array, RecordBatch, StringArray};
 use arrow_ipc::reader::StreamReader;
 use arrow_ipc::writer::StreamWriter;
 use arrow_schema::{DataType, Field, Schema};
@@ -144,6 +145,16 @@ fn arrow_column(batches: &[RecordBatch], name: &str) -> Vec<Value> {
                 } else {
                     json!(numbers.value(i))
                 }
+            }));
+        } else if let Some(labels) = array.as_any().downcast_ref::<DictionaryArray<Int8Type>>() {
+            let names = labels
+                .values()
+                .as_any()
+                .downcast_ref::<StringArray>()
+                .expect("names");
+            out.extend(labels.keys().iter().map(|key| match key {
+                Some(k) => json!(names.value(k as usize)),
+                None => Value::Null,
             }));
         } else if let Some(text) = array.as_any().downcast_ref::<StringArray>() {
             out.extend((0..text.len()).map(|i| {

@@ -227,7 +227,14 @@ def check_schema(table: pa.Table, fields: list[str], what: str):
     R.check(table.column_names == fields + ["error", "error_detail"],
             "%s: columns %s, expected %s" % (what, table.column_names, fields + ["error", "error_detail"]))
     for f in table.schema:
-        want = pa.string() if (f.name in STRING_FIELDS or f.name in ("error", "error_detail")) else pa.float64()
+        # The regime is a dictionary of names (a categorical in pandas); the
+        # error columns are plain strings; everything else float64.
+        if f.name in STRING_FIELDS:
+            want = pa.dictionary(pa.int8(), pa.string())
+        elif f.name in ("error", "error_detail"):
+            want = pa.string()
+        else:
+            want = pa.float64()
         R.check(f.type == want, "%s: column %s has type %s, expected %s" % (what, f.name, f.type, want))
         R.check(f.nullable, "%s: column %s is not nullable" % (what, f.name))
 
