@@ -21,6 +21,9 @@ use std::sync::Arc;
 /// of `utf8` names with `int8` keys (pandas reads it as a categorical), text
 /// as nullable `utf8`, the metadata as the schema's.
 pub fn encode(table: Table) -> Result<Vec<u8>, ArrowError> {
+    // The stream's size, so that its buffer is allocated once (growing it by
+    // doubling would hold up to three times the answer while it is written).
+    let capacity = encoded_bytes(&table);
     let mut fields = Vec::with_capacity(table.columns.len());
     let mut arrays: Vec<ArrayRef> = Vec::with_capacity(table.columns.len());
     for column in table.columns {
@@ -47,7 +50,7 @@ pub fn encode(table: Table) -> Result<Vec<u8>, ArrowError> {
     let metadata: HashMap<String, String> = table.metadata.into_iter().collect();
     let schema = Arc::new(Schema::new_with_metadata(fields, metadata));
     let batch = RecordBatch::try_new(schema.clone(), arrays)?;
-    let mut writer = StreamWriter::try_new(Vec::new(), &schema)?;
+    let mut writer = StreamWriter::try_new(Vec::with_capacity(capacity), &schema)?;
     writer.write(&batch)?;
     writer.finish()?;
     writer.into_inner()
@@ -131,6 +134,32 @@ pub fn decode_columns(
         columns.push(values);
     }
     Ok((form, columns))
+}
+
+/// About the bytes of the table's stream: each column's buffers (values,
+/// validity, offsets, text) padded to 64 bytes, the schema and the messages.
+fn encoded_bytes(table: &Table) -> usize {
+    let rows = table.rows();
+    let pad = |n: usize| n.div_ceil(64) * 64;
+    let body: usize = table
+        .columns
+        .iter()
+        .map(|c| match &c.values {
+            Values::Numbers(_) => pad(8 * rows) + pad(rows.div_ceil(8)),
+            Values::Labels(_) => pad(rows) + pad(rows.div_ceil(8)) + 1024,
+            Values::Sparse { entries, .. } => {
+                pad(4 * (rows + 1))
+                    + pad(rows.div_ceil(8))
+                    + pad(entries.iter().map(|(_, t)| t.len()).sum())
+            }
+        })
+        .sum();
+    let metadata: usize = table
+        .metadata
+        .iter()
+        .map(|(k, v)| k.len() + v.len() + 16)
+        .sum();
+    body + metadata + 256 * table.columns.len() + 1024
 }
 
 /// Labels as a dictionary: the distinct names in the order they first
