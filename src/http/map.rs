@@ -405,7 +405,6 @@ pub async fn map_get(
         .solver
         .run(move || {
             let grid = map(n, nj, nh, alpha)?;
-            let response = MapResponse::new(&grid, &[]);
             // Rendered on the blocking pool: tens of MB for the largest grids.
             match encoding {
                 Encoding::Json => {
@@ -414,7 +413,9 @@ pub async fn map_get(
                     serde_json::to_vec(&response).map_err(ApiError::internal)
                 }
                 Encoding::Arrow => {
-                    let table = map_table(&grid, &fields, &response.summary);
+                    // The summary only (no arrays): what the metadata carries.
+                    let summary = MapResponse::new(&grid, &[]).summary;
+                    let table = map_table(&grid, &fields, &summary);
                     drop(grid);
                     arrow_ipc::encode(table).map_err(ApiError::internal)
                 }
