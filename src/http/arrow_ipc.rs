@@ -2,6 +2,7 @@
 //! columns of an Arrow IPC stream (requests), with Arrow's own crates
 //! (`arrow-ipc`, `arrow-array`).
 
+use super::arrow_framing;
 use super::columns::{sparse_rows, Table, Values};
 use super::error::ApiError;
 use super::error_code::ErrorCode;
@@ -56,64 +57,50 @@ pub fn encode(table: Table) -> Result<Vec<u8>, ArrowError> {
     writer.into_inner()
 }
 
-/// The columns `names` of an Arrow IPC stream, in that order, concatenated over
-/// its record batches, nulls as NaN (refused, per row, as not finite).
+/// The columns of an Arrow IPC stream, in the order of the form its schema
+/// holds, concatenated over its record batches, nulls as NaN (refused, per
+/// row, as not finite); and which of `forms` that is.
 ///
 /// The stream's schema must hold exactly the columns of one of `forms` (each a
 /// list of names), each `float64`; anything else is a 400 `malformed_arrow`
-/// (not a stream) or a 422 `invalid_body` naming the column.
+/// (not a well-framed stream) or a 422 `invalid_body` naming the column.
+///
+/// Memory: the framing is checked against the body first
+/// ([`arrow_framing::check`]), so nothing is sized from a length the stream
+/// declares but does not hold; then the columns are allocated once for the
+/// rows found, and the record batches are read one at a time. Beyond the body
+/// itself, decoding holds at most the columns (8 bytes a value, each backed by
+/// 8 bytes of the body), one message's copy and its alignment copy: under
+/// three times the body.
 pub fn decode_columns(
     body: &[u8],
     forms: &[&[&'static str]],
 ) -> Result<(usize, Vec<Vec<f64>>), ApiError> {
-    // The reader validates what it reads; a panic on a hostile stream would
-    // still be a bug of the reader, answered as a malformed body, not a 500.
-    let read = std::panic::catch_unwind(|| read_batches(body));
-    let (schema, batches) = match read {
-        Ok(result) => result.map_err(malformed)?,
-        Err(_) => {
-            return Err(ApiError::new(
-                ErrorCode::MalformedArrow,
-                "the body could not be read as an Arrow IPC stream",
-            ))
-        }
-    };
-    let names: Vec<&str> = schema.fields().iter().map(|f| f.name().as_str()).collect();
-    let form = forms
+    // The guard and the reader validate what they read; a panic on a hostile
+    // stream would still be a bug of the reader, answered as a malformed
+    // body, not a 500.
+    std::panic::catch_unwind(|| read_columns(body, forms)).unwrap_or_else(|_| {
+        Err(ApiError::new(
+            ErrorCode::MalformedArrow,
+            "the body could not be read as an Arrow IPC stream",
+        ))
+    })
+}
+
+fn read_columns(
+    body: &[u8],
+    forms: &[&[&'static str]],
+) -> Result<(usize, Vec<Vec<f64>>), ApiError> {
+    let checked = arrow_framing::check(body, forms)?;
+    let names = forms[checked.form];
+    let mut columns: Vec<Vec<f64>> = names
         .iter()
-        .position(|form| form.len() == names.len() && form.iter().all(|n| names.contains(n)))
-        .ok_or_else(|| {
-            let listed = forms
-                .iter()
-                .map(|form| form.join(", "))
-                .collect::<Vec<_>>()
-                .join("; or ");
-            ApiError::new(
-                ErrorCode::InvalidBody,
-                format!(
-                    "the stream's columns are [{}]; expected exactly one set of: {listed}",
-                    names.join(", ")
-                ),
-            )
-        })?;
-    for field in schema.fields() {
-        if field.data_type() != &DataType::Float64 {
-            return Err(ApiError::new(
-                ErrorCode::InvalidBody,
-                format!(
-                    "column {} is {}; every state column must be float64",
-                    field.name(),
-                    field.data_type()
-                ),
-            )
-            .with_field(field.name().clone()));
-        }
-    }
-    let rows: usize = batches.iter().map(RecordBatch::num_rows).sum();
-    let mut columns = Vec::with_capacity(forms[form].len());
-    for name in forms[form] {
-        let mut values = Vec::with_capacity(rows);
-        for batch in &batches {
+        .map(|_| Vec::with_capacity(checked.rows))
+        .collect();
+    let reader = StreamReader::try_new(body, None).map_err(malformed)?;
+    for batch in reader {
+        let batch = batch.map_err(malformed)?;
+        for (name, values) in names.iter().zip(columns.iter_mut()) {
             let array = batch
                 .column_by_name(name)
                 .and_then(|a| a.as_any().downcast_ref::<Float64Array>())
@@ -131,9 +118,8 @@ pub fn decode_columns(
                 }
             }
         }
-        columns.push(values);
     }
-    Ok((form, columns))
+    Ok((checked.form, columns))
 }
 
 /// About the bytes of the table's stream: each column's buffers (values,
@@ -185,13 +171,6 @@ fn dictionary(labels: &[Option<&'static str>]) -> Result<DictionaryArray<Int8Typ
         ));
     }
     DictionaryArray::try_new(Int8Array::from(keys), Arc::new(StringArray::from(names)))
-}
-
-fn read_batches(body: &[u8]) -> Result<(Arc<Schema>, Vec<RecordBatch>), ArrowError> {
-    let reader = StreamReader::try_new(body, None)?;
-    let schema = reader.schema();
-    let batches = reader.collect::<Result<Vec<_>, _>>()?;
-    Ok((schema, batches))
 }
 
 fn malformed(e: ArrowError) -> ApiError {

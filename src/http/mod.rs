@@ -1,6 +1,7 @@
 //! The HTTP layer: routes, DTOs, errors and the OpenAPI document. Handlers are
 //! thin: extract → validated solver types → solver on the blocking pool → DTO.
 
+pub mod arrow_framing;
 pub mod arrow_ipc;
 pub mod blocking;
 pub mod budget;
