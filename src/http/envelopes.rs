@@ -19,6 +19,7 @@ use axum::extract::State;
 use axum::http::{header, HeaderMap};
 use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Deserializer, Serialize};
+use serde_json::value::RawValue;
 use std::collections::BTreeMap;
 use utoipa::{IntoParams, ToSchema};
 
@@ -170,52 +171,92 @@ pub struct EnvelopesQuery {
 
 /// The JSON body as the service reads it: every column of both forms
 /// optional (a body with neither or both gets the service's own message),
-/// `null` in a column read as NaN (refused for its row as `not_finite`).
+/// each column kept as its JSON text (borrowed from the body) until
+/// [`json_column`] reads it into numbers, `null` in a column read as NaN
+/// (refused for its row as `not_finite`).
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct EnvelopesRequest {
-    #[serde(default, deserialize_with = "column")]
-    n: Option<Vec<f64>>,
-    #[serde(default, deserialize_with = "column")]
-    j: Option<Vec<f64>>,
-    #[serde(default, deserialize_with = "column")]
-    h: Option<Vec<f64>>,
-    #[serde(default, deserialize_with = "column")]
-    a_re: Option<Vec<f64>>,
-    #[serde(default, deserialize_with = "column")]
-    a_im: Option<Vec<f64>>,
-    #[serde(default, deserialize_with = "column")]
-    b_re: Option<Vec<f64>>,
-    #[serde(default, deserialize_with = "column")]
-    b_im: Option<Vec<f64>>,
-    #[serde(default, deserialize_with = "column")]
-    c_re: Option<Vec<f64>>,
-    #[serde(default, deserialize_with = "column")]
-    c_im: Option<Vec<f64>>,
+pub struct EnvelopesRequest<'a> {
+    #[serde(default, borrow, deserialize_with = "raw_column")]
+    n: Option<&'a RawValue>,
+    #[serde(default, borrow, deserialize_with = "raw_column")]
+    j: Option<&'a RawValue>,
+    #[serde(default, borrow, deserialize_with = "raw_column")]
+    h: Option<&'a RawValue>,
+    #[serde(default, borrow, deserialize_with = "raw_column")]
+    a_re: Option<&'a RawValue>,
+    #[serde(default, borrow, deserialize_with = "raw_column")]
+    a_im: Option<&'a RawValue>,
+    #[serde(default, borrow, deserialize_with = "raw_column")]
+    b_re: Option<&'a RawValue>,
+    #[serde(default, borrow, deserialize_with = "raw_column")]
+    b_im: Option<&'a RawValue>,
+    #[serde(default, borrow, deserialize_with = "raw_column")]
+    c_re: Option<&'a RawValue>,
+    #[serde(default, borrow, deserialize_with = "raw_column")]
+    c_im: Option<&'a RawValue>,
     #[serde(default)]
     alpha: Option<f64>,
     #[serde(default)]
     fields: Option<Vec<EnvelopeField>>,
 }
 
-/// A column of numbers or `null`s, `null` as NaN (no `Vec<Option<f64>>` of
-/// twice the size is built on the way).
-fn column<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Option<Vec<f64>>, D::Error> {
-    struct NumbersOrNulls;
-    impl<'de> serde::de::Visitor<'de> for NumbersOrNulls {
-        type Value = Vec<f64>;
-        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-            f.write_str("an array of numbers (or null)")
-        }
-        fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<f64>, A::Error> {
-            let mut values = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(1 << 20));
-            while let Some(value) = seq.next_element::<Option<f64>>()? {
-                values.push(value.unwrap_or(f64::NAN));
-            }
-            Ok(values)
-        }
+/// A present column's JSON text (`null` included: it is refused when read,
+/// naming the column, as a key sent as `null` is elsewhere).
+fn raw_column<'de, D: Deserializer<'de>>(
+    deserializer: D,
+) -> Result<Option<&'de RawValue>, D::Error> {
+    <&RawValue>::deserialize(deserializer).map(Some)
+}
+
+/// A column of numbers or `null`s, `null` as NaN, read from its JSON text
+/// into a vector allocated once.
+///
+/// Memory bound: a valid array of `n` numbers is at least `2n + 1` bytes
+/// (`[`, a digit and a comma each, `]`), so the vector is sized from the
+/// text's length, never from anything the text declares, and holds at most
+/// 4 bytes per byte of its text (8 bytes a number); the commas, counted
+/// first, make it exact for longer numbers. A column that is not an array
+/// of numbers or nulls is a 422 naming it.
+fn json_column(name: &'static str, raw: &RawValue) -> Result<Vec<f64>, ApiError> {
+    let text = raw.get();
+    let commas = text.bytes().filter(|&b| b == b',').count();
+    let capacity = (commas + 1).min(text.len().saturating_sub(1) / 2);
+    let mut values = Vec::with_capacity(capacity);
+    let mut de = serde_json::Deserializer::from_str(text);
+    serde::de::DeserializeSeed::deserialize(NumbersOrNulls(&mut values), &mut de)
+        .and_then(|()| de.end())
+        .map_err(|e| {
+            ApiError::new(
+                ErrorCode::InvalidBody,
+                format!("request body does not match the schema: {name}: {e}"),
+            )
+            .with_field(name)
+        })?;
+    Ok(values)
+}
+
+/// Appends the numbers of a JSON array (`null` as NaN) to a vector.
+struct NumbersOrNulls<'v>(&'v mut Vec<f64>);
+
+impl<'de> serde::de::DeserializeSeed<'de> for NumbersOrNulls<'_> {
+    type Value = ();
+    fn deserialize<D: Deserializer<'de>>(self, deserializer: D) -> Result<(), D::Error> {
+        deserializer.deserialize_seq(self)
     }
-    deserializer.deserialize_seq(NumbersOrNulls).map(Some)
+}
+
+impl<'de> serde::de::Visitor<'de> for NumbersOrNulls<'_> {
+    type Value = ();
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("an array of numbers (or null)")
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+        while let Some(value) = seq.next_element::<Option<f64>>()? {
+            self.0.push(value.unwrap_or(f64::NAN));
+        }
+        Ok(())
+    }
 }
 
 /// Many states given by their invariants (columns of equal length).
@@ -441,10 +482,10 @@ fn options(
 }
 
 /// A state column of the JSON body, by name (absent: `None`).
-type BodyColumn = (&'static str, Option<Vec<f64>>);
+type BodyColumn<'a> = (&'static str, Option<&'a RawValue>);
 
 /// The columns of a JSON body: exactly one complete form, of equal lengths.
-fn json_columns(request: EnvelopesRequest) -> Result<(bool, Vec<Vec<f64>>), ApiError> {
+fn json_columns(request: EnvelopesRequest<'_>) -> Result<(bool, Vec<Vec<f64>>), ApiError> {
     let r = request;
     let invariants = [("n", r.n), ("j", r.j), ("h", r.h)];
     let amplitudes = [
@@ -455,8 +496,7 @@ fn json_columns(request: EnvelopesRequest) -> Result<(bool, Vec<Vec<f64>>), ApiE
         ("c_re", r.c_re),
         ("c_im", r.c_im),
     ];
-    let given =
-        |form: &[(&str, Option<Vec<f64>>)]| form.iter().filter(|(_, c)| c.is_some()).count();
+    let given = |form: &[BodyColumn<'_>]| form.iter().filter(|(_, c)| c.is_some()).count();
     let (amplitude_form, form): (bool, Vec<BodyColumn>) =
         match (given(&invariants), given(&amplitudes)) {
             (3, 0) => (false, invariants.into()),
@@ -470,8 +510,8 @@ fn json_columns(request: EnvelopesRequest) -> Result<(bool, Vec<Vec<f64>>), ApiE
         };
     let columns = form
         .into_iter()
-        .map(|(_, c)| c.unwrap_or_default())
-        .collect();
+        .map(|(name, c)| c.map_or(Ok(Vec::new()), |raw| json_column(name, raw)))
+        .collect::<Result<_, _>>()?;
     Ok((amplitude_form, columns))
 }
 
@@ -499,6 +539,16 @@ fn check_shape(names: &[&str], columns: &[Vec<f64>], max_states: u64) -> Result<
     Ok(rows)
 }
 
+/// The state columns of a `POST /envelopes` body in `encoding`, as the
+/// handler reads them: whether they are amplitudes, and the columns in their
+/// form's order. These are the service's decoders of untrusted bytes
+/// (SECURITY.md), public for the fuzz targets (`fuzz/`) and the mutation
+/// harness (`tests/decoders/`).
+pub fn decode_states(encoding: Encoding, body: &[u8]) -> Result<(bool, Vec<Vec<f64>>), ApiError> {
+    let parsed = parse(encoding, body, &EnvelopesQuery::default(), u64::MAX)?;
+    Ok((parsed.amplitudes, parsed.columns))
+}
+
 /// Read the body as JSON or Arrow into its state columns and options.
 fn parse(
     encoding: Encoding,
@@ -508,7 +558,7 @@ fn parse(
 ) -> Result<Parsed, ApiError> {
     let (amplitudes, columns, alpha, fields) = match encoding {
         Encoding::Json => {
-            let request: EnvelopesRequest = super::extract::from_json_slice(body)?;
+            let request: EnvelopesRequest<'_> = super::extract::from_json_slice(body)?;
             let (alpha, fields) = options(query, request.alpha, request.fields.clone())?;
             let (amplitudes, columns) = json_columns(request)?;
             (amplitudes, columns, alpha, fields)

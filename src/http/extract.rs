@@ -52,7 +52,7 @@ where
 
 /// A JSON body already read, as `T`: not JSON, 400 `malformed_json`; JSON of
 /// the wrong shape, 422 `invalid_body` naming the field.
-pub fn from_json_slice<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, ApiError> {
+pub fn from_json_slice<'a, T: serde::Deserialize<'a>>(bytes: &'a [u8]) -> Result<T, ApiError> {
     let mut de = serde_json::Deserializer::from_slice(bytes);
     let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
@@ -96,23 +96,27 @@ where
     type Rejection = ApiError;
 
     async fn from_request_parts(parts: &mut Parts, _state: &S) -> Result<Self, Self::Rejection> {
-        let query = parts.uri.query().unwrap_or("");
-        let de = serde_urlencoded::Deserializer::new(form_urlencoded::parse(query.as_bytes()));
-        serde_path_to_error::deserialize(de)
-            .map(ApiQuery)
-            .map_err(|e| {
-                let path = e.path().to_string();
-                let message = e.into_inner().to_string();
-                let err = ApiError::new(
-                    ErrorCode::InvalidQuery,
-                    format!("invalid query string: {message}"),
-                );
-                match field_of(&path, &message) {
-                    Some(field) => err.with_field(field),
-                    None => err,
-                }
-            })
+        parse_query(parts.uri.query().unwrap_or("")).map(ApiQuery)
     }
+}
+
+/// A query string (without the `?`) as `T`: the decoder behind [`ApiQuery`],
+/// public for the fuzz targets. Missing, unknown or non-numeric parameters:
+/// 400 `invalid_query` naming the parameter.
+pub fn parse_query<T: DeserializeOwned>(query: &str) -> Result<T, ApiError> {
+    let de = serde_urlencoded::Deserializer::new(form_urlencoded::parse(query.as_bytes()));
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let message = e.into_inner().to_string();
+        let err = ApiError::new(
+            ErrorCode::InvalidQuery,
+            format!("invalid query string: {message}"),
+        );
+        match field_of(&path, &message) {
+            Some(field) => err.with_field(field),
+            None => err,
+        }
+    })
 }
 
 /// The field a deserialisation error is about: the path where it occurred,
