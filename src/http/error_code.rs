@@ -47,7 +47,8 @@ pub enum ErrorCode {
     /// 413: the request body is larger than the configured limit.
     PayloadTooLarge,
     /// 415: the body is not `application/json` (or, where an operation takes
-    /// it, `application/vnd.apache.arrow.stream`).
+    /// it, `application/vnd.apache.arrow.stream`), or it is sent with a
+    /// `Content-Encoding` (gzip, …): bodies are taken uncompressed only.
     UnsupportedMediaType,
     /// 406: the operation cannot answer in any media type `Accept` allows.
     NotAcceptable,
@@ -173,7 +174,7 @@ impl ErrorCode {
             ErrorCode::MethodNotAllowed => "method not allowed here (see Allow)",
             ErrorCode::PayloadTooLarge => "the request body exceeds the configured limit",
             ErrorCode::UnsupportedMediaType => {
-                "the body is not application/json (or Arrow, where an operation takes it)"
+                "the body is not application/json (or Arrow, where an operation takes it), or has a Content-Encoding"
             }
             ErrorCode::NotAcceptable => "no media type that Accept allows can be sent",
             ErrorCode::Internal => "a fault of the service, logged with the request id",

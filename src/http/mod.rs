@@ -7,6 +7,7 @@ pub mod blocking;
 pub mod budget;
 pub mod caching;
 pub mod columns;
+pub mod content_encoding;
 pub mod doc_conventions;
 pub mod dto;
 pub mod envelope;
@@ -169,7 +170,8 @@ pub fn openapi_json() -> String {
 
 /// The application: routes, Swagger UI at `/docs/`, `/openapi.json`, and the
 /// tower-http layers (request id, trace, panic → 500, JSON error bodies, CORS,
-/// conditional GET, gzip, ETag and caching headers, timeout, body limit).
+/// conditional GET, gzip, ETag and caching headers, timeout, request
+/// content-codings refused, body limit).
 pub fn app(state: AppState) -> Router {
     let (router, batch_router, api) = routes_and_document();
     let request_id = HeaderName::from_static("x-request-id");
@@ -201,6 +203,9 @@ pub fn app(state: AppState) -> Router {
         .layer(TimeoutLayer::with_status_code(
             StatusCode::SERVICE_UNAVAILABLE,
             state.request_timeout,
+        ))
+        .layer(axum::middleware::from_fn(
+            content_encoding::refuse_encoded_bodies,
         ));
     metrics::init();
     let batch_router = batch_router

@@ -20,6 +20,7 @@ mod page;
 mod physical;
 mod plot;
 mod precession;
+mod request_encoding;
 mod robustness;
 mod socket;
 #[path = "../support/table.rs"]
