@@ -8,13 +8,17 @@ use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 use metrics_exporter_prometheus::{Matcher, PrometheusBuilder, PrometheusHandle};
 use std::sync::OnceLock;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// Latency buckets (seconds): the cheap endpoints answer in microseconds, a
 /// large map or trajectory in tens of milliseconds, the limit is 10 s.
 const BUCKETS: [f64; 14] = [
     0.0001, 0.00025, 0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 1.0, 2.5, 10.0,
 ];
+
+/// How often the recorded latency samples are folded into the histograms'
+/// buckets when nobody scrapes `/metrics`.
+pub const UPKEEP_INTERVAL: Duration = Duration::from_secs(1);
 
 static HANDLE: OnceLock<Option<PrometheusHandle>> = OnceLock::new();
 
@@ -23,15 +27,37 @@ static HANDLE: OnceLock<Option<PrometheusHandle>> = OnceLock::new();
 fn handle() -> Option<&'static PrometheusHandle> {
     HANDLE
         .get_or_init(|| {
-            PrometheusBuilder::new()
+            let handle = PrometheusBuilder::new()
                 .set_buckets_for_metric(
                     Matcher::Full("http_request_duration_seconds".to_string()),
                     &BUCKETS,
                 )
                 .ok()
-                .and_then(|builder| builder.install_recorder().ok())
+                .and_then(|builder| builder.install_recorder().ok())?;
+            start_upkeep(handle.clone());
+            Some(handle)
         })
         .as_ref()
+}
+
+/// Fold the recorded samples into the buckets every [`UPKEEP_INTERVAL`], on
+/// a thread of its own. A histogram keeps each sample (~20 bytes a request)
+/// until they are drained, and `install_recorder`, unlike the exporter's
+/// `install`/`build` (which need its HTTP listener or push gateway, not used
+/// here), starts no task to drain them: only a scrape of `/metrics` did, so a
+/// service nobody scrapes grew with every request it served
+/// (metrics-rs/metrics#467). The bucket counts are fixed in size, so memory
+/// no longer depends on the number of requests.
+fn start_upkeep(handle: PrometheusHandle) {
+    let spawned = std::thread::Builder::new()
+        .name("metrics-upkeep".into())
+        .spawn(move || loop {
+            std::thread::sleep(UPKEEP_INTERVAL);
+            handle.run_upkeep();
+        });
+    if let Err(e) = spawned {
+        tracing::warn!(error = %e, "cannot start the metrics upkeep thread: latency samples are drained only by scrapes of /metrics");
+    }
 }
 
 /// Install the recorder (idempotent).
