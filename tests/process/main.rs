@@ -9,4 +9,5 @@ mod log_stall;
 mod memory;
 mod slow_clients;
 mod slow_readers;
+mod soak;
 mod support;
