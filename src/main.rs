@@ -49,6 +49,7 @@ fn serve(config: swinging_spring::config::Config) -> std::process::ExitCode {
 }
 
 fn run(config: swinging_spring::config::Config) -> std::process::ExitCode {
+    swinging_spring::startup::open_files::prepare(config.max_connections as usize);
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .max_blocking_threads(config.max_blocking_threads as usize)

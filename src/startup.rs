@@ -1,6 +1,7 @@
 //! Binding, serving and graceful shutdown.
 
 mod accept;
+pub mod open_files;
 
 pub use accept::{ConnectionLimits, REFUSAL_SLOTS};
 
