@@ -7,6 +7,7 @@ mod draining;
 mod lifecycle;
 mod log_stall;
 mod memory;
+mod open_files;
 mod slow_clients;
 mod slow_readers;
 mod soak;

@@ -39,6 +39,16 @@ impl Service {
     /// [`Service::start`] with extra environment variables (the `SPRING_*`
     /// twins of the flags).
     pub fn start_with_env(args: &[&str], env: &[(&str, &str)]) -> Service {
+        Service::start_with(args, env, |_| {})
+    }
+
+    /// [`Service::start_with_env`], with the command adjusted by `configure`
+    /// before it is spawned (such as limits set in the child).
+    pub fn start_with(
+        args: &[&str],
+        env: &[(&str, &str)],
+        configure: impl FnOnce(&mut Command),
+    ) -> Service {
         // A test that failed while holding the turn leaves it poisoned; the
         // next one may still run.
         let turn = ONE_AT_A_TIME
@@ -47,16 +57,17 @@ impl Service {
         let addr = std::net::TcpListener::bind("127.0.0.1:0")
             .and_then(|l| l.local_addr())
             .expect("free port");
-        let mut child = Command::new(binary())
+        let mut command = Command::new(binary());
+        command
             .args(["--bind", &addr.to_string()])
             .args(args)
             .env_remove("RUST_LOG")
             .envs(env.iter().copied())
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .expect("start the service");
+            .stderr(Stdio::piped());
+        configure(&mut command);
+        let mut child = command.spawn().expect("start the service");
         let stdout = child.stdout.take();
         let stderr = child.stderr.take();
         let started = Instant::now();
