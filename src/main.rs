@@ -17,7 +17,16 @@ static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 static GLOBAL: tikv_jemallocator::Jemalloc = tikv_jemallocator::Jemalloc;
 
 fn main() -> std::process::ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // `--help` and `--version` (on stdout, exit 0) as clap prints them.
+        Err(e) if !e.use_stderr() => e.exit(),
+        // Bad flags: the message must not block the exit on a stalled stderr.
+        Err(e) => {
+            swinging_spring::telemetry::report_failure(&e.render().to_string());
+            return std::process::ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2));
+        }
+    };
     match cli.command {
         Some(Command::Openapi) => {
             println!("{}", swinging_spring::http::openapi_json());
@@ -27,7 +36,7 @@ fn main() -> std::process::ExitCode {
             match swinging_spring::healthcheck::healthy(cli.config.bind) {
                 Ok(()) => std::process::ExitCode::SUCCESS,
                 Err(reason) => {
-                    eprintln!("unhealthy: {reason}");
+                    swinging_spring::telemetry::report_failure(&format!("unhealthy: {reason}"));
                     std::process::ExitCode::FAILURE
                 }
             }
@@ -57,7 +66,7 @@ fn run(config: swinging_spring::config::Config) -> std::process::ExitCode {
     let runtime = match runtime {
         Ok(rt) => rt,
         Err(e) => {
-            eprintln!("cannot start the runtime: {e}");
+            swinging_spring::telemetry::report_failure(&format!("cannot start the runtime: {e}"));
             return std::process::ExitCode::FAILURE;
         }
     };
@@ -70,7 +79,8 @@ fn run(config: swinging_spring::config::Config) -> std::process::ExitCode {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             tracing::error!(error = %e, "server failed");
-            eprintln!("swinging-spring: {e}");
+            // Bounded: stderr may be a full pipe (a stalled log collector).
+            swinging_spring::telemetry::report_failure(&format!("swinging-spring: {e}"));
             std::process::ExitCode::FAILURE
         }
     }

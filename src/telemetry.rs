@@ -28,7 +28,35 @@ pub const LOG_BUFFER_LINES: usize = 8_192;
 /// shutdown before giving up on a stalled sink.
 pub const FLUSH_LIMIT: Duration = Duration::from_secs(2);
 
+/// How long [`report_failure`] waits for its message to reach stderr before
+/// giving up on a stalled sink.
+pub const FAILURE_MESSAGE_LIMIT: Duration = Duration::from_secs(1);
+
 static DROPPED: OnceLock<ErrorCounter> = OnceLock::new();
+
+/// Write `message` (and a line end) to stderr, waiting at most
+/// [`FAILURE_MESSAGE_LIMIT`]: for the last words of a process that is about
+/// to exit with a failure status (bad flags, an address in use), which must
+/// exit even when stderr is a full pipe nobody reads. The write runs on a
+/// thread of its own, left blocked behind when the limit passes (the exit
+/// ends it); the message is then lost. Setting `O_NONBLOCK` on stderr instead
+/// would change the flags of a file description shared with the parent (a
+/// shell's terminal).
+pub fn report_failure(message: &str) {
+    let mut text = message.trim_end().to_owned();
+    text.push('\n');
+    let (done, written) = std::sync::mpsc::channel();
+    let spawned = std::thread::Builder::new()
+        .name("failure-message".into())
+        .spawn(move || {
+            use std::io::Write;
+            let _ = std::io::stderr().write_all(text.as_bytes());
+            let _ = done.send(());
+        });
+    if spawned.is_ok() {
+        let _ = written.recv_timeout(FAILURE_MESSAGE_LIMIT);
+    }
+}
 
 /// Log lines dropped so far because the buffer was full (0 when the
 /// non-blocking writer is not installed).
