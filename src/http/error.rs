@@ -23,9 +23,10 @@ pub struct ErrorDetail {
     /// Stable machine-readable code (the list in its schema).
     pub code: ErrorCode,
     /// The offending input, as a dotted path (`invariants.h`, `amplitudes.a.re`,
-    /// or a query parameter name); `null` when no single field is to blame.
-    #[schema(required = true)]
-    pub field: Option<String>,
+    /// or a query parameter name); `null` when no single field is to blame
+    /// (the message then names the inputs). Never empty.
+    #[schema(required = true, value_type = Option<String>)]
+    pub field: Option<Field>,
     /// Human-readable explanation, naming the value and the bound.
     pub message: String,
     /// Machine-readable particulars, when there are any (e.g. the offending
@@ -33,6 +34,39 @@ pub struct ErrorDetail {
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(value_type = Option<std::collections::HashMap<String, serde_json::Value>>)]
     pub details: Option<serde_json::Value>,
+}
+
+/// The name, or dotted path, of the input an error is about: never empty, as
+/// only [`Field::new`] builds one.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[serde(transparent)]
+pub struct Field(String);
+
+impl Field {
+    /// `name` as a field, or `None` if it is empty (no input named).
+    pub fn new(name: impl Into<String>) -> Option<Field> {
+        let name = name.into();
+        (!name.is_empty()).then_some(Field(name))
+    }
+
+    /// The name.
+    pub fn as_str(&self) -> &str {
+        &self.0
+    }
+}
+
+impl std::ops::Deref for Field {
+    type Target = str;
+
+    fn deref(&self) -> &str {
+        &self.0
+    }
+}
+
+impl std::fmt::Display for Field {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
 }
 
 /// An error answered as JSON with a status code.
@@ -43,7 +77,7 @@ pub struct ApiError {
     /// See [`ErrorDetail::code`].
     pub code: ErrorCode,
     /// See [`ErrorDetail::field`].
-    pub field: Option<String>,
+    pub field: Option<Field>,
     /// See [`ErrorDetail::message`].
     pub message: String,
     /// See [`ErrorDetail::details`].
@@ -77,9 +111,12 @@ impl ApiError {
         self
     }
 
-    /// Attach the offending field.
+    /// Attach the offending field, a non-empty name (an empty one, a bug of
+    /// the caller, leaves the error without a field).
     pub fn with_field(mut self, field: impl Into<String>) -> Self {
-        self.field = Some(field.into());
+        let field = Field::new(field);
+        debug_assert!(field.is_some(), "an error's field named by an empty name");
+        self.field = field;
         self
     }
 
@@ -92,30 +129,37 @@ impl ApiError {
         )
     }
 
-    /// 422 for an invalid input whose field path is `prefix.field`.
+    /// 422 for an invalid input whose field path is `prefix.field`: `prefix`
+    /// alone when the solver names no single input, no field at all when
+    /// neither does (`prefix` empty: the field is a query parameter or a key
+    /// at the top of the body).
     pub fn invalid(prefix: &str, e: InvalidInput) -> Self {
-        let field = match (prefix.is_empty(), e.field.is_empty()) {
-            (true, _) => e.field.to_string(),
-            (false, true) => prefix.to_string(),
-            (false, false) => format!("{prefix}.{}", e.field),
+        let field = if prefix.is_empty() {
+            Field::new(e.field)
+        } else if e.field.is_empty() {
+            Field::new(prefix)
+        } else {
+            Field::new(format!("{prefix}.{}", e.field))
         };
         let code = match e.kind {
             InvalidKind::NotFinite => ErrorCode::NotFinite,
             InvalidKind::OutOfRange => ErrorCode::OutOfRange,
             InvalidKind::OutsideAccessibleDomain => ErrorCode::OutsideAccessibleDomain,
         };
-        ApiError::new(code, e.message).with_field(field)
+        ApiError {
+            field,
+            ..ApiError::new(code, e.message)
+        }
     }
 
     /// This error of a body a query stands for (the GET forms of
     /// `/trajectory` and `/inverse`), its field named as the query parameter:
     /// the last part of the body's path (`state.invariants.n` is `n`).
     pub fn named_by_query_parameter(mut self) -> Self {
-        if let Some(field) = self.field.as_mut() {
-            if let Some((_, last)) = field.rsplit_once('.') {
-                *field = last.to_string();
-            }
-        }
+        self.field = self.field.map(|field| match field.rsplit_once('.') {
+            Some((_, last)) => Field::new(last).unwrap_or(field),
+            None => field,
+        });
         self
     }
 

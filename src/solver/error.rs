@@ -9,7 +9,8 @@ use crate::elliptic::EllipticError;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{message}")]
 pub struct InvalidInput {
-    /// Name of the offending field.
+    /// Name of the offending field; empty when no single input is to blame
+    /// (the message then names the inputs).
     pub field: &'static str,
     /// Which rule was broken.
     pub kind: InvalidKind,

@@ -375,3 +375,73 @@ async fn a_form_key_sent_as_null_is_refused_naming_it() {
     .await;
     assert_eq!(reply.status, StatusCode::OK, "{}", reply.json);
 }
+
+/// A bob whose numbers give amplitudes out of range (`x = 1e200`: `n`
+/// overflows; all zero: `n = 0`) has no single field to blame: the 422 has
+/// `field: null` (it used to be `""`) and its message names the inputs. In a
+/// body the bob's object is named where the schema has one (`pendulum` of
+/// `POST /envelope`).
+#[tokio::test]
+async fn a_bob_out_of_range_names_no_field_and_its_message_names_the_inputs() {
+    let far = "x=1e200&y=0&z=0&vx=0&vy=0&vz=0&g=9.81&length=1";
+    let rest = "x=0&y=0&z=0&vx=0&vy=0&vz=0&g=9.81&length=1";
+    let cases = [
+        format!("/envelope?{far}"),
+        format!("/envelope?{rest}"),
+        format!("/precession?{far}"),
+        format!("/trajectory?{far}&t_end=1&samples=10"),
+        format!("/trajectory?{rest}&t_end=1&samples=10"),
+    ];
+    for uri in &cases {
+        let reply = get(uri).await;
+        assert_error(
+            &reply,
+            StatusCode::UNPROCESSABLE_ENTITY,
+            "out_of_range",
+            None,
+        );
+        assert!(
+            reply.json["error"]["field"].is_null(),
+            "{uri}: {}",
+            reply.json
+        );
+        let message = reply.json["error"]["message"].as_str().unwrap_or("");
+        assert!(
+            message.contains("x, y, z, vx, vy, vz") && message.contains("g and length"),
+            "{uri}: {message}"
+        );
+    }
+    let bob = r#"{"g": 9.81, "length": 1, "x": 1e200, "y": 0, "z": 0, "vx": 0, "vy": 0, "vz": 0}"#;
+    let reply = post_json(
+        "/trajectory",
+        &format!(r#"{{"state": {{"pendulum": {bob}}}, "t_end": 1, "samples": 10}}"#),
+    )
+    .await;
+    assert_error(
+        &reply,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "out_of_range",
+        None,
+    );
+    assert!(reply.json["error"]["field"].is_null(), "{}", reply.json);
+    let reply = post_json("/envelope", &format!(r#"{{"pendulum": {bob}}}"#)).await;
+    assert_error(
+        &reply,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "out_of_range",
+        Some("pendulum"),
+    );
+}
+
+/// The field of an error is a name or nothing: an empty one becomes no
+/// field, and a query form's parameter is the last part of the body's path.
+#[test]
+fn an_error_field_is_never_the_empty_name() {
+    use swinging_spring::http::error::{ApiError, ErrorCode, Field};
+    assert_eq!(Field::new(""), None);
+    assert_eq!(Field::new("h").as_deref(), Some("h"));
+    let named = ApiError::new(ErrorCode::OutOfRange, "m")
+        .with_field("state.invariants.n")
+        .named_by_query_parameter();
+    assert_eq!(named.field.as_deref(), Some("n"));
+}

@@ -106,6 +106,13 @@ pub fn assert_error(reply: &Reply, status: StatusCode, code: &str, field: Option
     assert!(reply.json["error"]["message"]
         .as_str()
         .is_some_and(|m| !m.is_empty()));
+    // A field names an input, or is null: never the empty name.
+    let named = &reply.json["error"]["field"];
+    assert!(
+        named.is_null() || named.as_str().is_some_and(|f| !f.is_empty()),
+        "{}",
+        reply.json
+    );
     if let Some(field) = field {
         assert_eq!(reply.json["error"]["field"], field, "{}", reply.json);
     }

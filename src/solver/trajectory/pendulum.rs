@@ -237,9 +237,19 @@ impl PendulumState {
     }
 
     /// Its three-wave amplitudes (validated: some motion, `N` in range).
+    ///
+    /// An error names no single field (all of the bob's numbers and its
+    /// spring's make each amplitude); its message names them.
     pub fn amplitudes(&self) -> Result<Amplitudes, InvalidInput> {
         let (a, b, c) = self.params.amplitudes(&self.y0);
-        Amplitudes::new(a, b, c)
+        Amplitudes::new(a, b, c).map_err(|mut e| {
+            e.field = "";
+            e.message = format!(
+                "the bob's x, y, z, vx, vy, vz with g and length: {}",
+                e.message
+            );
+            e
+        })
     }
 }
 
