@@ -31,7 +31,7 @@ impl utoipa::Modify for ResponseConventions {
         );
         let retry_after = header(
             Type::Integer,
-            "Seconds to wait before retrying; sent with `overloaded` (load shedding), not with `timeout`.",
+            "Seconds to wait before retrying; sent with `overloaded` (load shedding) and `draining` (shutting down), not with `timeout`.",
         );
         let mut default = Response::new(
             "Any other error: `not_found` (404), `method_not_allowed` (405, with `Allow`), `payload_too_large` (413), `unsupported_media_type` (415), `internal` (500), `timeout` or `overloaded` (503); always the JSON error body.",

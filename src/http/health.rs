@@ -51,18 +51,23 @@ pub async fn healthz() -> impl IntoResponse {
     (NO_STORE, Json(Health { status: "ok" }))
 }
 
+/// `Retry-After` of the `draining` 503, in seconds: short, because a retry
+/// through the load balancer reaches another instance (or this one's
+/// replacement), not this one.
+pub const DRAINING_RETRY_AFTER_S: u32 = 1;
+
 /// Readiness: ready to take traffic.
 ///
 /// 200 while serving (the service has no dependencies to wait for); 503
-/// `draining` from the start of shutdown, while the last requests are still
-/// served.
+/// `draining`, with `Retry-After`, from the start of shutdown, while the last
+/// requests are still served.
 #[utoipa::path(
     get,
     path = "/readyz", operation_id = "get_readyz",
     tag = "health",
     responses(
         (status = 200, description = "Ready to take traffic", body = Health),
-        (status = 503, description = "Shutting down (`draining`): send new traffic elsewhere", body = ErrorBody,
+        (status = 503, description = "Shutting down (`draining`, with `Retry-After`): send new traffic elsewhere", body = ErrorBody,
          example = json!({"error": {"code": "draining", "field": null, "message": "shutting down: send new requests elsewhere"}})),
     )
 )]
@@ -71,7 +76,8 @@ pub async fn readyz(State(state): State<AppState>) -> Result<impl IntoResponse, 
         return Err(ApiError::new(
             ErrorCode::Draining,
             "shutting down: send new requests elsewhere",
-        ));
+        )
+        .with_retry_after(DRAINING_RETRY_AFTER_S));
     }
     Ok((NO_STORE, Json(Health { status: "ok" })))
 }

@@ -301,8 +301,8 @@ async fn the_healthcheck_subcommand_reports_up_and_down() {
 }
 
 /// The readiness flag of the state: `/readyz` is 200 until the process turns
-/// it off, then 503 `draining` (the JSON error body, no field); `/healthz`
-/// stays 200.
+/// it off, then 503 `draining` (the JSON error body, no field, and a
+/// `Retry-After`); `/healthz` stays 200.
 #[tokio::test]
 async fn readyz_follows_the_readiness_flag_and_healthz_does_not() {
     use axum::body::Body;
@@ -319,19 +319,30 @@ async fn readyz_follows_the_readiness_flag_and_healthz_does_not() {
                 .await
                 .expect("infallible");
             let status = response.status();
+            let retry_after = response
+                .headers()
+                .get(axum::http::header::RETRY_AFTER)
+                .map(|v| v.to_str().expect("ASCII").to_owned());
             let bytes = http_body_util::BodyExt::collect(response.into_body())
                 .await
                 .expect("body")
                 .to_bytes();
             let json: serde_json::Value = serde_json::from_slice(&bytes).expect("JSON");
-            (status, json)
+            (status, json, retry_after)
         }
     };
-    assert_eq!(status_of("/readyz").await.0, 200);
+    let (status, _, retry_after) = status_of("/readyz").await;
+    assert_eq!(status, 200);
+    assert_eq!(retry_after, None, "ready: no Retry-After");
     readiness.start_draining();
-    let (status, body) = status_of("/readyz").await;
+    let (status, body, retry_after) = status_of("/readyz").await;
     assert_eq!(status, 503, "{body}");
     assert_eq!(body["error"]["code"], "draining", "{body}");
     assert!(body["error"]["field"].is_null(), "{body}");
+    let seconds: u32 = retry_after
+        .as_deref()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("Retry-After of the draining 503: {retry_after:?}"));
+    assert!(seconds >= 1, "Retry-After: {seconds}");
     assert_eq!(status_of("/healthz").await.0, 200);
 }

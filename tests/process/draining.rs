@@ -1,7 +1,7 @@
-//! Draining after SIGTERM: `/readyz` answers 503 `draining` at once while the
-//! listener still accepts and serves for the shutdown delay; then new
-//! connections are refused, the request in flight completes and the process
-//! exits 0.
+//! Draining after SIGTERM: `/readyz` answers 503 `draining` (with
+//! `Retry-After`) at once while the listener still accepts and serves for the
+//! shutdown delay; then new connections are refused, the request in flight
+//! completes and the process exits 0.
 
 use crate::support::Service;
 use std::time::{Duration, Instant};
@@ -47,6 +47,16 @@ async fn sigterm_turns_readiness_off_serves_for_the_delay_then_drains() {
             .await
             .unwrap_or_else(|e| panic!("readyz {at} after SIGTERM: {e}"));
         assert_eq!(ready.status(), 503, "readyz {at} after SIGTERM");
+        let retry_after = ready
+            .headers()
+            .get(reqwest::header::RETRY_AFTER)
+            .and_then(|v| v.to_str().ok())
+            .and_then(|v| v.parse::<u32>().ok());
+        assert!(
+            retry_after.is_some_and(|s| s >= 1),
+            "Retry-After of readyz {at} after SIGTERM: {:?}",
+            ready.headers().get(reqwest::header::RETRY_AFTER)
+        );
         let body: serde_json::Value = ready.json().await.expect("JSON body");
         assert_eq!(body["error"]["code"], "draining", "{body}");
         assert!(body["error"]["field"].is_null(), "{body}");
