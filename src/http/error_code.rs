@@ -54,7 +54,8 @@ pub enum ErrorCode {
     NotAcceptable,
     /// 500: a fault of the service (logged with the request id).
     Internal,
-    /// 503: the request did not complete within the time limit.
+    /// 503: the request did not complete within the time limit (408, the
+    /// connection's last answer, when its head was not received in time).
     Timeout,
     /// 503: the service is at its limit of computations, queued requests,
     /// response memory or connections; retry after `Retry-After`.
@@ -178,7 +179,9 @@ impl ErrorCode {
             }
             ErrorCode::NotAcceptable => "no media type that Accept allows can be sent",
             ErrorCode::Internal => "a fault of the service, logged with the request id",
-            ErrorCode::Timeout => "the request did not complete within the time limit",
+            ErrorCode::Timeout => {
+                "the request did not complete within the time limit (408, closing the connection, when its head was not received in time)"
+            }
             ErrorCode::Overloaded => "at a limit of work, memory or connections; see Retry-After",
             ErrorCode::Draining => "shutting down (/readyz)",
         }

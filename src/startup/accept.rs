@@ -13,7 +13,9 @@
 //! [`Activity`]:
 //!
 //! - reading a head (from the accept, or from the first byte of a later
-//!   request): closed when the head is not complete within the header timeout;
+//!   request): closed when the head is not complete within the header timeout,
+//!   after a `408` `timeout` when a byte of the head had arrived (see
+//!   [`head_timeout_response`]);
 //! - serving a request (from the head until hyper has taken the response
 //!   body's last frame): no deadline here, the request time limit of the HTTP
 //!   layer applies;
@@ -35,7 +37,7 @@ use hyper_util::server::graceful::GracefulShutdown;
 use std::future::Future;
 use std::io;
 use std::pin::Pin;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::task::{Context, Poll};
 use std::time::Duration;
@@ -77,6 +79,10 @@ pub const REFUSAL_SLOTS: usize = 64;
 /// Longest time spent on one refused connection.
 const REFUSAL_TIME: Duration = Duration::from_millis(500);
 
+/// Longest time spent on the `408` of a head that timed out (writing it, then
+/// reading what the client still sends until it closes).
+const HEAD_TIMEOUT_ANSWER_TIME: Duration = Duration::from_millis(1_000);
+
 /// Pause after an accept error that is not about one connection (such as
 /// running out of descriptors), so the loop does not spin; short, so the
 /// service resumes as soon as descriptors are free again.
@@ -97,6 +103,7 @@ where
     let slots = Arc::new(Semaphore::new(limits.max_connections));
     let refusals = Arc::new(Semaphore::new(REFUSAL_SLOTS));
     let refusal = refusal_response();
+    let head_timeout = head_timeout_response();
     let graceful = GracefulShutdown::new();
     let mut builder = hyper::server::conn::http1::Builder::new();
     // Timeouts are the watchdog's (see the module comment), not hyper's.
@@ -125,8 +132,9 @@ where
             continue;
         };
         let activity = Arc::new(Activity::new());
+        let socket = Arc::new(std::sync::Mutex::new(Some(stream)));
         let io = TokioIo::new(Watched {
-            inner: stream,
+            inner: socket.clone(),
             activity: activity.clone(),
         });
         let service = {
@@ -147,8 +155,11 @@ where
             })
         };
         let connection = graceful.watch(builder.serve_connection(io, service));
+        let answer = head_timeout.clone();
         tokio::spawn(async move {
-            supervise(connection, &activity, limits).await;
+            if supervise(connection, &activity, limits).await == Ended::HeadTimedOut {
+                answer_head_timeout(&socket, &answer).await;
+            }
             drop(permit);
         });
     }
@@ -192,6 +203,49 @@ fn refusal_response() -> Bytes {
     ))
 }
 
+/// The answer to a request head not received in full within the header read
+/// timeout: a complete `408` with the JSON error body (`timeout`, no field),
+/// then close.
+fn head_timeout_response() -> Bytes {
+    let body = ErrorBody {
+        error: ErrorDetail {
+            code: ErrorCode::Timeout,
+            field: None,
+            message: "the request head was not received in full within the header read timeout"
+                .to_string(),
+            details: None,
+        },
+    };
+    let body = serde_json::to_string(&body).unwrap_or_else(|_| "{}".to_string());
+    Bytes::from(format!(
+        "HTTP/1.1 408 Request Timeout\r\ncontent-type: application/json\r\nconnection: close\r\ncontent-length: {}\r\n\r\n{body}",
+        body.len()
+    ))
+}
+
+/// Write the `408` on the socket of a connection whose head timed out (hyper's
+/// connection already dropped, so nothing else writes), then close it,
+/// within [`HEAD_TIMEOUT_ANSWER_TIME`].
+async fn answer_head_timeout(socket: &Socket, answer: &Bytes) {
+    let taken = socket
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+        .take();
+    let Some(mut stream) = taken else {
+        return;
+    };
+    let _ = tokio::time::timeout(HEAD_TIMEOUT_ANSWER_TIME, async {
+        stream.write_all(answer).await?;
+        stream.shutdown().await?;
+        // As for a refusal: read until the client closes, so that the rest
+        // of its head does not reset the connection before it reads the 408.
+        let mut sink = [0u8; 1024];
+        while stream.read(&mut sink).await? > 0 {}
+        Ok::<(), io::Error>(())
+    })
+    .await;
+}
+
 /// Answer a connection past the cap with the 503 on a task of its own (so
 /// the accept loop never waits on a client), or, when [`REFUSAL_SLOTS`] are
 /// all busy, close it at once.
@@ -218,9 +272,29 @@ fn refuse(stream: TcpStream, refusals: &Arc<Semaphore>, answer: &Bytes) {
     });
 }
 
+/// How [`supervise`] let a connection go.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Ended {
+    /// Hyper finished with it (closed by either side, or an error).
+    Finished,
+    /// Dropped at a deadline, with nothing more to say.
+    TimedOut,
+    /// Dropped at the header timeout with part of a head received: the
+    /// client is owed a `408` (nothing of a response to that head was sent).
+    HeadTimedOut,
+}
+
 /// Poll the connection until it ends or misses its current deadline (then
-/// drop it, which closes the socket).
-async fn supervise<C>(connection: C, activity: &Activity, limits: ConnectionLimits)
+/// drop it; the socket closes unless the client is owed a `408`).
+///
+/// The `408` (RFC 9110 §15.5.9) goes only to a head that has begun: a byte of
+/// it arrived. A connection that sent nothing since the accept is closed
+/// without a word at the header timeout, and an idle kept-alive one at the
+/// idle timeout, as HTTP allows (RFC 9112 §9.5: either side may close a
+/// connection at any time): such a client may be sending a request just now
+/// (a browser's pre-opened connection, a pool's reused one) and would read an
+/// unsolicited 408 as its answer, while a closed connection it retries.
+async fn supervise<C>(connection: C, activity: &Activity, limits: ConnectionLimits) -> Ended
 where
     C: Future<Output = hyper::Result<()>>,
 {
@@ -238,14 +312,21 @@ where
                 if let Err(e) = result {
                     tracing::debug!(error = %e, "connection ended with an error");
                 }
-                return;
+                return Ended::Finished;
             }
             () = activity.changed.notified() => {}
             () = expired => {
                 if let Some((at, phase)) = activity.deadline(limits) {
                     if at <= Instant::now() {
                         tracing::debug!(phase, "closing the connection: timeout");
-                        return;
+                        // The header phase means no request in flight and
+                        // no write refused: hyper has begun no response to
+                        // this head, and has written all of the previous one.
+                        return if phase == "header" && activity.head_begun() {
+                            Ended::HeadTimedOut
+                        } else {
+                            Ended::TimedOut
+                        };
                     }
                 }
             }
@@ -262,6 +343,9 @@ struct Activity {
     in_flight: AtomicUsize,
     /// 1 + the time a request head began; 0 when no head is being read.
     head_since: AtomicU64,
+    /// Whether a byte of the head being read has arrived (a just-accepted
+    /// connection reads its first head before it has).
+    head_bytes: AtomicBool,
     /// When the last response ended, or its last byte was written.
     idle_since: AtomicU64,
     /// 1 + the time a write was first refused (the socket full); 0 while
@@ -278,6 +362,7 @@ impl Activity {
             epoch: Instant::now(),
             in_flight: AtomicUsize::new(0),
             head_since: AtomicU64::new(1),
+            head_bytes: AtomicBool::new(false),
             idle_since: AtomicU64::new(0),
             write_blocked_since: AtomicU64::new(0),
             changed: Notify::new(),
@@ -290,12 +375,18 @@ impl Activity {
 
     /// Bytes arrived: if the connection was idle, a request head has begun.
     fn on_read(&self) {
-        if self.in_flight.load(Ordering::Acquire) == 0
-            && self.head_since.load(Ordering::Acquire) == 0
-        {
-            self.head_since.store(self.now_ms() + 1, Ordering::Release);
-            self.changed.notify_one();
+        if self.in_flight.load(Ordering::Acquire) == 0 {
+            self.head_bytes.store(true, Ordering::Release);
+            if self.head_since.load(Ordering::Acquire) == 0 {
+                self.head_since.store(self.now_ms() + 1, Ordering::Release);
+                self.changed.notify_one();
+            }
         }
+    }
+
+    /// Whether part of a head has arrived and its request has not begun.
+    fn head_begun(&self) -> bool {
+        self.in_flight.load(Ordering::Acquire) == 0 && self.head_bytes.load(Ordering::Acquire)
     }
 
     /// The socket refused a write: the client is not reading now.
@@ -322,6 +413,7 @@ impl Activity {
     fn request_started(self: &Arc<Self>) -> RequestGuard {
         self.in_flight.fetch_add(1, Ordering::AcqRel);
         self.head_since.store(0, Ordering::Release);
+        self.head_bytes.store(false, Ordering::Release);
         self.changed.notify_one();
         RequestGuard(self.clone())
     }
@@ -391,10 +483,34 @@ impl http_body::Body for Tracked {
     }
 }
 
+/// A connection's socket, shared between hyper's connection (through
+/// [`Watched`]) and its supervisor, which takes it to answer a head that
+/// timed out with the `408` after dropping hyper's connection. Locked only
+/// within a poll, by the task that polls both: never contended.
+type Socket = Arc<std::sync::Mutex<Option<TcpStream>>>;
+
 /// The socket, reporting reads to [`Activity`].
 struct Watched {
-    inner: TcpStream,
+    inner: Socket,
     activity: Arc<Activity>,
+}
+
+impl Watched {
+    /// Run `f` on the socket, or fail with `NotConnected` once the supervisor
+    /// has taken it.
+    fn with_stream<T>(
+        &self,
+        f: impl FnOnce(Pin<&mut TcpStream>) -> Poll<io::Result<T>>,
+    ) -> Poll<io::Result<T>> {
+        let mut slot = self
+            .inner
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        match slot.as_mut() {
+            Some(stream) => f(Pin::new(stream)),
+            None => Poll::Ready(Err(io::ErrorKind::NotConnected.into())),
+        }
+    }
 }
 
 impl AsyncRead for Watched {
@@ -405,7 +521,7 @@ impl AsyncRead for Watched {
     ) -> Poll<io::Result<()>> {
         let this = self.get_mut();
         let before = buf.filled().len();
-        let result = Pin::new(&mut this.inner).poll_read(cx, buf);
+        let result = this.with_stream(|stream| stream.poll_read(cx, buf));
         if matches!(result, Poll::Ready(Ok(()))) && buf.filled().len() > before {
             this.activity.on_read();
         }
@@ -432,16 +548,17 @@ impl AsyncWrite for Watched {
         buf: &[u8],
     ) -> Poll<io::Result<usize>> {
         let this = self.get_mut();
-        let result = Pin::new(&mut this.inner).poll_write(cx, buf);
+        let result = this.with_stream(|stream| stream.poll_write(cx, buf));
         this.written(result)
     }
 
     fn poll_flush(self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<io::Result<()>> {
-        Pin::new(&mut self.get_mut().inner).poll_flush(cx)
+        self.get_mut().with_stream(|stream| stream.poll_flush(cx))
     }
 
     fn poll_shutdown(self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<io::Result<()>> {
-        Pin::new(&mut self.get_mut().inner).poll_shutdown(cx)
+        self.get_mut()
+            .with_stream(|stream| stream.poll_shutdown(cx))
     }
 
     fn poll_write_vectored(
@@ -450,11 +567,12 @@ impl AsyncWrite for Watched {
         bufs: &[io::IoSlice<'_>],
     ) -> Poll<io::Result<usize>> {
         let this = self.get_mut();
-        let result = Pin::new(&mut this.inner).poll_write_vectored(cx, bufs);
+        let result = this.with_stream(|stream| stream.poll_write_vectored(cx, bufs));
         this.written(result)
     }
 
     fn is_write_vectored(&self) -> bool {
-        self.inner.is_write_vectored()
+        // A TCP stream's answer, whether it is still in place or taken.
+        true
     }
 }

@@ -1,8 +1,10 @@
 //! Slow and idle clients against the binary: a flood of connections that
 //! trickle their request head is closed at the header read timeout while
-//! `/healthz` stays fast; past the connection cap new connections are refused
-//! at once and the others keep working; a kept-alive connection with no
-//! request is closed at the idle timeout, not before.
+//! `/healthz` stays fast; a head that stops halfway gets a `408` before the
+//! close, a connection that sends nothing gets none; past the connection cap
+//! new connections are refused at once and the others keep working; a
+//! kept-alive connection with no request is closed at the idle timeout, not
+//! before.
 //!
 //! The settings go through the `SPRING_*` environment twins of the flags.
 
@@ -321,4 +323,88 @@ async fn an_idle_kept_alive_connection_is_closed_at_the_idle_timeout() {
         "not closed after {idle_for:?} of idleness: {late:?}"
     );
     assert!(idle_for >= Duration::from_millis(2_900), "{idle_for:?}");
+}
+
+/// Everything the service sends on `stream` until it closes it (a safety
+/// net of 20 s against a hang, far past the timeouts of these tests).
+async fn read_until_closed(stream: &mut TcpStream) -> String {
+    let mut reply = Vec::new();
+    let read = tokio::time::timeout(Duration::from_secs(20), stream.read_to_end(&mut reply)).await;
+    assert!(
+        read.is_ok(),
+        "still open: {:?}",
+        String::from_utf8_lossy(&reply)
+    );
+    String::from_utf8_lossy(&reply).into_owned()
+}
+
+/// The `408` of a head that timed out: its status line, `Connection: close`,
+/// and the JSON error body `timeout` with no field.
+fn assert_head_timeout_answer(reply: &str) {
+    assert!(
+        reply.starts_with("HTTP/1.1 408 Request Timeout\r\n"),
+        "{reply:?}"
+    );
+    let (head, body) = reply.split_once("\r\n\r\n").expect("a head and a body");
+    let head = head.to_lowercase();
+    assert!(head.contains("\r\nconnection: close"), "{head}");
+    assert!(
+        head.contains("\r\ncontent-type: application/json"),
+        "{head}"
+    );
+    let length = head
+        .lines()
+        .find_map(|l| l.strip_prefix("content-length:"))
+        .and_then(|v| v.trim().parse::<usize>().ok());
+    assert_eq!(length, Some(body.len()), "{reply:?}");
+    let json: serde_json::Value = serde_json::from_str(body).expect("a JSON body");
+    assert_eq!(json["error"]["code"], "timeout", "{json}");
+    assert!(json["error"]["field"].is_null(), "{json}");
+    assert!(json["error"]["message"].is_string(), "{json}");
+}
+
+/// A new connection that sends part of a request head and then nothing gets
+/// a `408 Request Timeout` (`timeout`, `Connection: close`) at the header
+/// read timeout, then the service closes it.
+#[tokio::test]
+async fn a_partial_head_gets_a_408_then_the_connection_closes() {
+    let service = Service::start_with_env(&[], &[("SPRING_HEADER_READ_TIMEOUT_MS", "1000")]);
+    let mut stream = TcpStream::connect(service.addr).await.expect("connect");
+    stream
+        .write_all(b"GET /healthz HTTP/1.1\r\nHost: slow\r\n")
+        .await
+        .expect("part of a head");
+    let reply = read_until_closed(&mut stream).await;
+    assert_head_timeout_answer(&reply);
+}
+
+/// On a kept-alive connection, a second request whose head stops halfway
+/// gets the `408` too (the first was answered 200 on the same connection).
+#[tokio::test]
+async fn a_partial_second_head_on_a_kept_alive_connection_gets_a_408() {
+    let service = Service::start_with_env(
+        &[],
+        &[
+            ("SPRING_HEADER_READ_TIMEOUT_MS", "1000"),
+            ("SPRING_IDLE_TIMEOUT_MS", "30000"),
+        ],
+    );
+    let mut stream = good_connection(service.addr).await;
+    stream
+        .write_all(b"GET /envelope?n=1&j=0.3")
+        .await
+        .expect("part of a second head");
+    let reply = read_until_closed(&mut stream).await;
+    assert_head_timeout_answer(&reply);
+}
+
+/// A connection that sends nothing at all is closed at the header read
+/// timeout without a word: the client may be about to send its first
+/// request, and would take an unsolicited 408 for its answer.
+#[tokio::test]
+async fn a_connection_that_sends_nothing_is_closed_without_a_408() {
+    let service = Service::start_with_env(&[], &[("SPRING_HEADER_READ_TIMEOUT_MS", "1000")]);
+    let mut stream = TcpStream::connect(service.addr).await.expect("connect");
+    let reply = read_until_closed(&mut stream).await;
+    assert_eq!(reply, "", "an answer to no request");
 }
