@@ -4,6 +4,7 @@
 //! builds for these tests.
 
 mod draining;
+mod hostile_bodies;
 mod lifecycle;
 mod log_stall;
 mod memory;
