@@ -92,7 +92,16 @@ fn run(encoding: Encoding, seeds: &[Vec<u8>], cases: usize, seed: u64) -> (usize
     let mut rng = Rng::new(seed);
     let mut ok = 0;
     let mut worst = 0.0f64;
-    for seed_body in seeds {
+    for (i, seed_body) in seeds.iter().enumerate() {
+        // The seeds of the `cargo fuzz` corpora (fuzz/seeds/) are these.
+        if let Ok(dir) = std::env::var("SPRING_WRITE_FUZZ_SEEDS") {
+            let target = match encoding {
+                Encoding::Arrow => "arrow_columns",
+                Encoding::Json => "json_columns",
+            };
+            let _ = std::fs::create_dir_all(format!("{dir}/{target}"));
+            let _ = std::fs::write(format!("{dir}/{target}/seed-{i}"), seed_body);
+        }
         // Each seed decodes as it was written.
         assert!(
             decode_states(encoding, seed_body).is_ok(),
