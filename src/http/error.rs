@@ -48,11 +48,6 @@ impl Field {
         let name = name.into();
         (!name.is_empty()).then_some(Field(name))
     }
-
-    /// The name.
-    pub fn as_str(&self) -> &str {
-        &self.0
-    }
 }
 
 impl std::ops::Deref for Field {
@@ -60,12 +55,6 @@ impl std::ops::Deref for Field {
 
     fn deref(&self) -> &str {
         &self.0
-    }
-}
-
-impl std::fmt::Display for Field {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
     }
 }
 
