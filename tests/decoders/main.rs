@@ -74,7 +74,10 @@ fn check_case(encoding: Encoding, body: &[u8], case: usize, worst: &mut f64) {
         "case {case} ({encoding:?}, {} bytes): decoding allocated {peak} bytes at its peak, more than {allowed}",
         body.len()
     );
-    *worst = worst.max(peak as f64 / body.len().max(1) as f64);
+    // The ratio is reported for bodies past the fixed allowance's reach.
+    if body.len() >= 2048 {
+        *worst = worst.max(peak as f64 / body.len() as f64);
+    }
     if let Err(e) = result {
         let status = e.status.as_u16();
         assert!(
@@ -123,7 +126,7 @@ fn run(encoding: Encoding, seeds: &[Vec<u8>], cases: usize, seed: u64) -> (usize
 #[test]
 fn mutated_arrow_streams_end_in_a_value_or_a_4xx_within_the_allocation_bound() {
     let (ok, panics, worst) = run(Encoding::Arrow, &arrow_seeds(), ARROW_CASES, 0x5eed_a770);
-    eprintln!("arrow: {ARROW_CASES} cases, {ok} decoded, worst peak {worst:.2} bytes a byte");
+    eprintln!("arrow: {ARROW_CASES} cases, {ok} decoded, worst peak {worst:.2} bytes a byte of bodies of 2 KiB or more");
     assert_eq!(panics, 0, "a decoder panicked (caught or not)");
     assert!(
         ok > 0,
@@ -135,7 +138,7 @@ fn mutated_arrow_streams_end_in_a_value_or_a_4xx_within_the_allocation_bound() {
 #[test]
 fn mutated_json_bodies_end_in_a_value_or_a_4xx_within_the_allocation_bound() {
     let (ok, panics, worst) = run(Encoding::Json, &json_seeds(), JSON_CASES, 0x5eed_7505);
-    eprintln!("json: {JSON_CASES} cases, {ok} decoded, worst peak {worst:.2} bytes a byte");
+    eprintln!("json: {JSON_CASES} cases, {ok} decoded, worst peak {worst:.2} bytes a byte of bodies of 2 KiB or more");
     assert_eq!(panics, 0, "a decoder panicked (caught or not)");
     assert!(ok > 0 && ok < JSON_CASES);
 }

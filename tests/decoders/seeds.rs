@@ -65,5 +65,13 @@ pub fn json_seeds() -> Vec<Vec<u8>> {
     ]
     .iter()
     .map(|s| s.as_bytes().to_vec())
+    .chain(std::iter::once(densest_json(600)))
     .collect()
+}
+
+/// The densest JSON columns: `rows` single-digit numbers a column, 2 bytes
+/// each, so that 8 bytes a number come closest to the 4-bytes-a-byte bound.
+pub fn densest_json(rows: usize) -> Vec<u8> {
+    let column = vec!["0"; rows].join(",");
+    format!(r#"{{"n":[{column}],"j":[{column}],"h":[{column}]}}"#).into_bytes()
 }
