@@ -61,7 +61,8 @@ fn decode(encoding: Encoding, body: &[u8]) -> (usize, Decoded) {
     (peak_since(&scope), result)
 }
 
-fn check_case(encoding: Encoding, body: &[u8], case: usize, worst: &mut f64) {
+/// Whether the case decoded (after its bound and status are checked).
+fn check_case(encoding: Encoding, body: &[u8], case: usize, worst: &mut f64) -> bool {
     let (peak, result) = decode(encoding, body);
     let allowed = ALLOWANCE_PER_BYTE * body.len() + ALLOWANCE_FIXED;
     if peak > allowed {
@@ -78,6 +79,7 @@ fn check_case(encoding: Encoding, body: &[u8], case: usize, worst: &mut f64) {
     if body.len() >= 2048 {
         *worst = worst.max(peak as f64 / body.len() as f64);
     }
+    let decoded = result.is_ok();
     if let Err(e) = result {
         let status = e.status.as_u16();
         assert!(
@@ -86,6 +88,7 @@ fn check_case(encoding: Encoding, body: &[u8], case: usize, worst: &mut f64) {
             e.code
         );
     }
+    decoded
 }
 
 fn run(encoding: Encoding, seeds: &[Vec<u8>], cases: usize, seed: u64) -> (usize, usize, f64) {
@@ -114,8 +117,7 @@ fn run(encoding: Encoding, seeds: &[Vec<u8>], cases: usize, seed: u64) -> (usize
     for case in 0..cases {
         let seed_body = &seeds[rng.below(seeds.len())];
         let body = Mutator::new(&mut rng, encoding).mutate(seed_body);
-        check_case(encoding, &body, case, &mut worst);
-        if decode_states(encoding, &body).is_ok() {
+        if check_case(encoding, &body, case, &mut worst) {
             ok += 1;
         }
     }
