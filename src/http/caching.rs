@@ -5,6 +5,11 @@
 //! body. Errors, other methods and answers that set their own
 //! `Cache-Control: no-store` (health, metrics) get neither.
 //!
+//! What a shared cache (a CDN, a caching proxy) stores is settled by
+//! [`for_shared_caches`], outside every layer that adds a `Vary` dimension:
+//! one `Vary` line with all of them, `Cache-Control: no-store` on every
+//! error, and no `x-request-id` on an answer a cache may store and replay.
+//!
 //! Two layers, around the compression layer: [`validators`] (inside it) tags
 //! the uncompressed bytes; [`conditional`] (outside it) gives a compressed
 //! body its own tag (`"…-gzip"`: a strong tag names one representation) and
@@ -16,6 +21,79 @@ use axum::http::{header, HeaderMap, HeaderValue, Method, StatusCode};
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 use std::time::Duration;
+
+/// The request-id header, which each request's log line carries.
+const REQUEST_ID: header::HeaderName = header::HeaderName::from_static("x-request-id");
+
+/// The last layer before the trace: the headers as a shared cache must see
+/// them.
+/// - Every `Vary` dimension in one line (`Vary: accept, accept-encoding,
+///   origin`): caches that keep only one of several `Vary` lines (nginx keeps
+///   the last) would otherwise serve one representation for another.
+/// - Errors are `no-store`: a cache configured to keep answers for a default
+///   time must not replay an overload, a timeout or a refusal.
+/// - An answer a shared cache may store (`public`) carries no `x-request-id`:
+///   a cache would replay one request's id to every visitor. The request's
+///   log line still has it, the client's own or the generated one.
+pub async fn for_shared_caches<B>(mut response: axum::http::Response<B>) -> Response
+where
+    B: http_body::Body<Data = bytes::Bytes> + Send + 'static,
+    B::Error: Into<axum::BoxError>,
+{
+    one_vary_line(response.headers_mut());
+    let status = response.status();
+    if status.is_client_error() || status.is_server_error() {
+        response
+            .headers_mut()
+            .insert(header::CACHE_CONTROL, HeaderValue::from_static("no-store"));
+    } else if shared_caches_may_store(response.headers()) {
+        response.headers_mut().remove(REQUEST_ID);
+    }
+    response.map(Body::new)
+}
+
+/// Whether `Cache-Control` lets a shared cache store the answer.
+fn shared_caches_may_store(headers: &HeaderMap) -> bool {
+    let directives: Vec<String> = headers
+        .get_all(header::CACHE_CONTROL)
+        .iter()
+        .filter_map(|v| v.to_str().ok())
+        .flat_map(|v| v.split(','))
+        .map(|d| d.trim().to_ascii_lowercase())
+        .collect();
+    let has = |name: &str| {
+        directives
+            .iter()
+            .any(|d| d == name || d.starts_with(&format!("{name}=")))
+    };
+    (has("public") || has("s-maxage")) && !has("no-store") && !has("private") && !has("no-cache")
+}
+
+/// Merge every `Vary` line into one, each name once (case-insensitively,
+/// in lower case, in the order first seen); `*` alone if any line says `*`.
+fn one_vary_line(headers: &mut HeaderMap) {
+    let lines = headers.get_all(header::VARY).iter().count();
+    if lines == 0 {
+        return;
+    }
+    let mut names: Vec<String> = Vec::new();
+    for value in headers.get_all(header::VARY) {
+        let Ok(value) = value.to_str() else { continue };
+        for name in value.split(',').map(|n| n.trim().to_ascii_lowercase()) {
+            if !name.is_empty() && !names.contains(&name) {
+                names.push(name);
+            }
+        }
+    }
+    let merged = if names.iter().any(|n| n == "*") {
+        "*".to_string()
+    } else {
+        names.join(", ")
+    };
+    if let Ok(value) = HeaderValue::from_str(&merged) {
+        headers.insert(header::VARY, value);
+    }
+}
 
 /// The strong `ETag` of a body: 128 bits of XXH3 of its bytes, in quotes.
 pub fn etag_of(bytes: &[u8]) -> HeaderValue {
@@ -153,6 +231,44 @@ mod tests {
             coded_tag(&headers).as_ref().map(|v| v.as_bytes()),
             Some(&b"\"abc-gzip\""[..])
         );
+    }
+
+    #[test]
+    fn vary_lines_become_one() {
+        let mut headers = HeaderMap::new();
+        for line in ["accept", "Accept-Encoding", "origin, accept"] {
+            headers.append(header::VARY, HeaderValue::from_str(line).unwrap());
+        }
+        one_vary_line(&mut headers);
+        let lines: Vec<&[u8]> = headers
+            .get_all(header::VARY)
+            .iter()
+            .map(|v| v.as_bytes())
+            .collect();
+        assert_eq!(lines, [&b"accept, accept-encoding, origin"[..]]);
+        headers.append(header::VARY, HeaderValue::from_static("*"));
+        one_vary_line(&mut headers);
+        assert_eq!(headers.get_all(header::VARY).iter().count(), 1);
+        assert_eq!(headers[header::VARY], "*");
+    }
+
+    #[test]
+    fn only_public_answers_are_stored_by_shared_caches() {
+        for (value, stored) in [
+            ("public, max-age=60", true),
+            ("public, max-age=31536000, immutable", true),
+            ("s-maxage=10", true),
+            ("max-age=60", false),
+            ("no-store", false),
+            ("public, no-cache", false),
+            ("private, max-age=60", false),
+            ("publicity", false),
+        ] {
+            let mut headers = HeaderMap::new();
+            headers.insert(header::CACHE_CONTROL, HeaderValue::from_static(value));
+            assert_eq!(shared_caches_may_store(&headers), stored, "{value}");
+        }
+        assert!(!shared_caches_may_store(&HeaderMap::new()));
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! What holds for every operation of the OpenAPI document, added in one
-//! place: no credentials (`security: []`), the `x-request-id` header on every
-//! response, `Retry-After` on the 503s, and a `default` error response for the
+//! place: no credentials (`security: []`), the `x-request-id` header (on
+//! every response a shared cache may not store), `Retry-After` on the 503s, and a `default` error response for the
 //! statuses an operation does not list (404, 405, 413, 500, …).
 
 use utoipa::openapi::content::ContentBuilder;
@@ -27,7 +27,7 @@ impl utoipa::Modify for ResponseConventions {
         openapi.security = Some(Vec::new());
         let request_id = header(
             Type::String,
-            "The request's id (a UUID, or the one the client sent): also in the service's log line of the request.",
+            "The request's id (a UUID, or the one the client sent): also in the service's log line of the request. Not sent with an answer shared caches may store (`Cache-Control: public`, the 200 and 304 answers of GETs), which a cache would replay to every visitor.",
         );
         let retry_after = header(
             Type::Integer,

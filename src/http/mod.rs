@@ -169,7 +169,8 @@ pub fn openapi_json() -> String {
 }
 
 /// The application: routes, Swagger UI at `/docs/`, `/openapi.json`, and the
-/// tower-http layers (request id, trace, panic → 500, JSON error bodies, CORS,
+/// tower-http layers (request id, trace, the headers shared caches see, panic →
+/// 500, JSON error bodies, CORS,
 /// conditional GET, gzip, ETag and caching headers, timeout, request
 /// content-codings refused, body limit).
 pub fn app(state: AppState) -> Router {
@@ -188,6 +189,7 @@ pub fn app(state: AppState) -> Router {
             })
             .on_response(DefaultOnResponse::new().level(tracing::Level::INFO)),
         )
+        .layer(axum::middleware::map_response(caching::for_shared_caches))
         .layer(PropagateRequestIdLayer::new(request_id))
         .layer(CatchPanicLayer::custom(panic_response))
         .layer(axum::middleware::map_response(error::json_error_bodies))

@@ -1,7 +1,8 @@
 //! Cacheable GETs: a 200 GET answer has a strong `ETag` (the hash of its
 //! bytes, one per content coding) and `Cache-Control: public, max-age`; the
 //! same URL gives the same tag; `If-None-Match` with it is a 304 without a
-//! body; errors, POSTs and the probes are never cached.
+//! body; errors, POSTs and the probes are never cached; a cache sees one
+//! `Vary` line and no request id in what it may store.
 
 use crate::helpers::{get, send, send_with, Reply};
 use axum::body::Body;
@@ -126,9 +127,10 @@ async fn errors_posts_and_probes_are_not_cached() {
     let error = get("/envelope?n=1&j=2&h=0").await;
     assert_eq!(error.status, StatusCode::UNPROCESSABLE_ENTITY);
     assert!(header(&error, "etag").is_none());
-    assert!(header(&error, "cache-control").is_none());
+    assert_eq!(header(&error, "cache-control"), Some("no-store"));
     let missing = get("/nowhere").await;
-    assert!(header(&missing, "etag").is_none() && header(&missing, "cache-control").is_none());
+    assert!(header(&missing, "etag").is_none());
+    assert_eq!(header(&missing, "cache-control"), Some("no-store"));
     let post = crate::helpers::post_json(
         "/envelope",
         r#"{"invariants": {"n": 1, "j": 0.3, "h": 0.05}}"#,
@@ -162,4 +164,70 @@ async fn the_max_age_is_the_setting() {
     };
     let reply = send_with(settings, request("/envelope?n=1&j=0.3&h=0.05", &[])).await;
     assert_eq!(header(&reply, "cache-control"), Some("public, max-age=60"));
+}
+
+/// Every dimension in one `Vary` line (nginx keeps only the last of
+/// several): the negotiated media type, the compression and, with a list of
+/// CORS origins, the origin.
+#[tokio::test]
+async fn one_vary_line_names_every_dimension() {
+    let settings = Settings {
+        cors_origins: "https://a.example, https://b.example".to_string(),
+        ..Settings::default()
+    };
+    let reply = send_with(
+        settings,
+        request(
+            "/map?nj=3&nh=3&n=1",
+            &[
+                ("accept", "application/vnd.apache.arrow.stream"),
+                ("accept-encoding", "gzip"),
+                ("origin", "https://a.example"),
+            ],
+        ),
+    )
+    .await;
+    assert_eq!(reply.status, StatusCode::OK);
+    let lines: Vec<&str> = reply
+        .headers
+        .get_all("vary")
+        .iter()
+        .map(|v| v.to_str().expect("ascii"))
+        .collect();
+    assert_eq!(lines.len(), 1, "{lines:?}");
+    let mut names: Vec<&str> = lines[0].split(", ").collect();
+    names.sort_unstable();
+    assert!(
+        names.contains(&"accept")
+            && names.contains(&"accept-encoding")
+            && names.contains(&"origin"),
+        "{lines:?}"
+    );
+    let revalidated = send(request(
+        "/envelope?n=1&j=0.3&h=0.05",
+        &[("if-none-match", "*"), ("accept-encoding", "gzip")],
+    ))
+    .await;
+    assert_eq!(revalidated.status, StatusCode::NOT_MODIFIED);
+    assert!(revalidated.headers.get_all("vary").iter().count() <= 1);
+}
+
+/// A cache would replay one request's id to every visitor: answers that
+/// shared caches may store carry none; errors and POST answers keep it.
+#[tokio::test]
+async fn cacheable_answers_carry_no_request_id() {
+    let id = [("x-request-id", "visitor-1")];
+    for uri in ["/envelope?n=1&j=0.3&h=0.05", "/"] {
+        let reply = send(request(uri, &id)).await;
+        assert_eq!(reply.status, StatusCode::OK, "{uri}");
+        assert!(header(&reply, "x-request-id").is_none(), "{uri}");
+        let tag = header(&reply, "etag").expect("ETag").to_string();
+        let revalidated = send(request(uri, &[id[0], ("if-none-match", &tag)])).await;
+        assert_eq!(revalidated.status, StatusCode::NOT_MODIFIED, "{uri}");
+        assert!(header(&revalidated, "x-request-id").is_none(), "{uri}");
+    }
+    let error = send(request("/envelope?n=1&j=2&h=0", &id)).await;
+    assert_eq!(header(&error, "x-request-id"), Some("visitor-1"));
+    let probe = send(request("/healthz", &id)).await;
+    assert_eq!(header(&probe, "x-request-id"), Some("visitor-1"));
 }

@@ -371,7 +371,7 @@ async fn map_in_arrow_holds_the_json_arrays_row_major() {
         .expect("infallible");
     assert_eq!(response.status(), StatusCode::OK);
     assert_eq!(response.headers()["content-type"], ARROW);
-    assert_eq!(response.headers()["vary"], "accept");
+    assert_eq!(response.headers()["vary"], "accept, accept-encoding");
     assert_ne!(response.headers()["etag"], json_reply.headers["etag"]);
     let bytes = response
         .into_body()
