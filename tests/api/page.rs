@@ -9,32 +9,49 @@ async fn fetch(uri: &str) -> (String, axum::http::HeaderMap, String) {
     (content_type, headers, text)
 }
 
+/// The versioned path of a web file (`/embed/v/{version}/{name}`).
+fn versioned(name: &str) -> String {
+    swinging_spring::http::page::versioned_path(name)
+}
+
 #[tokio::test]
 async fn the_page_and_its_assets_are_served_with_a_strict_policy() {
     let (html_type, headers, html) = fetch("/").await;
     assert!(html_type.starts_with("text/html"), "{html_type}");
     let policy = headers["content-security-policy"].to_str().expect("ascii");
     assert!(policy.contains("default-src 'self'"), "{policy}");
+    // Relative URLs: behind a path prefix they resolve under it.
+    let script = format!(
+        r#"<script type="module" src="{}">"#,
+        &versioned("page.js")[1..]
+    );
+    let style = format!(r#"href="{}""#, &versioned("page.css")[1..]);
     for needle in [
         r#"id="precession-deg""#,
-        r#"href="/docs/""#,
-        r#"href="/openapi.json""#,
-        r#"<script type="module" src="/page/app.js">"#,
+        r#"href="docs/""#,
+        r#"href="openapi.json""#,
+        script.as_str(),
         r#"<swinging-spring id="spring""#,
-        r#"href="/page/style.css""#,
+        style.as_str(),
         r#"name="viewport""#,
     ] {
         assert!(html.contains(needle), "page lacks {needle}");
     }
-    // Nothing from elsewhere: no absolute URLs in src/href attributes.
-    assert!(!html.contains("src=\"http"), "external script");
-    assert!(
-        !html.contains("href=\"http"),
-        "external link or style sheet"
-    );
-    let (js_type, _, js) = fetch("/page/app.js").await;
+    // Nothing from elsewhere, nothing from the service's root: no absolute
+    // URLs and no root-relative paths in src/href attributes.
+    for attribute in ["src=\"", "href=\""] {
+        for (at, _) in html.match_indices(attribute) {
+            let value = &html[at + attribute.len()..];
+            assert!(
+                !value.starts_with("http") && !value.starts_with('/'),
+                "{}",
+                &value[..value.find('"').unwrap_or(value.len())]
+            );
+        }
+    }
+    let (js_type, _, js) = fetch(&versioned("page.js")).await;
     assert!(js_type.starts_with("text/javascript"), "{js_type}");
-    let (css_type, _, css) = fetch("/page/style.css").await;
+    let (css_type, _, css) = fetch(&versioned("page.css")).await;
     assert!(css_type.starts_with("text/css"), "{css_type}");
     assert!(css.contains("@media"), "no small-screen layout");
     assert!(
@@ -45,10 +62,10 @@ async fn the_page_and_its_assets_are_served_with_a_strict_policy() {
 
 /// The scripts of the page and of the element: every module the page's
 /// script imports, transitively (imports are absolute or relative paths on
-/// this service), with its path.
+/// this service), with its path, from the page's script.
 async fn modules() -> Vec<(String, String)> {
     let mut seen: Vec<(String, String)> = Vec::new();
-    let mut queue = vec!["/page/app.js".to_string()];
+    let mut queue = vec![versioned("page.js")];
     while let Some(path) = queue.pop() {
         if seen.iter().any(|(p, _)| *p == path) {
             continue;
@@ -85,9 +102,10 @@ async fn modules() -> Vec<(String, String)> {
 async fn the_page_is_built_from_the_element_s_modules() {
     let modules = modules().await;
     let paths: Vec<&str> = modules.iter().map(|(p, _)| p.as_str()).collect();
-    for (path, _) in swinging_spring::http::page::EMBED_MODULES {
+    for (name, _) in swinging_spring::http::page::EMBED_MODULES {
+        let path = versioned(name);
         assert!(
-            paths.contains(&path),
+            paths.contains(&path.as_str()),
             "the page does not load {path}: {paths:?}"
         );
     }
@@ -136,9 +154,12 @@ async fn the_scripts_call_only_documented_endpoints() {
 async fn the_element_s_modules_answer_cross_origin_requests() {
     use axum::body::Body;
     use axum::http::Request;
-    for (path, _) in swinging_spring::http::page::EMBED_MODULES {
+    let paths = swinging_spring::http::page::EMBED_MODULES
+        .iter()
+        .flat_map(|(name, _)| [format!("/embed/{name}"), versioned(name)]);
+    for path in paths {
         let reply = crate::helpers::send(
-            Request::get(path)
+            Request::get(&path)
                 .header("origin", "https://teacher.example")
                 .body(Body::empty())
                 .expect("request"),
@@ -162,4 +183,41 @@ async fn the_element_s_modules_answer_cross_origin_requests() {
             Some(&b"nosniff"[..])
         );
     }
+}
+
+/// Versioned files are immutable; the unversioned module URLs and the
+/// page are short-lived loaders of the current version; another version is
+/// a `404` that no cache keeps.
+#[tokio::test]
+async fn versioned_files_are_immutable_and_loaders_short_lived() {
+    use crate::helpers::get;
+    for (name, text) in swinging_spring::http::page::EMBED_MODULES {
+        let file = get(&versioned(name)).await;
+        assert_eq!(file.status, 200, "{name}");
+        assert_eq!(
+            file.headers["cache-control"], "public, max-age=31536000, immutable",
+            "{name}"
+        );
+        assert_eq!(file.text, text, "{name}");
+        let (headers, loader) = get_text(&format!("/embed/{name}")).await;
+        assert_eq!(headers["cache-control"], "public, max-age=60", "{name}");
+        let version = swinging_spring::http::page::web_version();
+        assert!(
+            loader.contains(&format!("export * from \"./v/{version}/{name}\";")),
+            "{name}: {loader}"
+        );
+    }
+    let (headers, _) = get_text("/").await;
+    assert_eq!(headers["cache-control"], "public, max-age=60");
+    let stale = get("/embed/v/0000000000000000/swinging-spring.js").await;
+    assert_eq!(stale.status, 404);
+    assert_eq!(stale.headers["cache-control"], "no-store");
+    // A page cached before versioned URLs still finds its script and style.
+    let (_, app) = get_text("/page/app.js").await;
+    assert!(
+        app.contains(&format!("\"..{}\"", versioned("page.js"))),
+        "{app}"
+    );
+    let (_, style) = get_text("/page/style.css").await;
+    assert!(style.contains(&versioned("page.css")), "{style}");
 }

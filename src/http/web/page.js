@@ -5,10 +5,10 @@
 // the element reports. Inputs reach the API as typed: a value that is not a
 // number is an error at its field, never a quiet default.
 
-import { apiClient } from "/embed/api.js";
-import { DEFAULT_COLOURS, drawTimePlot, fmt } from "/embed/draw.js";
-import { BOB_FIELDS, INVARIANT_FIELDS } from "/embed/state.js";
-import "/embed/swinging-spring.js";
+import { apiClient } from "./api.js";
+import { DEFAULT_COLOURS, drawTimePlot, fmt } from "./draw.js";
+import { BOB_FIELDS, INVARIANT_FIELDS } from "./state.js";
+import "./swinging-spring.js";
 
 const $ = (id) => document.getElementById(id);
 

@@ -9,7 +9,8 @@
 // models. `model` and `method` are the trajectory's; `periods` (default 3)
 // is how many pulsations play before the run starts again; `speed` (default
 // 1) is simulated seconds per second; `controls` shows play/pause, speed and
-// reset; `api-base` is the service (default: the origin of this script).
+// reset; `api-base` is the service (default: where this script came from, the URL
+// before its `embed/` folder, path prefix included).
 // Every attribute is live: changing one recomputes. Without any state
 // attribute the element waits (data-state="idle").
 //
@@ -60,8 +61,19 @@ const OBSERVED = [...INVARIANT_FIELDS, ...BOB_FIELDS, ...SPRING_FIELDS, ...MOTIO
 /** Attributes that change the motion (the rest change only how it plays). */
 const MOTION = new Set([...INVARIANT_FIELDS, ...BOB_FIELDS, ...SPRING_FIELDS, ...MOTION_FIELDS, "api-base"]);
 
-/** The origin this module was loaded from: the default service. */
-const SCRIPT_ORIGIN = new URL(import.meta.url).origin;
+/**
+ * The service this module was loaded from, the default API base: its URL up
+ * to the `embed/` folder, so that a service mounted under a path prefix
+ * (`school.example/spring/embed/v/…/swinging-spring.js`) is called under
+ * it (`school.example/spring/precession`).
+ */
+export function serviceRoot(moduleUrl) {
+  const url = new URL(moduleUrl);
+  const at = url.pathname.lastIndexOf("/embed/");
+  return new URL(at < 0 ? "/" : url.pathname.slice(0, at + 1), url).href;
+}
+
+const SCRIPT_SERVICE = serviceRoot(import.meta.url);
 
 let sheet = null;
 function styleSheet() {
@@ -167,7 +179,8 @@ export class SwingingSpring extends HTMLElement {
   /** The API the element calls. */
   get apiBase() {
     const given = this.getAttribute("api-base");
-    return new URL(given === null || given.trim() === "" ? "/" : given, given ? document.baseURI : SCRIPT_ORIGIN).href;
+    if (given === null || given.trim() === "") return SCRIPT_SERVICE;
+    return new URL(given, document.baseURI).href;
   }
 
   setPlaying(playing) {
