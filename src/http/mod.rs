@@ -96,7 +96,7 @@ impl AppState {
 
 #[derive(OpenApi)]
 #[openapi(
-    servers((url = "/", description = "The service that serves this document")),
+    servers((url = ".", description = "The service that serves this document (relative to the document's URL, so that a service under a path prefix is called under it)")),
     info(
         title = "swinging-spring",
         description = "Pulsation and precession of the resonant swinging spring (elastic pendulum at 2:1 resonance), computed exactly from the invariants of the three-wave equations after Lynch & Houghton, *Pulsation and precession of the resonant swinging spring*. Equation labels such as (dphi) refer to that paper.",
@@ -223,7 +223,13 @@ pub fn app(state: AppState) -> Router {
     };
     router
         .merge(page::routes())
-        .merge(SwaggerUi::new("/docs").url("/openapi.json", api))
+        .merge(
+            SwaggerUi::new("/docs")
+                .url("/openapi.json", api)
+                // Fetched relative to `/docs/`, so that it is found under a
+                // path prefix too (`/spring/docs/` → `/spring/openapi.json`).
+                .config(utoipa_swagger_ui::Config::new(["../openapi.json"])),
+        )
         .fallback(error::not_found)
         .layer(RequestBodyLimitLayer::new(state.body_limit))
         .merge(batch_router)

@@ -76,6 +76,16 @@ async fn swagger_ui_is_served_offline() {
     );
     let js = get("/docs/swagger-ui-bundle.js").await;
     assert_eq!(js.status, StatusCode::OK);
+    // The document and the operations are found relative to the page and
+    // the document: under a path prefix they stay under it.
+    let initializer = get("/docs/swagger-initializer.js").await;
+    assert!(
+        initializer.text.contains("\"../openapi.json\""),
+        "{}",
+        initializer.text
+    );
+    let document = get("/openapi.json").await;
+    assert_eq!(document.json["servers"][0]["url"], ".");
 }
 
 /// Every `$ref` of the document points at a schema it defines (an

@@ -7,7 +7,8 @@
 // another origin (served here on HOST_PORT, an origin the service's
 // `--cors-origins` allows) loading `/spring/embed/swinging-spring.js` without
 // `api-base`: every request they make to the proxy stays under `/spring/`,
-// and the element shows the API's precession.
+// and the element shows the API's precession; the API documentation at
+// `/spring/docs/` reads the document at `/spring/openapi.json`.
 
 import { createServer } from 'node:http';
 import { BASE_URL, Failure, Run, api, assert } from './harness.mjs';
@@ -82,7 +83,25 @@ run.step('b. the element on another origin, loaded from /spring/embed/, calls /s
   return `apiBase ${base}`;
 });
 
-run.step('c. no console errors, no request to any other host', async () => {
+run.step('c. the API documentation at /spring/docs/ reads /spring/openapi.json', async () => {
+  const page = await run.context.newPage();
+  watch(page);
+  const paths = recorder(page);
+  await page.goto(`${BASE_URL}${PREFIX}docs/`, { waitUntil: 'load' });
+  try {
+    await page.waitForFunction(() => document.querySelectorAll('.opblock').length >= 10, null, { timeout: WAIT_MS, polling: 100 });
+  } catch {
+    throw new Failure(`Swagger UI shows no operations; requests ${paths.join(', ')}`);
+  }
+  const outside = paths.filter((p) => !p.startsWith(PREFIX));
+  assert(outside.length === 0, `requests outside ${PREFIX}: ${outside.join(', ')}`);
+  assert(paths.includes(`${PREFIX}openapi.json`), `no request of ${PREFIX}openapi.json: ${paths.join(', ')}`);
+  const operations = await page.evaluate(() => document.querySelectorAll('.opblock').length);
+  await page.close();
+  return `${operations} operations shown`;
+});
+
+run.step('d. no console errors, no request to any other host', async () => {
   assert(errors.length === 0, `console errors: ${errors.join(' | ')}`);
   assert(run.foreign.length === 0, `requests to other hosts: ${run.foreign.join(', ')}`);
 }, { independent: true });
