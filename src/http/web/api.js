@@ -15,7 +15,8 @@ export class ApiError extends Error {
     this.status = status;
     this.body = body;
     this.code = error && error.code ? error.code : "";
-    this.field = error && error.field ? error.field : "";
+    // null where no field is to blame, as in the API's own error bodies
+    this.field = error && error.field ? error.field : null;
   }
 }
 

@@ -121,7 +121,7 @@ async function compute() {
       setState({ ...bob, ...motion });
     } catch (error) {
       if (token !== view.token) return;
-      showError(error.body && error.body.error ? error.body : { error: { message: String(error.message), field: "" } });
+      showError(error.body && error.body.error ? error.body : { error: { code: error.status ? "http_error" : "unreachable", message: String(error.message), field: null } });
     }
   }
 }
