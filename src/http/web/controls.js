@@ -1,21 +1,33 @@
 // Play/pause, speed and restart: the controls of one spring, as real buttons
-// and a select, so that they work with the keyboard and assistive technology.
+// and a select, so that they work with the keyboard, a mouse, a finger and
+// assistive technology. The play/pause button is always there (WCAG 2.2.2:
+// whatever moves on its own can be paused, with or without a keyboard);
+// restart and speed come with the element's `controls` attribute.
 
 /** The speeds offered (simulated seconds per second). */
 export const SPEEDS = [0.25, 0.5, 1, 2, 4, 8, 16];
 
-/** The controls inside `box`; `actions` are `toggle()`, `reset()`, `speed(value)`. */
+/**
+ * The controls: the play/pause button into `bar`, restart and speed into
+ * `extras`; `actions` are `toggle()`, `reset()`, `speed(value)`.
+ */
 export class PlaybackControls {
-  constructor(box, actions) {
-    const doc = box.ownerDocument;
+  constructor(bar, extras, actions) {
+    const doc = bar.ownerDocument;
+    // Its label says what a press does ("Pause" while playing). The label
+    // changes, so it carries no aria-pressed: a toggle's name must not change
+    // with its state, or "Pause, pressed" would be read.
     this.play = doc.createElement("button");
     this.play.type = "button";
     this.play.className = "play";
+    this.play.setAttribute("part", "play");
+    this.play.setAttribute("aria-keyshortcuts", "Space K");
     this.play.addEventListener("click", () => actions.toggle());
     this.reset = doc.createElement("button");
     this.reset.type = "button";
     this.reset.className = "reset";
     this.reset.textContent = "Restart";
+    this.reset.setAttribute("aria-keyshortcuts", "R");
     this.reset.addEventListener("click", () => actions.reset());
     const label = doc.createElement("label");
     label.textContent = "Speed ";
@@ -29,13 +41,13 @@ export class PlaybackControls {
     }
     this.select.addEventListener("change", () => actions.speed(Number(this.select.value)));
     label.appendChild(this.select);
-    box.replaceChildren(this.play, this.reset, label);
+    bar.prepend(this.play);
+    extras.replaceChildren(this.reset, label);
   }
 
   /** Show the playing state and the speed (a speed not offered is added to the list). */
   show(playing, speed) {
     this.play.textContent = playing ? "Pause" : "Play";
-    this.play.setAttribute("aria-pressed", String(playing));
     if (!Number.isFinite(speed)) return;
     const value = String(speed);
     if (![...this.select.options].some((o) => o.value === value)) {
