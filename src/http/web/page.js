@@ -180,35 +180,68 @@ function showNumbers(precession, trajectory) {
 
 // ---------------------------------------------------------------- the time plots
 
+// The plots follow the element's playhead: they are drawn on its
+// `spring-frame` event (after each of its frames), and once more when their
+// size changes. There is no animation loop of the page's own, so a paused
+// or unseen spring leaves the page at rest.
+
+/** The plots' CSS widths, from a ResizeObserver (no layout read per frame). */
+const plotWidths = new Map();
+
 function drawPlots() {
   const run = spring.trajectory;
-  if (run && run.columns && document.body.dataset.state !== "computing") {
-    const s = run.columns;
-    const common = { times: s.t, tStart: run.tStart, tEnd: run.tEnd, t: spring.currentTime };
-    drawTimePlot($("amplitudes-canvas"), {
-      ...common,
-      curves: [
-        { data: s.abs_a, colour: DEFAULT_COLOURS.a },
-        { data: s.abs_b, colour: DEFAULT_COLOURS.b },
-        { data: s.abs_c, colour: DEFAULT_COLOURS.c },
-      ],
-      label: "amplitude (s⁻¹)",
-      cache: view.plots.amplitudes,
-    });
-    if (view.plots.phiKey !== s.t.length) {
-      view.plots.phiDeg = s.phi.map((v) => (v * 180) / Math.PI);
-      view.plots.phiKey = s.t.length;
-    }
-    drawTimePlot($("phi-canvas"), {
-      ...common,
-      curves: [{ data: view.plots.phiDeg, colour: DEFAULT_COLOURS.ink }],
-      label: "φ (°)",
-      cache: view.plots.phi,
-    });
-    const energy = run.at("energy", spring.currentTime);
-    $("energy-value").textContent = Number.isFinite(energy) ? `${fmt(energy)} J/kg` : "–";
+  if (!run || !run.columns || document.body.dataset.state === "computing") return;
+  const s = run.columns;
+  const common = { times: s.t, tStart: run.tStart, tEnd: run.tEnd, t: spring.currentTime };
+  // Each window loaded once: φ in degrees for the plot, off the frames between.
+  if (view.plots.phiKey !== s.t.length) {
+    view.plots.phiDeg = s.phi.map((v) => (v * 180) / Math.PI);
+    view.plots.phiKey = s.t.length;
   }
-  requestAnimationFrame(drawPlots);
+  const amplitudes = $("amplitudes-canvas");
+  drawTimePlot(amplitudes, {
+    ...common,
+    curves: [
+      { data: s.abs_a, colour: DEFAULT_COLOURS.a },
+      { data: s.abs_b, colour: DEFAULT_COLOURS.b },
+      { data: s.abs_c, colour: DEFAULT_COLOURS.c },
+    ],
+    label: "amplitude (s⁻¹)",
+    cache: view.plots.amplitudes,
+    width: plotWidths.get(amplitudes),
+  });
+  const phi = $("phi-canvas");
+  drawTimePlot(phi, {
+    ...common,
+    curves: [{ data: view.plots.phiDeg, colour: DEFAULT_COLOURS.ink }],
+    label: "φ (°)",
+    cache: view.plots.phi,
+    width: plotWidths.get(phi),
+  });
+  const energy = run.at("energy", spring.currentTime);
+  const text = Number.isFinite(energy) ? `${fmt(energy)} J/kg` : "–";
+  if ($("energy-value").textContent !== text) $("energy-value").textContent = text;
+}
+
+/** Draw the plots at their new size (and again from scratch: their cached curves are stale). */
+function observePlots() {
+  if (typeof ResizeObserver !== "function") return;
+  const observer = new ResizeObserver((entries) => {
+    let changed = false;
+    for (const entry of entries) {
+      const width = entry.contentBoxSize ? entry.contentBoxSize[0].inlineSize : entry.contentRect.width;
+      if (Math.abs((plotWidths.get(entry.target) || 0) - width) > 0.25) {
+        plotWidths.set(entry.target, width);
+        changed = true;
+      }
+    }
+    if (changed) {
+      view.plots = { amplitudes: {}, phi: {} };
+      drawPlots();
+    }
+  });
+  observer.observe($("amplitudes-canvas"));
+  observer.observe($("phi-canvas"));
 }
 
 // ---------------------------------------------------------------- controls
@@ -248,11 +281,9 @@ function init() {
   for (const radio of document.querySelectorAll('input[name="mode"]')) radio.addEventListener("change", switchMode);
   spring.addEventListener("spring-ready", onReady);
   spring.addEventListener("spring-error", (event) => showError(event.detail));
-  window.addEventListener("resize", () => {
-    view.plots = { amplitudes: {}, phi: {} };
-  });
+  spring.addEventListener("spring-frame", drawPlots);
+  observePlots();
   compute();
-  requestAnimationFrame(drawPlots);
 }
 
 init();
