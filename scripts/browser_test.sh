@@ -98,6 +98,7 @@ node tests/browser/teaching_page.mjs || status=1
 export EMBED_SCREENSHOT="${EMBED_SCREENSHOT:-$(dirname "$SCREENSHOT")/embed.png}"
 say "<swinging-spring> on a page of another origin (screenshot: ${EMBED_SCREENSHOT})"
 SCREENSHOT="$EMBED_SCREENSHOT" node tests/browser/embed.mjs || status=1
+node tests/browser/accessibility.mjs || status=1
 say "README examples against ${BASE_URL}"
 python3 scripts/readme_examples.py --base "$BASE_URL" || status=1
 

@@ -58,11 +58,14 @@ export class Run {
 
   /**
    * Launch Chromium, run the steps, close everything and exit.
-   * @param {{origins: string[], viewport: {width: number, height: number}, cleanup?: () => void}} options
+   * @param {{origins: string[], viewport: {width: number, height: number}, cleanup?: () => void,
+   *   contextOptions?: object, setup?: (context: object) => Promise<void>}} options
    *   the origins the pages may reach (data:, blob: and about: always), the
-   *   viewport, and what else to stop at the end
+   *   viewport, what else to stop at the end, more options of the browser
+   *   context (e.g. `hasTouch` for taps) and what to do with it before the
+   *   steps (e.g. an init script)
    */
-  async start({ origins, viewport, cleanup = () => {} }) {
+  async start({ origins, viewport, cleanup = () => {}, contextOptions = {}, setup = async () => {} }) {
     const userDataDir = join(this.workDir, 'profile');
     mkdirSync(userDataDir);
     let passed = 0;
@@ -76,6 +79,7 @@ export class Run {
           '--disable-component-update', '--disable-sync', '--no-first-run'],
         viewport,
         timeout: this.waitMs,
+        ...contextOptions,
       });
       const allowed = new Set(origins);
       await this.context.route('**/*', (route) => {
@@ -84,6 +88,7 @@ export class Run {
         this.foreign.push(url);
         return route.abort();
       });
+      await setup(this.context);
       let broken = false;
       for (const s of this.steps) {
         if (broken && !s.independent) {
