@@ -165,7 +165,9 @@ step('b. the readouts equal the API\'s precession to 1e-9', async () => {
     assert(status === 200, `GET /precession?${q}: ${status}`);
     const shown = await readout(page, id);
     assert(Math.abs(shown.value - body.exact.deg) <= TOL_DEG, `#${id}: ${shown.value} vs ${body.exact.deg}`);
-    assert(shown.text === `${body.exact.deg.toFixed(6)}°`, `#${id} shows ${shown.text}`);
+    // The live region holds the whole sentence, not the bare number.
+    const sentence = `Precession per pulsation: ${body.exact.deg.toFixed(6)}°`;
+    assert(shown.text === sentence, `#${id} shows ${JSON.stringify(shown.text)}, expected ${JSON.stringify(sentence)}`);
   }
 });
 
@@ -199,8 +201,9 @@ step('e. keyboard: Space pauses and plays, the controls are buttons', async () =
   assert(!(await playing()), 'Space pauses');
   await page.keyboard.press('k');
   assert(await playing(), 'K plays');
-  const pressed = await page.evaluate(() => document.getElementById('a').shadowRoot.querySelector('button.play').getAttribute('aria-pressed'));
-  assert(pressed === 'true', `aria-pressed ${pressed}`);
+  // The button says what a press does; its name changes, so it has no aria-pressed.
+  const label = await page.evaluate(() => document.getElementById('a').shadowRoot.querySelector('button.play').textContent);
+  assert(label === 'Pause', `the play button says ${JSON.stringify(label)} while playing`);
 });
 
 step('f. a long run is fetched in windows ahead of the playhead', async () => {
