@@ -408,10 +408,14 @@ export class SwingingSpring extends HTMLElement {
       this.dispatchEvent(
         new CustomEvent("spring-ready", { detail: { precession, trajectory: trajectory.first }, bubbles: true, composed: true }),
       );
-      // Drawn at once, seen or not (one frame, no loop): the first frame
-      // follows the answer, and a page printed or captured whole shows it.
-      this.draw();
+      // Drawn in the next frame, not in this task, which has parsed the
+      // answers and run the listeners of spring-ready (one long task would
+      // hold up the page's input): the loop's first frame if it plays and is
+      // seen, else one frame; unseen, once in a task of its own (no loop),
+      // so that a page captured whole shows it.
+      this.dirty = true;
       this.wake();
+      if (!this.seen) setTimeout(() => this.dirty && token === this.token && this.draw(), 0);
     } catch (error) {
       if (trajectory) trajectory.abort();
       if (token !== this.token || error.name === "AbortError") return;
