@@ -188,36 +188,63 @@ function showNumbers(precession, trajectory) {
 /** The plots' CSS widths, from a ResizeObserver (no layout read per frame). */
 const plotWidths = new Map();
 
+/** The two plots: their canvas, curves and label, from the run's columns. */
+const PLOTS = [
+  {
+    id: "amplitudes-canvas",
+    cache: "amplitudes",
+    label: "amplitude (s⁻¹)",
+    curves: (s) => [
+      { data: s.abs_a, colour: DEFAULT_COLOURS.a },
+      { data: s.abs_b, colour: DEFAULT_COLOURS.b },
+      { data: s.abs_c, colour: DEFAULT_COLOURS.c },
+    ],
+  },
+  {
+    id: "phi-canvas",
+    cache: "phi",
+    label: "φ (°)",
+    curves: () => [{ data: view.plots.phiDeg, colour: DEFAULT_COLOURS.ink }],
+  },
+];
+
+function drawPlot(plot, run) {
+  const s = run.columns;
+  const canvas = $(plot.id);
+  drawTimePlot(canvas, {
+    times: s.t,
+    tStart: run.tStart,
+    tEnd: run.tEnd,
+    t: spring.currentTime,
+    curves: plot.curves(s),
+    label: plot.label,
+    cache: view.plots[plot.cache],
+    width: plotWidths.get(canvas),
+  });
+}
+
 function drawPlots() {
   const run = spring.trajectory;
   if (!run || !run.columns || document.body.dataset.state === "computing") return;
   const s = run.columns;
-  const common = { times: s.t, tStart: run.tStart, tEnd: run.tEnd, t: spring.currentTime };
   // Each window loaded once: φ in degrees for the plot, off the frames between.
   if (view.plots.phiKey !== s.t.length) {
     view.plots.phiDeg = s.phi.map((v) => (v * 180) / Math.PI);
     view.plots.phiKey = s.t.length;
   }
-  const amplitudes = $("amplitudes-canvas");
-  drawTimePlot(amplitudes, {
-    ...common,
-    curves: [
-      { data: s.abs_a, colour: DEFAULT_COLOURS.a },
-      { data: s.abs_b, colour: DEFAULT_COLOURS.b },
-      { data: s.abs_c, colour: DEFAULT_COLOURS.c },
-    ],
-    label: "amplitude (s⁻¹)",
-    cache: view.plots.amplitudes,
-    width: plotWidths.get(amplitudes),
-  });
-  const phi = $("phi-canvas");
-  drawTimePlot(phi, {
-    ...common,
-    curves: [{ data: view.plots.phiDeg, colour: DEFAULT_COLOURS.ink }],
-    label: "φ (°)",
-    cache: view.plots.phi,
-    width: plotWidths.get(phi),
-  });
+  for (const plot of PLOTS) {
+    const cache = view.plots[plot.cache];
+    if (cache.image && cache.key === s.t.length) {
+      drawPlot(plot, run); // its curves cached: only the cursor moves
+    } else if (!cache.pending) {
+      // The curves of a new run or window: each plot in a task of its own,
+      // not in the spring's frame (a long task holds up input).
+      cache.pending = setTimeout(() => {
+        cache.pending = null;
+        if (spring.trajectory === run && view.plots[plot.cache] === cache) drawPlot(plot, run);
+      }, 0);
+    }
+  }
   const energy = run.at("energy", spring.currentTime);
   const text = Number.isFinite(energy) ? `${fmt(energy)} J/kg` : "–";
   if ($("energy-value").textContent !== text) $("energy-value").textContent = text;
