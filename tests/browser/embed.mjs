@@ -266,6 +266,8 @@ step('h. reduced motion starts paused, drawn', async () => {
     await waitForEvents(reduced, 'b', 'ready', 1);
     const paused = await reduced.evaluate(() => !document.getElementById('b').playing);
     assert(paused, 'with prefers-reduced-motion the element plays');
+    // A ready element draws in its next frame.
+    await reduced.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
     const drawn = await drawnPixels(reduced, 'b', 'bloom');
     assert(drawn >= 100, `paused bloom: ${drawn} pixels`);
   } finally {
