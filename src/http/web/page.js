@@ -136,6 +136,9 @@ function onReady(event) {
   const model = trajectory.model === "full" ? "full elastic pendulum" : "three-wave envelope";
   const run = spring.trajectory;
   status(`${model}: ${fmt(run.tEnd, 4)} s in ${run.plan.length} window${run.plan.length === 1 ? "" : "s"} of ${run.plan[0].samples} samples; first frame ${elapsed} ms after Compute.`);
+  // The plots are drawn now too (each in a task of its own), not only on
+  // the spring's frames: a spring out of view draws none.
+  drawPlots();
 }
 
 function showNumbers(precession, trajectory) {

@@ -188,6 +188,7 @@ export class SwingingSpring extends HTMLElement {
     this.frame = this.frame.bind(this);
     this.onKey = this.onKey.bind(this);
     this.onVisibility = () => this.wake();
+    this.onPrint = () => this.dirty && this.draw();
     this.onMotionPreference = this.onMotionPreference.bind(this);
     this.intersection =
       typeof IntersectionObserver === "function"
@@ -224,6 +225,7 @@ export class SwingingSpring extends HTMLElement {
     if (!this.hasAttribute("aria-keyshortcuts")) this.setAttribute("aria-keyshortcuts", KEYSHORTCUTS);
     this.addEventListener("keydown", this.onKey);
     document.addEventListener("visibilitychange", this.onVisibility);
+    globalThis.addEventListener("beforeprint", this.onPrint);
     if (this.reducedMotion && this.reducedMotion.addEventListener) this.reducedMotion.addEventListener("change", this.onMotionPreference);
     if (this.intersection) this.intersection.observe(this);
     if (this.resize) for (const canvas of Object.values(this.canvases)) this.resize.observe(canvas);
@@ -238,6 +240,7 @@ export class SwingingSpring extends HTMLElement {
   disconnectedCallback() {
     this.removeEventListener("keydown", this.onKey);
     document.removeEventListener("visibilitychange", this.onVisibility);
+    globalThis.removeEventListener("beforeprint", this.onPrint);
     if (this.reducedMotion && this.reducedMotion.removeEventListener) this.reducedMotion.removeEventListener("change", this.onMotionPreference);
     if (this.intersection) this.intersection.disconnect();
     if (this.resize) this.resize.disconnect();
@@ -411,11 +414,10 @@ export class SwingingSpring extends HTMLElement {
       // Drawn in the next frame, not in this task, which has parsed the
       // answers and run the listeners of spring-ready (one long task would
       // hold up the page's input): the loop's first frame if it plays and is
-      // seen, else one frame; unseen, once in a task of its own (no loop),
-      // so that a page captured whole shows it.
+      // seen, else one frame; unseen (below the fold of a phone), when it
+      // comes into view or the page is printed.
       this.dirty = true;
       this.wake();
-      if (!this.seen) setTimeout(() => this.dirty && token === this.token && this.draw(), 0);
     } catch (error) {
       if (trajectory) trajectory.abort();
       if (token !== this.token || error.name === "AbortError") return;
