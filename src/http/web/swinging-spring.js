@@ -39,7 +39,7 @@
 //
 // It rests when nobody watches: no animation frame while paused, scrolled
 // out of view or in a hidden tab; a paused element draws once when something
-// changes.
+// changes, an unseen one when it comes into view (or the page is printed).
 //
 // Every number comes from the service's public API; nothing here solves an
 // equation.
