@@ -118,8 +118,9 @@ function errorBody(error, field = null) {
   return { error: { code: error instanceof ApiError ? "http_error" : "unreachable", message, field } };
 }
 
-/** The shortcuts, as `aria-keyshortcuts` has them ("=" is the unshifted "+"). */
-const KEYSHORTCUTS = "Space K R = -";
+/** The shortcuts, as `aria-keyshortcuts` has them: keys, not characters
+ * ("+" is Shift and "=" on most keyboards; "=" alone is faster too). */
+const KEYSHORTCUTS = "Space K R = Shift+= -";
 const NAME = "Swinging spring";
 const SPRING_LABEL = "The spring and its bob in perspective";
 const BLOOM_LABEL = "The bob's horizontal path seen from above";
@@ -181,6 +182,7 @@ export class SwingingSpring extends HTMLElement {
     this.cache = drawCache();
     this.colourSet = null;
     this.coloursKey = "";
+    this.lastName = null; // the name this element last gave itself
     this.widths = { spring: 0, bloom: 0 };
     // Until the IntersectionObserver has said, the element is taken as off
     // screen (it says within the first frame); without one, as on screen.
@@ -221,7 +223,7 @@ export class SwingingSpring extends HTMLElement {
     if (!this.hasAttribute("tabindex")) this.tabIndex = 0;
     if (!this.hasAttribute("role")) this.setAttribute("role", "group");
     // The page's own name wins; otherwise the element names itself by its state.
-    if (this.namedByPage === undefined) this.namedByPage = this.hasAttribute("aria-label");
+    this.namedByPage ??= this.hasAttribute("aria-label");
     if (!this.hasAttribute("aria-keyshortcuts")) this.setAttribute("aria-keyshortcuts", KEYSHORTCUTS);
     this.addEventListener("keydown", this.onKey);
     document.addEventListener("visibilitychange", this.onVisibility);
@@ -467,7 +469,12 @@ export class SwingingSpring extends HTMLElement {
       spring = `${SPRING_LABEL}: ${what}`;
       bloom = `${BLOOM_LABEL}: ${what}`;
     }
-    if (!this.namedByPage && this.isConnected) this.setAttribute("aria-label", name);
+    // A name the page set since (not the one written here last) is the page's.
+    if (this.hasAttribute("aria-label") && this.getAttribute("aria-label") !== this.lastName) this.namedByPage = true;
+    if (!this.namedByPage && this.isConnected) {
+      this.setAttribute("aria-label", name);
+      this.lastName = name;
+    }
     this.canvases.spring.setAttribute("aria-label", spring);
     this.canvases.bloom.setAttribute("aria-label", bloom);
   }
