@@ -255,6 +255,17 @@ step('d. each element has its own name, with its Δφ; aria-keyshortcuts and the
   return names.map((n) => `#${n.id} "${n.name}"`).join('; ');
 });
 
+step('d2. a name the page gives stays, whatever the state', async () => {
+  const name = await wide.evaluate(async () => {
+    const c = document.getElementById('c');
+    c.setAttribute('aria-label', 'The second spring');
+    c.setPlaying(false);
+    c.setPlaying(true);
+    return c.getAttribute('aria-label');
+  });
+  assert(name === 'The second spring', `#c is named ${JSON.stringify(name)} after the page named it and it paused and played`);
+});
+
 step('e. play/pause by click and by tap, also without controls; the descriptions follow', async () => {
   const labels = (id) => wide.evaluate((id) => {
     const root = document.getElementById(id).shadowRoot;
