@@ -430,6 +430,25 @@ step('m. / at 360 px: the views stack, the plots keep 140 px, targets ≥ 24 px,
   }
 }, { independent: true });
 
+step('m2. / at 320 px (WCAG 1.4.10 reflow): nothing scrolls sideways', async () => {
+  const page = await openPage(320, 700);
+  try {
+    const { scrollWidth, widest } = await page.evaluate(() => {
+      let widest = '';
+      let right = 0;
+      for (const e of document.body.querySelectorAll('*')) {
+        const r = e.getBoundingClientRect().right;
+        if (r > right) { right = r; widest = `${e.tagName.toLowerCase()}${e.id ? '#' + e.id : ''} (right edge ${Math.round(r)} px)`; }
+      }
+      return { scrollWidth: document.documentElement.scrollWidth, widest };
+    });
+    assert(scrollWidth <= 320, `at 320 px the page scrolls sideways: scrollWidth ${scrollWidth}; widest ${widest}`);
+    return `scrollWidth ${scrollWidth}`;
+  } finally {
+    await page.close();
+  }
+}, { independent: true });
+
 step('n. the host page at 360 px: every element stacks its views, targets ≥ 24 px; screenshot', async () => {
   const page = await openHost(360, 780);
   try {
