@@ -18,7 +18,8 @@
 //   hidden, and frames again once it is seen; the main thread's busy time
 //   (CDP TaskDuration) paused and playing is printed (`measure -` lines);
 // - at 360 px the element's views stack, the page's time plots keep 140 px,
-//   every control is at least 24 × 24 px; a full-page screenshot is taken.
+//   every control is at least 24 × 24 px; a full-page screenshot is taken;
+//   at 320 px `/` does not scroll sideways.
 //
 // Each step prints `ok - ...`; the run ends with `accessibility: N passed,
 // N failed` and exits non-zero if any step failed. Every wait is bounded.
