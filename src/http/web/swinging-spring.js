@@ -8,11 +8,13 @@
 // z, vx, vy, vz` with `g` and `length`; `omega_z` detunes the cubic and full
 // models. `model` and `method` are the trajectory's; `periods` (default 3)
 // is how many pulsations play before the run starts again; `speed` (default
-// 1) is simulated seconds per second; `controls` adds restart and speed to
-// the play/pause button, which is always there; `api-base` is the service
-// (default: the origin of this script). Every attribute is live: changing one
-// recomputes. Without any state attribute the element waits
-// (data-state="idle").
+// 1) is simulated seconds per second; `controls` shows play/pause, speed and
+// reset; `api-base` is the service (default: the origin of this script).
+// Every attribute is live: changing one recomputes. Without any state
+// attribute the element waits (data-state="idle").
+//
+// The play/pause button is there with or without `controls` (which adds
+// restart and speed beside it).
 //
 // Events: `spring-ready` with `{ precession, trajectory }` (the /precession
 // answer and the trajectory's first window) and `spring-error` with the
