@@ -121,7 +121,7 @@ async function compute() {
       setState({ ...bob, ...motion });
     } catch (error) {
       if (token !== view.token) return;
-      showError(error.body && error.body.error ? error.body : { error: { message: String(error.message), field: "" } });
+      showError(error.body && error.body.error ? error.body : { error: { code: error.status ? "http_error" : "unreachable", message: String(error.message), field: null } });
     }
   }
 }
@@ -136,6 +136,9 @@ function onReady(event) {
   const model = trajectory.model === "full" ? "full elastic pendulum" : "three-wave envelope";
   const run = spring.trajectory;
   status(`${model}: ${fmt(run.tEnd, 4)} s in ${run.plan.length} window${run.plan.length === 1 ? "" : "s"} of ${run.plan[0].samples} samples; first frame ${elapsed} ms after Compute.`);
+  // The plots are drawn now too (each in a task of its own), not only on
+  // the spring's frames: a spring out of view draws none.
+  drawPlots();
 }
 
 function showNumbers(precession, trajectory) {
@@ -180,35 +183,95 @@ function showNumbers(precession, trajectory) {
 
 // ---------------------------------------------------------------- the time plots
 
+// The plots follow the element's playhead: they are drawn on its
+// `spring-frame` event (after each of its frames), and once more when their
+// size changes. There is no animation loop of the page's own, so a paused
+// or unseen spring leaves the page at rest.
+
+/** The plots' CSS widths, from a ResizeObserver (no layout read per frame). */
+const plotWidths = new Map();
+
+/** The two plots: their canvas, curves and label, from the run's columns. */
+const PLOTS = [
+  {
+    id: "amplitudes-canvas",
+    cache: "amplitudes",
+    label: "amplitude (s⁻¹)",
+    curves: (s) => [
+      { data: s.abs_a, colour: DEFAULT_COLOURS.a },
+      { data: s.abs_b, colour: DEFAULT_COLOURS.b },
+      { data: s.abs_c, colour: DEFAULT_COLOURS.c },
+    ],
+  },
+  {
+    id: "phi-canvas",
+    cache: "phi",
+    label: "φ (°)",
+    curves: () => [{ data: view.plots.phiDeg, colour: DEFAULT_COLOURS.ink }],
+  },
+];
+
+function drawPlot(plot, run) {
+  const s = run.columns;
+  const canvas = $(plot.id);
+  drawTimePlot(canvas, {
+    times: s.t,
+    tStart: run.tStart,
+    tEnd: run.tEnd,
+    t: spring.currentTime,
+    curves: plot.curves(s),
+    label: plot.label,
+    cache: view.plots[plot.cache],
+    width: plotWidths.get(canvas),
+  });
+}
+
 function drawPlots() {
   const run = spring.trajectory;
-  if (run && run.columns && document.body.dataset.state !== "computing") {
-    const s = run.columns;
-    const common = { times: s.t, tStart: run.tStart, tEnd: run.tEnd, t: spring.currentTime };
-    drawTimePlot($("amplitudes-canvas"), {
-      ...common,
-      curves: [
-        { data: s.abs_a, colour: DEFAULT_COLOURS.a },
-        { data: s.abs_b, colour: DEFAULT_COLOURS.b },
-        { data: s.abs_c, colour: DEFAULT_COLOURS.c },
-      ],
-      label: "amplitude (s⁻¹)",
-      cache: view.plots.amplitudes,
-    });
-    if (view.plots.phiKey !== s.t.length) {
-      view.plots.phiDeg = s.phi.map((v) => (v * 180) / Math.PI);
-      view.plots.phiKey = s.t.length;
-    }
-    drawTimePlot($("phi-canvas"), {
-      ...common,
-      curves: [{ data: view.plots.phiDeg, colour: DEFAULT_COLOURS.ink }],
-      label: "φ (°)",
-      cache: view.plots.phi,
-    });
-    const energy = run.at("energy", spring.currentTime);
-    $("energy-value").textContent = Number.isFinite(energy) ? `${fmt(energy)} J/kg` : "–";
+  if (!run || !run.columns || document.body.dataset.state === "computing") return;
+  const s = run.columns;
+  // Each window loaded once: φ in degrees for the plot, off the frames between.
+  if (view.plots.phiKey !== s.t.length) {
+    view.plots.phiDeg = s.phi.map((v) => (v * 180) / Math.PI);
+    view.plots.phiKey = s.t.length;
   }
-  requestAnimationFrame(drawPlots);
+  for (const plot of PLOTS) {
+    const cache = view.plots[plot.cache];
+    if (cache.image && cache.key === s.t.length) {
+      drawPlot(plot, run); // its curves cached: only the cursor moves
+    } else if (!cache.pending) {
+      // The curves of a new run or window: each plot in a task of its own,
+      // not in the spring's frame (a long task holds up input).
+      cache.pending = setTimeout(() => {
+        cache.pending = null;
+        if (spring.trajectory === run && view.plots[plot.cache] === cache) drawPlot(plot, run);
+      }, 0);
+    }
+  }
+  const energy = run.at("energy", spring.currentTime);
+  const text = Number.isFinite(energy) ? `${fmt(energy)} J/kg` : "–";
+  if ($("energy-value").textContent !== text) $("energy-value").textContent = text;
+}
+
+/** Draw the plots at their new size (and again from scratch: their cached curves are stale). */
+function observePlots() {
+  if (typeof ResizeObserver !== "function") return;
+  const observer = new ResizeObserver((entries) => {
+    let changed = false;
+    for (const entry of entries) {
+      const width = entry.contentBoxSize ? entry.contentBoxSize[0].inlineSize : entry.contentRect.width;
+      if (Math.abs((plotWidths.get(entry.target) || 0) - width) > 0.25) {
+        plotWidths.set(entry.target, width);
+        changed = true;
+      }
+    }
+    if (changed) {
+      view.plots = { amplitudes: {}, phi: {} };
+      drawPlots();
+    }
+  });
+  observer.observe($("amplitudes-canvas"));
+  observer.observe($("phi-canvas"));
 }
 
 // ---------------------------------------------------------------- controls
@@ -248,11 +311,9 @@ function init() {
   for (const radio of document.querySelectorAll('input[name="mode"]')) radio.addEventListener("change", switchMode);
   spring.addEventListener("spring-ready", onReady);
   spring.addEventListener("spring-error", (event) => showError(event.detail));
-  window.addEventListener("resize", () => {
-    view.plots = { amplitudes: {}, phi: {} };
-  });
+  spring.addEventListener("spring-frame", drawPlots);
+  observePlots();
   compute();
-  requestAnimationFrame(drawPlots);
 }
 
 init();
