@@ -293,8 +293,13 @@ step('k. the module\'s size', async () => {
   let bytes = 0;
   const names = ['swinging-spring', 'api', 'state', 'draw', 'controls'];
   for (const name of names) {
-    const res = await fetch(`${BASE_URL}/embed/${name}.js`);
-    assert(res.status === 200, `/embed/${name}.js: ${res.status}`);
+    // The unversioned URL is a loader of the versioned module: measure that.
+    const loader = await fetch(`${BASE_URL}/embed/${name}.js`);
+    assert(loader.status === 200, `/embed/${name}.js: ${loader.status}`);
+    const target = /from "(\.\/v\/[0-9a-f]+\/[a-z-]+\.js)"/.exec(await loader.text());
+    assert(target, `/embed/${name}.js is not a loader of a versioned module`);
+    const res = await fetch(new URL(target[1], `${BASE_URL}/embed/`));
+    assert(res.status === 200, `${target[1]}: ${res.status}`);
     bytes += (await res.arrayBuffer()).byteLength;
   }
   console.log(`measure - element: ${names.length} modules, ${bytes} bytes uncompressed`);
