@@ -24,8 +24,8 @@ fi
 # name; files (-f globs); mutant-name filter (-F regex, or empty); test
 # targets (built and run for each mutant); test-name filters.
 groups=(
-  "admission; src/http/blocking.rs src/http/budget.rs; ; --test=api; budget admission"
-  "errors; src/http/error.rs; ; --test=api; error"
+  "admission; src/http/runtime/solver_pool.rs src/http/runtime/budget.rs; ; --test=api; budget admission"
+  "errors; src/http/error/mod.rs; ; --test=api; error"
   "regime; src/solver/regime.rs; ; --test=solver; regime"
   "sampling; src/solver/trajectory/times.rs src/solver/trajectory/limits.rs; ; --test=solver; trajectory"
 )

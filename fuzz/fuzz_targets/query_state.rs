@@ -7,14 +7,14 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use swinging_spring::http::dto::StateQuery;
-use swinging_spring::http::envelopes::EnvelopesQuery;
+use swinging_spring::http::wire::StateQuery;
+use swinging_spring::http::routes::envelopes::EnvelopesQuery;
 use swinging_spring::http::error::ApiError;
 use swinging_spring::http::extract::parse_query;
-use swinging_spring::http::inverse::InverseQuery;
-use swinging_spring::http::map::MapQuery;
-use swinging_spring::http::plot::{PlotMapQuery, PlotStateQuery};
-use swinging_spring::http::trajectory_query::TrajectoryQueryForm;
+use swinging_spring::http::routes::inverse::InverseQuery;
+use swinging_spring::http::routes::map::MapQuery;
+use swinging_spring::http::routes::plot::{PlotMapQuery, PlotStateQuery};
+use swinging_spring::http::routes::trajectory::query::TrajectoryQueryForm;
 
 fn four_hundred<T>(result: Result<T, ApiError>) -> Option<T> {
     match result {

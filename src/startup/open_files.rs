@@ -96,7 +96,7 @@ pub fn prepare(max_connections: usize) -> Raised {
             "the open-file limit is below what --max-connections needs: past it, connections are neither served nor refused; raise the hard limit (ulimit -Hn) or lower --max-connections"
         );
     }
-    crate::http::metrics::init();
+    crate::http::middleware::metrics::init();
     metrics::describe_gauge!(
         "open_files_limit",
         "The process's limit of open files (RLIMIT_NOFILE), after raising it to the hard limit at start (absent: unlimited)"

@@ -10,8 +10,8 @@
 //! §15.5.16 and RFC 7694: a server that does not support a request's
 //! content-coding answers 415, with `Accept-Encoding` listing what it takes.
 
-use super::error::ApiError;
-use super::error_code::ErrorCode;
+use crate::http::error::code::ErrorCode;
+use crate::http::error::ApiError;
 use axum::extract::Request;
 use axum::http::{header, HeaderValue};
 use axum::middleware::Next;

@@ -1,8 +1,8 @@
 //! `/healthz` (liveness) and `/readyz` (readiness).
 
+use crate::http::error::code::ErrorCode;
 use crate::http::error::{ApiError, ErrorBody};
-use crate::http::error_code::ErrorCode;
-use crate::http::AppState;
+use crate::http::state::AppState;
 use axum::extract::State;
 use axum::response::IntoResponse;
 use axum::Json;

@@ -1,15 +1,20 @@
 //! `/trajectory`: time series of the amplitudes and of the bob, as columnar
 //! JSON or CSV.
 
-use super::budget::MAX_JSON_NUMBER_BYTES;
-use super::dto::{present, AmplitudesDto, InvariantsDto, InvariantsOut, PendulumDto, SpringDto};
-use super::envelope::RegimeDto;
-use super::error::{ApiError, ErrorBody};
-use super::extract::ApiJson;
-use super::responses::{JsonBodyRejections, Unavailable};
-use super::trajectory_forms::{MethodDto, ModelDto, TrajectoryRequestForms};
-use super::AppState;
-use crate::http::error_code::ErrorCode;
+pub mod forms;
+pub mod query;
+
+use crate::http::error::code::ErrorCode;
+use crate::http::error::{ApiError, ErrorBody};
+use crate::http::extract::ApiJson;
+use crate::http::openapi::refusals::{JsonBodyRejections, Unavailable};
+use crate::http::routes::envelope::RegimeDto;
+use crate::http::routes::trajectory::forms::{MethodDto, ModelDto, TrajectoryRequestForms};
+use crate::http::runtime::budget::MAX_JSON_NUMBER_BYTES;
+use crate::http::state::AppState;
+use crate::http::wire::{
+    present, AmplitudesDto, InvariantsDto, InvariantsOut, PendulumDto, SpringDto,
+};
 use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
 use crate::solver::trajectory::{
     amplitudes_at_turning_point, compute, InitialState, Limits, Method, Model, TimeSpec,
@@ -23,7 +28,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::{IntoParams, ToSchema};
 
 /// The initial state as the service reads it: the keys of the three forms of
-/// [`TrajectoryStateForms`](super::trajectory_forms::TrajectoryStateForms), each optional (none or several get the service's
+/// [`TrajectoryStateForms`](crate::http::routes::trajectory::forms::TrajectoryStateForms), each optional (none or several get the service's
 /// own message), none of them `null`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -502,7 +507,7 @@ pub(super) async fn series_response(
         .await?;
     reservation.shrink_to(body.len());
     // Tagged here: the held body must not be collected again to hash it.
-    let tag = tagged.then(|| super::caching::etag_of(&body));
+    let tag = tagged.then(|| crate::http::middleware::caching::etag_of(&body));
     let mut response = (
         [(header::CONTENT_TYPE, content_type)],
         reservation.hold(body),
@@ -533,7 +538,7 @@ fn predicted_bytes(request: &TrajectoryRequest, limits: &Limits) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::http::trajectory_forms::*;
+    use crate::http::routes::trajectory::forms::*;
     use crate::solver::trajectory::Limits;
 
     /// The column counts the response budget predicts with are the columns
@@ -596,9 +601,9 @@ mod tests {
             }),
             TrajectoryStateForms::Amplitudes(InitialAmplitudes {
                 amplitudes: AmplitudesDto {
-                    a: crate::http::dto::ComplexDto { re: 0.6, im: 0.0 },
-                    b: crate::http::dto::ComplexDto { re: 0.3, im: 0.1 },
-                    c: crate::http::dto::ComplexDto { re: 0.2, im: -0.1 },
+                    a: crate::http::wire::ComplexDto { re: 0.6, im: 0.0 },
+                    b: crate::http::wire::ComplexDto { re: 0.3, im: 0.1 },
+                    c: crate::http::wire::ComplexDto { re: 0.2, im: -0.1 },
                 },
             }),
             TrajectoryStateForms::Pendulum(InitialPendulum {

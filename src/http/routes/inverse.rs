@@ -4,15 +4,15 @@
 // `minimum`/`maximum` take literals only.
 #![allow(clippy::approx_constant)]
 
-use super::dto::{
+use crate::http::error::code::ErrorCode;
+use crate::http::error::{ApiError, ErrorBody};
+use crate::http::extract::{ApiJson, ApiQuery};
+use crate::http::openapi::refusals::{JsonBodyRejections, QueryRejections, Unavailable};
+use crate::http::state::AppState;
+use crate::http::wire::{
     parse_alpha, parse_scale, present, required, AmplitudesDto, InvariantsDto, PendulumDto,
     SpringDto,
 };
-use super::error::{ApiError, ErrorBody};
-use super::extract::{ApiJson, ApiQuery};
-use super::responses::{JsonBodyRejections, QueryRejections, Unavailable};
-use super::AppState;
-use crate::http::error_code::ErrorCode;
 use crate::solver::inverse::{inverse_approximate, inverse_exact, Inverse, InverseError, Target};
 use crate::solver::trajectory::amplitudes_at_turning_point;
 use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};

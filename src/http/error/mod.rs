@@ -2,7 +2,9 @@
 //! non-2xx response (extractor rejections, validation, 404/405/413/415, timeouts,
 //! panics).
 
-pub use super::error_code::ErrorCode;
+pub mod code;
+
+pub use crate::http::error::code::ErrorCode;
 use crate::solver::{InvalidInput, InvalidKind, SolverError};
 use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};

@@ -2,8 +2,8 @@
 //! or an Apache Arrow IPC stream, read from `Content-Type` and chosen by
 //! `Accept`.
 
-use super::error::ApiError;
-use super::error_code::ErrorCode;
+use crate::http::error::code::ErrorCode;
+use crate::http::error::ApiError;
 use axum::http::{header, HeaderMap, HeaderValue};
 
 /// The Arrow IPC stream format's registered media type.

@@ -4,16 +4,16 @@
 //! `POST /trajectory` it stands for, and answered by the same code; errors
 //! name the query's parameters.
 
-use super::dto::{missing, QueryState};
-use super::error::{ApiError, ErrorBody};
-use super::extract::ApiQuery;
-use super::responses::{QueryRejections, Unavailable};
-use super::trajectory::{
+use crate::http::error::code::ErrorCode;
+use crate::http::error::{ApiError, ErrorBody};
+use crate::http::extract::ApiQuery;
+use crate::http::openapi::refusals::{QueryRejections, Unavailable};
+use crate::http::routes::trajectory::forms::{MethodDto, ModelDto};
+use crate::http::routes::trajectory::{
     series_response, FormatDto, TrajectoryRequestDto, TrajectoryResponse, TrajectoryStateDto,
 };
-use super::trajectory_forms::{MethodDto, ModelDto};
-use super::AppState;
-use crate::http::error_code::ErrorCode;
+use crate::http::state::AppState;
+use crate::http::wire::{missing, QueryState};
 use axum::extract::State;
 use axum::response::Response;
 use serde::Deserialize;
@@ -24,7 +24,7 @@ use utoipa::IntoParams;
 /// `length`; the times as `t_end` or `periods`, with `samples` and an
 /// optional `t_start`.
 ///
-/// Its state parameters repeat those of [`super::dto::StateQuery`] (the
+/// Its state parameters repeat those of [`crate::http::wire::StateQuery`] (the
 /// envelope's and precession's query) with other meanings for `g`, `length`
 /// and `omega_z` (here they place the bob and may detune the spring; there
 /// they add the `physical` block and must be resonant). They are written out

@@ -1,8 +1,8 @@
 //! Running solver work: on tokio's blocking pool, bounded by a semaphore, or,
 //! for work of a few microseconds, right on the async worker.
 
-use super::error::ApiError;
-use crate::http::error_code::ErrorCode;
+use crate::http::error::code::ErrorCode;
+use crate::http::error::ApiError;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use tokio::sync::Semaphore;

@@ -26,8 +26,8 @@
 //! ends with a length of 0 (or at the end of the bytes). Streams written
 //! before Arrow 0.15 omit the `0xFFFFFFFF`.
 
-use super::error::ApiError;
-use super::error_code::ErrorCode;
+use crate::http::error::code::ErrorCode;
+use crate::http::error::ApiError;
 use arrow_ipc::{root_as_message, MessageHeader, Precision, Type};
 
 /// Most columns a schema may declare before it is refused without reading

@@ -1,16 +1,16 @@
 //! `/map`: the grid of the paper's contour figures, as data.
 
-use super::arrow_ipc;
-use super::budget::MAX_JSON_NUMBER_BYTES;
-use super::columns::{number_text, Column, Table, Values};
-use super::dto::{parse_alpha, parse_scale};
-use super::envelopes::ArrowStream;
-use super::error::{ApiError, ErrorBody};
-use super::error_code::ErrorCode;
-use super::extract::ApiQuery;
-use super::media::Encoding;
-use super::responses::{QueryRejections, Unavailable};
-use super::AppState;
+use crate::http::encode::arrow;
+use crate::http::encode::table::{number_text, Column, Table, Values};
+use crate::http::error::code::ErrorCode;
+use crate::http::error::{ApiError, ErrorBody};
+use crate::http::extract::negotiate::Encoding;
+use crate::http::extract::ApiQuery;
+use crate::http::openapi::refusals::{QueryRejections, Unavailable};
+use crate::http::routes::envelopes::ArrowStream;
+use crate::http::runtime::budget::MAX_JSON_NUMBER_BYTES;
+use crate::http::state::AppState;
+use crate::http::wire::{parse_alpha, parse_scale};
 use crate::solver::map::{map, Map, MapPoint, Worst};
 use axum::extract::State;
 use axum::http::{header, HeaderMap, HeaderValue};
@@ -417,13 +417,13 @@ pub async fn map_get(
                     let summary = MapResponse::new(&grid, &[]).summary;
                     let table = map_table(&grid, &fields, &summary);
                     drop(grid);
-                    arrow_ipc::encode(table).map_err(ApiError::internal)
+                    arrow::encode(table).map_err(ApiError::internal)
                 }
             }
         })
         .await?;
     // Tagged here: the held body must not be collected again to hash it.
-    let tag = super::caching::etag_of(&body);
+    let tag = crate::http::middleware::caching::etag_of(&body);
     Ok((
         [
             (header::CONTENT_TYPE, encoding.content_type()),

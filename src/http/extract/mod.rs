@@ -1,7 +1,9 @@
 //! Extractors whose rejections use the service's JSON error body.
 
-use super::error::ApiError;
-use crate::http::error_code::ErrorCode;
+pub mod negotiate;
+
+use crate::http::error::code::ErrorCode;
+use crate::http::error::ApiError;
 use axum::extract::{FromRequest, FromRequestParts, Request};
 use axum::http::request::Parts;
 use axum::http::{header, StatusCode};

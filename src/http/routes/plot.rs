@@ -1,11 +1,11 @@
 //! `/plot/*.svg`: the paper's pictures, recomputed on demand.
 
-use super::dto::{parse_alpha, parse_scale};
-use super::error::{ApiError, ErrorBody};
-use super::extract::ApiQuery;
-use super::responses::{QueryRejections, Unavailable};
-use super::AppState;
-use crate::http::error_code::ErrorCode;
+use crate::http::error::code::ErrorCode;
+use crate::http::error::{ApiError, ErrorBody};
+use crate::http::extract::ApiQuery;
+use crate::http::openapi::refusals::{QueryRejections, Unavailable};
+use crate::http::state::AppState;
+use crate::http::wire::{parse_alpha, parse_scale};
 use crate::plot::{bloom::bloom_svg, map::map_svg, trajectory::trajectory_svg};
 use crate::solver::figures;
 use crate::solver::inverse::{inverse_exact, Target};

@@ -3,14 +3,14 @@
 //! one form of the state and exactly one form of the sample times.
 //!
 //! These types describe the body; the service reads it as
-//! [`TrajectoryRequestDto`](super::trajectory::TrajectoryRequestDto), whose
+//! [`TrajectoryRequestDto`](crate::http::routes::trajectory::TrajectoryRequestDto), whose
 //! optional keys let a body with no form, or a mix, get the service's own
 //! message. The tests below check that every alternative reads as that type.
 //! Rules a schema cannot state are in the descriptions: `spring` only with an
 //! `invariants` or `amplitudes` state, `|j| ≤ n`, the cost limit.
 
-use super::dto::{AmplitudesDto, InvariantsDto};
-use super::dto::{PendulumDto, SpringDto};
+use crate::http::wire::{AmplitudesDto, InvariantsDto};
+use crate::http::wire::{PendulumDto, SpringDto};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 

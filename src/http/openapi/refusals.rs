@@ -1,7 +1,9 @@
 //! The error responses several operations share, described once for the
-//! OpenAPI document (each operation lists its own 200 and 422).
+//! OpenAPI document (each operation lists its own 200 and 422). They only
+//! describe: no handler constructs them (the errors are `ApiError`s).
+#![allow(dead_code)]
 
-use super::error::ErrorBody;
+use crate::http::error::ErrorBody;
 use utoipa::IntoResponses;
 
 /// How a JSON body can be refused before it is read.

@@ -1,6 +1,6 @@
 //! A table of named columns, the one shape of the column answers
 //! (`POST /envelopes`, the Arrow form of `GET /map`), and its JSON encoding;
-//! [`super::arrow_ipc`] is its Arrow encoding. Both encode the same columns,
+//! [`crate::http::encode::arrow`] is its Arrow encoding. Both encode the same columns,
 //! so the two answers of a request hold the same values.
 
 /// A column's values.

@@ -1,17 +1,17 @@
 //! `POST /envelopes`: the envelopes of many states in one request, as columns
 //! (JSON, or an Arrow IPC stream, in and out).
 
-use super::arrow_ipc;
-use super::budget::Reservation;
-use super::columns::{Column, Table, Values};
-use super::dto::parse_alpha;
-use super::envelope::RegimeDto;
-use super::error::{ApiError, ErrorBody};
-use super::error_code::ErrorCode;
-use super::extract::ApiQuery;
-use super::media::Encoding;
-use super::responses::{QueryRejections, Unavailable};
-use super::AppState;
+use crate::http::encode::arrow;
+use crate::http::encode::table::{Column, Table, Values};
+use crate::http::error::code::ErrorCode;
+use crate::http::error::{ApiError, ErrorBody};
+use crate::http::extract::negotiate::Encoding;
+use crate::http::extract::ApiQuery;
+use crate::http::openapi::refusals::{QueryRejections, Unavailable};
+use crate::http::routes::envelope::RegimeDto;
+use crate::http::runtime::budget::Reservation;
+use crate::http::state::AppState;
+use crate::http::wire::parse_alpha;
 use crate::solver::batch::{self, Batch, Quantity, StateColumns};
 use crate::solver::Alpha;
 use axum::body::Body;
@@ -558,7 +558,7 @@ fn parse(
 ) -> Result<Parsed, ApiError> {
     let (amplitudes, columns, alpha, fields) = match encoding {
         Encoding::Json => {
-            let request: EnvelopesRequest<'_> = super::extract::from_json_slice(body)?;
+            let request: EnvelopesRequest<'_> = crate::http::extract::from_json_slice(body)?;
             let (alpha, fields) = options(query, request.alpha, request.fields.clone())?;
             let (amplitudes, columns) = json_columns(request)?;
             (amplitudes, columns, alpha, fields)
@@ -566,7 +566,7 @@ fn parse(
         Encoding::Arrow => {
             let (alpha, fields) = options(query, None, None)?;
             let (form, columns) =
-                arrow_ipc::decode_columns(body, &[&INVARIANT_COLUMNS, &AMPLITUDE_COLUMNS])?;
+                arrow::decode_columns(body, &[&INVARIANT_COLUMNS, &AMPLITUDE_COLUMNS])?;
             (form == 1, columns, alpha, fields)
         }
     };
@@ -815,7 +815,7 @@ pub async fn envelopes_post(
             let table = table(batch, &fields);
             let answer = match answer_encoding {
                 Encoding::Json => json_answer(&table, &fields),
-                Encoding::Arrow => arrow_ipc::encode(table).map_err(ApiError::internal)?,
+                Encoding::Arrow => arrow::encode(table).map_err(ApiError::internal)?,
             };
             reservation.shrink_to(answer.len());
             Ok((answer, reservation))

@@ -2,10 +2,10 @@
 //! columns of an Arrow IPC stream (requests), with Arrow's own crates
 //! (`arrow-ipc`, `arrow-array`).
 
-use super::arrow_framing;
-use super::columns::{sparse_rows, Table, Values};
-use super::error::ApiError;
-use super::error_code::ErrorCode;
+use crate::http::encode::arrow_framing;
+use crate::http::encode::table::{sparse_rows, Table, Values};
+use crate::http::error::code::ErrorCode;
+use crate::http::error::ApiError;
 use arrow_array::types::Int8Type;
 use arrow_array::{
     Array, ArrayRef, DictionaryArray, Float64Array, Int8Array, RecordBatch, StringArray,
@@ -183,7 +183,7 @@ fn malformed(e: ArrowError) -> ApiError {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::http::columns::Column;
+    use crate::http::encode::table::Column;
 
     #[test]
     fn a_table_reads_back_through_the_stream_reader() {

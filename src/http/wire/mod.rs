@@ -1,8 +1,10 @@
 //! Request and response types shared by several resources, with their OpenAPI
 //! schemas, and their conversion into validated solver types.
 
-use super::error::ApiError;
-use crate::http::error_code::ErrorCode;
+pub mod physical;
+
+use crate::http::error::code::ErrorCode;
+use crate::http::error::ApiError;
 use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
 use crate::solver::{Alpha, Amplitudes, Envelope, InvalidInput, Invariants, Scale};
 use num_complex::Complex64;

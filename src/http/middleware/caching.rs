@@ -131,7 +131,7 @@ pub async fn validators(State(max_age): State<Duration>, request: Request, next:
                 parts.headers.insert(header::ETAG, etag_of(&bytes));
                 Body::from(bytes)
             }
-            Err(e) => return super::error::ApiError::internal(e).into_response(),
+            Err(e) => return crate::http::error::ApiError::internal(e).into_response(),
         }
     };
     if !parts.headers.contains_key(header::CACHE_CONTROL) {

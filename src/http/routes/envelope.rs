@@ -1,11 +1,13 @@
 //! `/envelope`: roots, pulsation, period, exact precession and regime of a state.
 
-use super::dto::{InvariantsOut, StateOnSpring, StateQuery, StateRequest, StateRequestForms};
-use super::error::{ApiError, ErrorBody};
-use super::extract::{ApiJson, ApiQuery};
-use super::physical::{physical_block, PhysicalOut};
-use super::responses::{JsonBodyRejections, QueryRejections, Unavailable};
-use super::AppState;
+use crate::http::error::{ApiError, ErrorBody};
+use crate::http::extract::{ApiJson, ApiQuery};
+use crate::http::openapi::refusals::{JsonBodyRejections, QueryRejections, Unavailable};
+use crate::http::state::AppState;
+use crate::http::wire::physical::{physical_block, PhysicalOut};
+use crate::http::wire::{
+    InvariantsOut, StateOnSpring, StateQuery, StateRequest, StateRequestForms,
+};
 use crate::solver::{Alpha, Envelope, Regime};
 use axum::extract::State;
 use axum::Json;

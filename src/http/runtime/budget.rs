@@ -5,8 +5,8 @@
 //! bounds the bodies waiting for slow readers, so memory stays inside the
 //! container's limit under ordinary traffic.
 
-use super::error::ApiError;
-use crate::http::error_code::ErrorCode;
+use crate::http::error::code::ErrorCode;
+use crate::http::error::ApiError;
 use axum::body::Body;
 use bytes::Bytes;
 use std::sync::Arc;

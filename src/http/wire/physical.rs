@@ -1,8 +1,8 @@
 //! The `physical` block of `/envelope` and `/precession`: the envelope of a
 //! state on a known spring, in the spring's units.
 
-use super::dto::StateOnSpring;
-use super::error::ApiError;
+use crate::http::error::ApiError;
+use crate::http::wire::StateOnSpring;
 use crate::solver::physical::Physical;
 use crate::solver::trajectory::pendulum::PendulumParams;
 use crate::solver::Envelope;

@@ -45,7 +45,7 @@ const JAVASCRIPT: &str = "text/javascript; charset=utf-8";
 const CSS: &str = "text/css; charset=utf-8";
 
 /// The page's HTML; its `embed/v/VERSION/` URLs are given the version.
-const INDEX_HTML: &str = include_str!("web/index.html");
+const INDEX_HTML: &str = include_str!("../web/index.html");
 
 /// Where the page's HTML names the versioned folder.
 const VERSION_PLACEHOLDER: &str = "embed/v/VERSION/";
@@ -53,17 +53,20 @@ const VERSION_PLACEHOLDER: &str = "embed/v/VERSION/";
 /// The element's modules, for any page: file name, text. Each also has an
 /// unversioned loader at `/embed/{name}`.
 pub const EMBED_MODULES: [(&str, &str); 5] = [
-    ("swinging-spring.js", include_str!("web/swinging-spring.js")),
-    ("api.js", include_str!("web/api.js")),
-    ("state.js", include_str!("web/state.js")),
-    ("draw.js", include_str!("web/draw.js")),
-    ("controls.js", include_str!("web/controls.js")),
+    (
+        "swinging-spring.js",
+        include_str!("../web/swinging-spring.js"),
+    ),
+    ("api.js", include_str!("../web/api.js")),
+    ("state.js", include_str!("../web/state.js")),
+    ("draw.js", include_str!("../web/draw.js")),
+    ("controls.js", include_str!("../web/controls.js")),
 ];
 
 /// The page's own files, in the same versioned folder: name, content type, text.
 const PAGE_FILES: [(&str, &str, &str); 2] = [
-    ("page.js", JAVASCRIPT, include_str!("web/page.js")),
-    ("page.css", CSS, include_str!("web/style.css")),
+    ("page.js", JAVASCRIPT, include_str!("../web/page.js")),
+    ("page.css", CSS, include_str!("../web/style.css")),
 ];
 
 /// The version of the web files: the first 64 bits of the XXH3-128 hash of

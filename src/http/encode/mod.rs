@@ -1,0 +1,8 @@
+//! Bytes on the wire: the one column table of the column answers
+//! ([`table`]), its Arrow IPC encoding and the decoder of request streams
+//! ([`arrow`]), and the guard that checks a request stream against the bytes
+//! present before `arrow-ipc` reads it ([`arrow_framing`]).
+
+pub mod arrow;
+pub mod arrow_framing;
+pub mod table;

@@ -1,0 +1,7 @@
+//! Layers around the routes: caching headers and conditional GET
+//! ([`caching`]), request metrics ([`metrics`]), request content-codings
+//! refused ([`content_encoding`]).
+
+pub mod caching;
+pub mod content_encoding;
+pub mod metrics;
