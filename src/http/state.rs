@@ -1,8 +1,8 @@
 //! `AppState`: what the handlers share (the solver pool, the limits, the
 //! readiness, the response budget), plus the settings the layers read.
 
-use crate::http::routes::health::Readiness;
 use crate::http::runtime::budget::ResponseBudget;
+use crate::http::runtime::readiness::Readiness;
 use crate::http::runtime::solver_pool::SolverPool;
 use crate::http::settings::Settings;
 use std::time::Duration;

@@ -17,6 +17,11 @@ use arrow_schema::{ArrowError, DataType, Field, Schema};
 use std::collections::HashMap;
 use std::sync::Arc;
 
+/// An Apache Arrow IPC stream (`application/vnd.apache.arrow.stream`).
+#[derive(Debug, Clone, utoipa::ToSchema)]
+#[schema(value_type = String, format = Binary)]
+pub struct ArrowStream(pub Vec<u8>);
+
 /// The table as an Arrow IPC stream: one record batch, numbers as nullable
 /// `float64` (null where the JSON answer has `null`), labels as a dictionary
 /// of `utf8` names with `int8` keys (pandas reads it as a categorical), text

@@ -2,16 +2,17 @@
 //! (JSON, or an Arrow IPC stream, in and out).
 
 use crate::http::encode::arrow;
+use crate::http::encode::arrow::ArrowStream;
 use crate::http::encode::table::{Column, Table, Values};
 use crate::http::error::code::ErrorCode;
 use crate::http::error::{ApiError, ErrorBody};
 use crate::http::extract::negotiate::Encoding;
 use crate::http::extract::ApiQuery;
 use crate::http::openapi::refusals::{QueryRejections, Unavailable};
-use crate::http::routes::envelope::RegimeDto;
 use crate::http::runtime::budget::Reservation;
 use crate::http::state::AppState;
 use crate::http::wire::parse_alpha;
+use crate::http::wire::regime::RegimeDto;
 use crate::solver::batch::{self, Batch, Quantity, StateColumns};
 use crate::solver::Alpha;
 use axum::body::Body;
@@ -315,11 +316,6 @@ pub enum EnvelopesRequestForms {
     /// Amplitude columns.
     Amplitudes(EnvelopesFromAmplitudes),
 }
-
-/// An Apache Arrow IPC stream (`application/vnd.apache.arrow.stream`).
-#[derive(Debug, Clone, ToSchema)]
-#[schema(value_type = String, format = Binary)]
-pub struct ArrowStream(pub Vec<u8>);
 
 /// The JSON answer of `POST /envelopes`.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]

@@ -7,8 +7,6 @@ use axum::extract::State;
 use axum::response::IntoResponse;
 use axum::Json;
 use serde::Serialize;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 use utoipa::ToSchema;
 
 /// Health status.
@@ -17,30 +15,6 @@ pub struct Health {
     /// Always `ok` when the service answers.
     #[schema(example = "ok")]
     pub status: &'static str,
-}
-
-/// Whether the service wants new traffic: a flag shared between the handlers
-/// and the process, which turns it off when shutdown begins (clones share it).
-#[derive(Debug, Clone, Default)]
-pub struct Readiness {
-    draining: Arc<AtomicBool>,
-}
-
-impl Readiness {
-    /// Ready (not draining).
-    pub fn new() -> Self {
-        Readiness::default()
-    }
-
-    /// From now on `/readyz` answers 503 `draining`.
-    pub fn start_draining(&self) {
-        self.draining.store(true, Ordering::Release);
-    }
-
-    /// Whether shutdown has begun.
-    pub fn is_draining(&self) -> bool {
-        self.draining.load(Ordering::Acquire)
-    }
 }
 
 /// Liveness: the process is up and serving.

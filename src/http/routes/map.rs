@@ -1,13 +1,13 @@
 //! `/map`: the grid of the paper's contour figures, as data.
 
 use crate::http::encode::arrow;
+use crate::http::encode::arrow::ArrowStream;
 use crate::http::encode::table::{number_text, Column, Table, Values};
 use crate::http::error::code::ErrorCode;
 use crate::http::error::{ApiError, ErrorBody};
 use crate::http::extract::negotiate::Encoding;
 use crate::http::extract::ApiQuery;
 use crate::http::openapi::refusals::{QueryRejections, Unavailable};
-use crate::http::routes::envelopes::ArrowStream;
 use crate::http::runtime::budget::MAX_JSON_NUMBER_BYTES;
 use crate::http::state::AppState;
 use crate::http::wire::{parse_alpha, parse_scale};

@@ -1,6 +1,7 @@
 //! How the work of a request runs: the bounded solver pool
-//! ([`solver_pool`]) and the budget of large responses in flight
-//! ([`budget`]).
+//! ([`solver_pool`]), the budget of large responses in flight ([`budget`])
+//! and the service's readiness ([`readiness`]).
 
 pub mod budget;
+pub mod readiness;
 pub mod solver_pool;

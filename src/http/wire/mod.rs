@@ -2,6 +2,7 @@
 //! schemas, and their conversion into validated solver types.
 
 pub mod physical;
+pub mod regime;
 
 use crate::http::error::code::ErrorCode;
 use crate::http::error::ApiError;

@@ -8,10 +8,10 @@ use crate::http::error::code::ErrorCode;
 use crate::http::error::{ApiError, ErrorBody};
 use crate::http::extract::ApiJson;
 use crate::http::openapi::refusals::{JsonBodyRejections, Unavailable};
-use crate::http::routes::envelope::RegimeDto;
 use crate::http::routes::trajectory::forms::{MethodDto, ModelDto, TrajectoryRequestForms};
 use crate::http::runtime::budget::MAX_JSON_NUMBER_BYTES;
 use crate::http::state::AppState;
+use crate::http::wire::regime::RegimeDto;
 use crate::http::wire::{
     present, AmplitudesDto, InvariantsDto, InvariantsOut, PendulumDto, SpringDto,
 };
