@@ -12,6 +12,7 @@ mod get_forms;
 mod helpers;
 mod hostile;
 mod inverse;
+mod layout;
 mod map;
 mod metrics;
 mod no_garbage;
