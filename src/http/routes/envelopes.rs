@@ -10,6 +10,7 @@ use crate::http::extract::negotiate::Encoding;
 use crate::http::extract::ApiQuery;
 use crate::http::openapi::refusals::{QueryRejections, Unavailable};
 use crate::http::runtime::budget::Reservation;
+use crate::http::runtime::large_response::{respond, Caching, Rendered};
 use crate::http::state::AppState;
 use crate::http::wire::parse_alpha;
 use crate::http::wire::regime::RegimeDto;
@@ -18,7 +19,7 @@ use crate::solver::Alpha;
 use axum::body::Body;
 use axum::extract::State;
 use axum::http::{header, HeaderMap};
-use axum::response::{IntoResponse, Response};
+use axum::response::Response;
 use serde::{Deserialize, Deserializer, Serialize};
 use serde_json::value::RawValue;
 use std::collections::BTreeMap;
@@ -800,6 +801,7 @@ pub async fn envelopes_post(
             drop(bytes);
             drop(body_reservation);
             let rows = parsed.columns.first().map_or(0, Vec::len);
+            // Reserved here, once the rows are known.
             let mut reservation: Reservation = budget.reserve(
                 predicted_bytes(rows, &parsed.fields, parsed.columns.len(), answer_encoding),
                 "fields",
@@ -809,19 +811,19 @@ pub async fn envelopes_post(
             let fields = parsed.fields;
             drop(parsed.columns);
             let table = table(batch, &fields);
-            let answer = match answer_encoding {
+            let bytes = match answer_encoding {
                 Encoding::Json => json_answer(&table, &fields),
                 Encoding::Arrow => arrow::encode(table).map_err(ApiError::internal)?,
             };
-            reservation.shrink_to(answer.len());
-            Ok((answer, reservation))
+            reservation.shrink_to(bytes.len());
+            let rendered = Rendered {
+                bytes,
+                content_type: answer_encoding.content_type(),
+            };
+            Ok((rendered, reservation))
         })
         .await?;
-    Ok((
-        [(header::CONTENT_TYPE, answer_encoding.content_type())],
-        reservation.hold(answer),
-    )
-        .into_response())
+    Ok(respond(answer, reservation, Caching::Untagged))
 }
 
 #[cfg(test)]

@@ -9,12 +9,13 @@ use crate::http::extract::negotiate::Encoding;
 use crate::http::extract::ApiQuery;
 use crate::http::openapi::refusals::{QueryRejections, Unavailable};
 use crate::http::runtime::budget::MAX_JSON_NUMBER_BYTES;
+use crate::http::runtime::large_response::{render, Caching, Rendered};
 use crate::http::state::AppState;
 use crate::http::wire::{parse_alpha, parse_scale};
 use crate::solver::map::{map, Map, MapPoint, Worst};
 use axum::extract::State;
 use axum::http::{header, HeaderMap, HeaderValue};
-use axum::response::{IntoResponse, Response};
+use axum::response::Response;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::value::RawValue;
@@ -398,41 +399,34 @@ pub async fn map_get(
     let fields = MapField::parse_list(query.fields.as_deref())?;
     let (nj, nh) = (query.nj, query.nh);
     crate::solver::map::check_grid(nj, nh).map_err(|e| ApiError::invalid("", e))?;
-    let reservation = state
-        .responses
-        .reserve(predicted_bytes(nj * nh, fields.len() as u64), "nj")?;
-    let body = state
-        .solver
-        .run(move || {
-            let grid = map(n, nj, nh, alpha)?;
-            // Rendered on the blocking pool: tens of MB for the largest grids.
-            match encoding {
-                Encoding::Json => {
-                    let response = MapResponse::new(&grid, &fields);
-                    drop(grid);
-                    serde_json::to_vec(&response).map_err(ApiError::internal)
-                }
-                Encoding::Arrow => {
-                    // The summary only (no arrays): what the metadata carries.
-                    let summary = MapResponse::new(&grid, &[]).summary;
-                    let table = map_table(&grid, &fields, &summary);
-                    drop(grid);
-                    arrow::encode(table).map_err(ApiError::internal)
-                }
+    let predicted = predicted_bytes(nj * nh, fields.len() as u64);
+    let mut response = render(&state, predicted, "nj", Caching::Tagged, move || {
+        let grid = map(n, nj, nh, alpha)?;
+        // Rendered on the blocking pool: tens of MB for the largest grids.
+        let bytes = match encoding {
+            Encoding::Json => {
+                let response = MapResponse::new(&grid, &fields);
+                drop(grid);
+                serde_json::to_vec(&response).map_err(ApiError::internal)?
             }
+            Encoding::Arrow => {
+                // The summary only (no arrays): what the metadata carries.
+                let summary = MapResponse::new(&grid, &[]).summary;
+                let table = map_table(&grid, &fields, &summary);
+                drop(grid);
+                arrow::encode(table).map_err(ApiError::internal)?
+            }
+        };
+        Ok(Rendered {
+            bytes,
+            content_type: encoding.content_type(),
         })
-        .await?;
-    // Tagged here: the held body must not be collected again to hash it.
-    let tag = crate::http::middleware::caching::etag_of(&body);
-    Ok((
-        [
-            (header::CONTENT_TYPE, encoding.content_type()),
-            (header::ETAG, tag),
-            (header::VARY, HeaderValue::from_static("accept")),
-        ],
-        reservation.hold(body),
-    )
-        .into_response())
+    })
+    .await?;
+    response
+        .headers_mut()
+        .insert(header::VARY, HeaderValue::from_static("accept"));
+    Ok(response)
 }
 
 /// Memory a map may take until its body is sent: per point, each array's

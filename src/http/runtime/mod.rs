@@ -3,5 +3,6 @@
 //! and the service's readiness ([`readiness`]).
 
 pub mod budget;
+pub mod large_response;
 pub mod readiness;
 pub mod solver_pool;

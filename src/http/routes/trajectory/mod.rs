@@ -10,6 +10,7 @@ use crate::http::extract::ApiJson;
 use crate::http::openapi::refusals::{JsonBodyRejections, Unavailable};
 use crate::http::routes::trajectory::forms::{MethodDto, ModelDto, TrajectoryRequestForms};
 use crate::http::runtime::budget::MAX_JSON_NUMBER_BYTES;
+use crate::http::runtime::large_response::{render, Caching, Rendered};
 use crate::http::state::AppState;
 use crate::http::wire::regime::RegimeDto;
 use crate::http::wire::{
@@ -22,8 +23,8 @@ use crate::solver::trajectory::{
 };
 use crate::solver::{Amplitudes, InvalidInput, Invariants, SolverError};
 use axum::extract::{Query, State};
-use axum::http::{header, HeaderMap};
-use axum::response::{IntoResponse, Response};
+use axum::http::{header, HeaderMap, HeaderValue};
+use axum::response::Response;
 use serde::{Deserialize, Serialize};
 use utoipa::{IntoParams, ToSchema};
 
@@ -468,12 +469,13 @@ pub(super) async fn series_response(
 ) -> Result<Response, ApiError> {
     let request = request.parse()?;
     let limits = state.limits;
-    let mut reservation = state
-        .responses
-        .reserve(predicted_bytes(&request, &limits), "samples")?;
-    let (body, content_type) = state
-        .solver
-        .run(move || {
+    let predicted = predicted_bytes(&request, &limits);
+    render(
+        &state,
+        predicted,
+        "samples",
+        Caching::of_get(tagged),
+        move || {
             let trajectory = compute(&request, &limits).map_err(at_request_path)?;
             let env = &trajectory.envelope;
             let response = TrajectoryResponse {
@@ -493,30 +495,22 @@ pub(super) async fn series_response(
             // Rendered here, on the blocking pool: a large body takes tens of
             // milliseconds, too long for an async worker.
             if csv {
-                Ok((
-                    response.series.to_csv().into_bytes(),
-                    "text/csv; charset=utf-8",
-                ))
+                Ok(Rendered {
+                    bytes: response.series.to_csv().into_bytes(),
+                    content_type: HeaderValue::from_static("text/csv; charset=utf-8"),
+                })
             } else {
                 let values = response.samples * response.series.columns().len();
-                let mut body = Vec::with_capacity(values * TYPICAL_JSON_NUMBER_BYTES);
-                serde_json::to_writer(&mut body, &response).map_err(ApiError::internal)?;
-                Ok((body, "application/json"))
+                let mut bytes = Vec::with_capacity(values * TYPICAL_JSON_NUMBER_BYTES);
+                serde_json::to_writer(&mut bytes, &response).map_err(ApiError::internal)?;
+                Ok(Rendered {
+                    bytes,
+                    content_type: HeaderValue::from_static("application/json"),
+                })
             }
-        })
-        .await?;
-    reservation.shrink_to(body.len());
-    // Tagged here: the held body must not be collected again to hash it.
-    let tag = tagged.then(|| crate::http::middleware::caching::etag_of(&body));
-    let mut response = (
-        [(header::CONTENT_TYPE, content_type)],
-        reservation.hold(body),
+        },
     )
-        .into_response();
-    if let Some(tag) = tag {
-        response.headers_mut().insert(header::ETAG, tag);
-    }
-    Ok(response)
+    .await
 }
 
 /// Length of a sample's text in JSON, on average (shortest round trip, e.g.
