@@ -1,5 +1,6 @@
 //! Extractors whose rejections use the service's JSON error body.
 
+pub mod body;
 pub mod negotiate;
 
 use crate::http::error::code::ErrorCode;

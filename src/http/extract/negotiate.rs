@@ -163,3 +163,33 @@ mod tests {
         );
     }
 }
+
+/// The encoding of the request's body, from `Content-Type` (415 otherwise).
+#[derive(Debug, Clone, Copy)]
+pub struct BodyEncoding(pub Encoding);
+
+/// The encoding of the answer, chosen by `Accept` (406 when neither).
+#[derive(Debug, Clone, Copy)]
+pub struct AnswerEncoding(pub Encoding);
+
+impl<S: Send + Sync> axum::extract::FromRequestParts<S> for BodyEncoding {
+    type Rejection = ApiError;
+
+    async fn from_request_parts(
+        parts: &mut axum::http::request::Parts,
+        _: &S,
+    ) -> Result<Self, Self::Rejection> {
+        Encoding::of_body(&parts.headers).map(BodyEncoding)
+    }
+}
+
+impl<S: Send + Sync> axum::extract::FromRequestParts<S> for AnswerEncoding {
+    type Rejection = ApiError;
+
+    async fn from_request_parts(
+        parts: &mut axum::http::request::Parts,
+        _: &S,
+    ) -> Result<Self, Self::Rejection> {
+        Encoding::accepted(&parts.headers).map(AnswerEncoding)
+    }
+}

@@ -6,7 +6,9 @@ use crate::http::encode::arrow::ArrowStream;
 use crate::http::encode::table::{Column, Table, Values};
 use crate::http::error::code::ErrorCode;
 use crate::http::error::{ApiError, ErrorBody};
+use crate::http::extract::body::BudgetedBody;
 use crate::http::extract::negotiate::Encoding;
+use crate::http::extract::negotiate::{AnswerEncoding, BodyEncoding};
 use crate::http::extract::ApiQuery;
 use crate::http::openapi::refusals::{QueryRejections, Unavailable};
 use crate::http::runtime::budget::Reservation;
@@ -16,9 +18,7 @@ use crate::http::wire::parse_alpha;
 use crate::http::wire::regime::RegimeDto;
 use crate::solver::batch::{self, Batch, Quantity, StateColumns};
 use crate::solver::Alpha;
-use axum::body::Body;
 use axum::extract::State;
-use axum::http::{header, HeaderMap};
 use axum::response::Response;
 use serde::{Deserialize, Deserializer, Serialize};
 use serde_json::value::RawValue;
@@ -704,19 +704,6 @@ fn json_answer(table: &Table, fields: &[EnvelopeField]) -> Vec<u8> {
     out
 }
 
-/// Whether reading a body failed at a length limit (this handler's, or the
-/// route's body-limit layer's), somewhere in the error's chain.
-fn over_the_limit(error: &(dyn std::error::Error + 'static)) -> bool {
-    let mut cause = Some(error);
-    while let Some(e) = cause {
-        if e.is::<http_body_util::LengthLimitError>() {
-            return true;
-        }
-        cause = e.source();
-    }
-    false
-}
-
 /// The envelopes of many states, as columns.
 ///
 /// The states are columns of equal length: `n, j, h`, or the amplitudes
@@ -763,35 +750,14 @@ fn over_the_limit(error: &(dyn std::error::Error + 'static)) -> bool {
 pub async fn envelopes_post(
     State(state): State<AppState>,
     ApiQuery(query): ApiQuery<EnvelopesQuery>,
-    headers: HeaderMap,
-    body: Body,
+    BodyEncoding(encoding): BodyEncoding,
+    AnswerEncoding(answer_encoding): AnswerEncoding,
+    body: BudgetedBody,
 ) -> Result<Response, ApiError> {
-    let encoding = Encoding::of_body(&headers)?;
-    let answer_encoding = Encoding::accepted(&headers)?;
-    let limit = state.batch_body_limit;
-    let declared = headers
-        .get(header::CONTENT_LENGTH)
-        .and_then(|v| v.to_str().ok())
-        .and_then(|v| v.parse::<u64>().ok());
-    if declared.is_some_and(|length| length > limit as u64) {
-        return Err(ApiError::from_status(
-            axum::http::StatusCode::PAYLOAD_TOO_LARGE,
-        ));
-    }
-    // The body is held in the budget while it is read and parsed.
-    let body_reservation = state
-        .responses
-        .reserve(declared.unwrap_or(limit as u64), "body")?;
-    let bytes = axum::body::to_bytes(body, limit).await.map_err(|e| {
-        if over_the_limit(&e) {
-            ApiError::from_status(axum::http::StatusCode::PAYLOAD_TOO_LARGE)
-        } else {
-            ApiError::new(
-                ErrorCode::BadRequest,
-                format!("the body could not be read: {e}"),
-            )
-        }
-    })?;
+    let BudgetedBody {
+        bytes,
+        reservation: body_reservation,
+    } = body;
     let max_states = state.max_batch_states;
     let budget = state.responses.clone();
     let (answer, reservation) = state
