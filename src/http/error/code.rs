@@ -1,5 +1,5 @@
-//! Every error code the service sends: one enum carrying each code's string,
-//! its HTTP status and its meaning. The OpenAPI document's `enum` of
+//! Every error code the service sends: one table of each code's string, its
+//! HTTP status and its meaning. The OpenAPI document's `enum` of
 //! `ErrorDetail.code`, and its description, are generated from it.
 
 use axum::http::StatusCode;
@@ -7,186 +7,128 @@ use serde::Serialize;
 use utoipa::openapi::schema::{Object, ObjectBuilder, Schema, SchemaType, Type};
 use utoipa::openapi::RefOr;
 
-/// A stable, machine-readable error code.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ErrorCode {
+/// The table of codes: one row a code, with its doc comment, its string,
+/// its status and its meaning; the enum, `ALL` and the three lookups are
+/// generated from it, so that none can miss a code.
+macro_rules! error_codes {
+    ($( $(#[doc = $doc:literal])* $variant:ident = $code:literal, $status:ident, $meaning:expr; )*) => {
+        /// A stable, machine-readable error code.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+        pub enum ErrorCode {
+            $( $(#[doc = $doc])* $variant, )*
+        }
+
+        impl ErrorCode {
+            /// Every code, in the order of the documentation.
+            pub const ALL: [ErrorCode; [$(ErrorCode::$variant),*].len()] = [$(ErrorCode::$variant),*];
+
+            /// The code as sent in `error.code`.
+            pub fn as_str(self) -> &'static str {
+                match self {
+                    $(ErrorCode::$variant => $code,)*
+                }
+            }
+
+            /// The HTTP status this code is sent with.
+            pub fn status(self) -> StatusCode {
+                match self {
+                    $(ErrorCode::$variant => StatusCode::$status,)*
+                }
+            }
+
+            /// What the code means, one line.
+            pub fn meaning(self) -> &'static str {
+                match self {
+                    $(ErrorCode::$variant => $meaning,)*
+                }
+            }
+        }
+    };
+}
+
+error_codes! {
     /// 400: the body is not valid JSON.
-    MalformedJson,
+    MalformedJson = "malformed_json", BAD_REQUEST,
+        "the body is not valid JSON";
     /// 400: the body is not an Arrow IPC stream of the expected columns.
-    MalformedArrow,
+    MalformedArrow = "malformed_arrow", BAD_REQUEST,
+        "the body is not an Arrow IPC stream of the expected float64 columns";
     /// 400: the request could not be read (e.g. a broken body stream).
-    BadRequest,
+    BadRequest = "bad_request", BAD_REQUEST,
+        "the request could not be read";
     /// 400: a query parameter is missing, unknown or not a number.
-    InvalidQuery,
+    InvalidQuery = "invalid_query", BAD_REQUEST,
+        "a query parameter is missing, unknown or not a number";
     /// 422: the JSON body does not match the schema (unknown, missing or
     /// mistyped field).
-    InvalidBody,
+    InvalidBody = "invalid_body", UNPROCESSABLE_ENTITY,
+        "the JSON body does not match the schema (unknown, missing or mistyped field)";
     /// 422: a number is NaN or infinite where a finite one is needed.
-    NotFinite,
+    NotFinite = "not_finite", UNPROCESSABLE_ENTITY,
+        "a number is NaN or infinite";
     /// 422: a value is outside its documented range, or a request exceeds a
     /// limit of work (samples, time span, predicted cost, grid size).
-    OutOfRange,
+    OutOfRange = "out_of_range", UNPROCESSABLE_ENTITY,
+        "a value is outside its range, or the request exceeds a limit of work";
     /// 422: `|h| > h_max(n, j)`: the invariants describe no real motion.
-    OutsideAccessibleDomain,
+    OutsideAccessibleDomain = "outside_accessible_domain", UNPROCESSABLE_ENTITY,
+        "|h| > h_max(n, j): no real motion";
     /// 422: the state is not given as exactly one of its forms, or a form
     /// does not fit the model.
-    InvalidState,
+    InvalidState = "invalid_state", UNPROCESSABLE_ENTITY,
+        "the state is not exactly one of its forms, or does not fit the model";
     /// 422: the sample times are not given as exactly one of their forms.
-    InvalidTimes,
+    InvalidTimes = "invalid_times", UNPROCESSABLE_ENTITY,
+        "the sample times are not exactly one of their forms";
     /// 422: the numerical integration of the request did not complete.
-    IntegrationFailed,
+    IntegrationFailed = "integration_failed", UNPROCESSABLE_ENTITY,
+        "the numerical integration did not complete";
     /// 422: the exact inverse did not converge to the target.
-    NotConverged,
+    NotConverged = "not_converged", UNPROCESSABLE_ENTITY,
+        "the exact inverse did not converge";
     /// 422: no motion has the target pulsation and precession.
-    UnreachableTarget,
+    UnreachableTarget = "unreachable_target", UNPROCESSABLE_ENTITY,
+        "no motion has the target P and precession";
     /// 404: no such resource.
-    NotFound,
+    NotFound = "not_found", NOT_FOUND,
+        "no such resource";
     /// 405: the method is not allowed on this resource (see `Allow`).
-    MethodNotAllowed,
+    MethodNotAllowed = "method_not_allowed", METHOD_NOT_ALLOWED,
+        "method not allowed here (see Allow)";
     /// 413: the request body is larger than the configured limit.
-    PayloadTooLarge,
+    PayloadTooLarge = "payload_too_large", PAYLOAD_TOO_LARGE,
+        "the request body exceeds the configured limit";
     /// 415: the body is not `application/json` (or, where an operation takes
     /// it, `application/vnd.apache.arrow.stream`), or it is sent with a
     /// `Content-Encoding` (gzip, …): bodies are taken uncompressed only.
-    UnsupportedMediaType,
+    UnsupportedMediaType = "unsupported_media_type", UNSUPPORTED_MEDIA_TYPE,
+        "the body is not application/json (or Arrow, where an operation takes it), or has a Content-Encoding";
     /// 406: the operation cannot answer in any media type `Accept` allows.
-    NotAcceptable,
+    NotAcceptable = "not_acceptable", NOT_ACCEPTABLE,
+        "no media type that Accept allows can be sent";
     /// 500: a fault of the service (logged with the request id).
-    Internal,
+    Internal = "internal", INTERNAL_SERVER_ERROR,
+        "a fault of the service, logged with the request id";
     /// 503: the request did not complete within the time limit (408, the
     /// connection's last answer, when its head was not received in time).
-    Timeout,
+    Timeout = "timeout", SERVICE_UNAVAILABLE,
+        "the request did not complete within the time limit (408, closing the connection, when its head was not received in time)";
     /// 503: the service is at its limit of computations, queued requests,
     /// response memory or connections; retry after `Retry-After`.
-    Overloaded,
+    Overloaded = "overloaded", SERVICE_UNAVAILABLE,
+        "at a limit of work, memory or connections; see Retry-After";
     /// 503: the service is shutting down (`/readyz` only).
-    Draining,
+    Draining = "draining", SERVICE_UNAVAILABLE,
+        "shutting down (/readyz)";
+}
+
+impl Serialize for ErrorCode {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.as_str())
+    }
 }
 
 impl ErrorCode {
-    /// Every code, in the order of the documentation.
-    pub const ALL: [ErrorCode; 22] = [
-        ErrorCode::MalformedJson,
-        ErrorCode::MalformedArrow,
-        ErrorCode::BadRequest,
-        ErrorCode::InvalidQuery,
-        ErrorCode::InvalidBody,
-        ErrorCode::NotFinite,
-        ErrorCode::OutOfRange,
-        ErrorCode::OutsideAccessibleDomain,
-        ErrorCode::InvalidState,
-        ErrorCode::InvalidTimes,
-        ErrorCode::IntegrationFailed,
-        ErrorCode::NotConverged,
-        ErrorCode::UnreachableTarget,
-        ErrorCode::NotFound,
-        ErrorCode::MethodNotAllowed,
-        ErrorCode::PayloadTooLarge,
-        ErrorCode::UnsupportedMediaType,
-        ErrorCode::NotAcceptable,
-        ErrorCode::Internal,
-        ErrorCode::Timeout,
-        ErrorCode::Overloaded,
-        ErrorCode::Draining,
-    ];
-
-    /// The code as sent in `error.code`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            ErrorCode::MalformedJson => "malformed_json",
-            ErrorCode::MalformedArrow => "malformed_arrow",
-            ErrorCode::BadRequest => "bad_request",
-            ErrorCode::InvalidQuery => "invalid_query",
-            ErrorCode::InvalidBody => "invalid_body",
-            ErrorCode::NotFinite => "not_finite",
-            ErrorCode::OutOfRange => "out_of_range",
-            ErrorCode::OutsideAccessibleDomain => "outside_accessible_domain",
-            ErrorCode::InvalidState => "invalid_state",
-            ErrorCode::InvalidTimes => "invalid_times",
-            ErrorCode::IntegrationFailed => "integration_failed",
-            ErrorCode::NotConverged => "not_converged",
-            ErrorCode::UnreachableTarget => "unreachable_target",
-            ErrorCode::NotFound => "not_found",
-            ErrorCode::MethodNotAllowed => "method_not_allowed",
-            ErrorCode::PayloadTooLarge => "payload_too_large",
-            ErrorCode::UnsupportedMediaType => "unsupported_media_type",
-            ErrorCode::NotAcceptable => "not_acceptable",
-            ErrorCode::Internal => "internal",
-            ErrorCode::Timeout => "timeout",
-            ErrorCode::Overloaded => "overloaded",
-            ErrorCode::Draining => "draining",
-        }
-    }
-
-    /// The HTTP status this code is sent with.
-    pub fn status(self) -> StatusCode {
-        match self {
-            ErrorCode::MalformedJson
-            | ErrorCode::MalformedArrow
-            | ErrorCode::BadRequest
-            | ErrorCode::InvalidQuery => StatusCode::BAD_REQUEST,
-            ErrorCode::InvalidBody
-            | ErrorCode::NotFinite
-            | ErrorCode::OutOfRange
-            | ErrorCode::OutsideAccessibleDomain
-            | ErrorCode::InvalidState
-            | ErrorCode::InvalidTimes
-            | ErrorCode::IntegrationFailed
-            | ErrorCode::NotConverged
-            | ErrorCode::UnreachableTarget => StatusCode::UNPROCESSABLE_ENTITY,
-            ErrorCode::NotFound => StatusCode::NOT_FOUND,
-            ErrorCode::MethodNotAllowed => StatusCode::METHOD_NOT_ALLOWED,
-            ErrorCode::PayloadTooLarge => StatusCode::PAYLOAD_TOO_LARGE,
-            ErrorCode::UnsupportedMediaType => StatusCode::UNSUPPORTED_MEDIA_TYPE,
-            ErrorCode::NotAcceptable => StatusCode::NOT_ACCEPTABLE,
-            ErrorCode::Internal => StatusCode::INTERNAL_SERVER_ERROR,
-            ErrorCode::Timeout | ErrorCode::Overloaded | ErrorCode::Draining => {
-                StatusCode::SERVICE_UNAVAILABLE
-            }
-        }
-    }
-
-    /// What the code means, one line.
-    pub fn meaning(self) -> &'static str {
-        match self {
-            ErrorCode::MalformedJson => "the body is not valid JSON",
-            ErrorCode::MalformedArrow => {
-                "the body is not an Arrow IPC stream of the expected float64 columns"
-            }
-            ErrorCode::BadRequest => "the request could not be read",
-            ErrorCode::InvalidQuery => "a query parameter is missing, unknown or not a number",
-            ErrorCode::InvalidBody => {
-                "the JSON body does not match the schema (unknown, missing or mistyped field)"
-            }
-            ErrorCode::NotFinite => "a number is NaN or infinite",
-            ErrorCode::OutOfRange => {
-                "a value is outside its range, or the request exceeds a limit of work"
-            }
-            ErrorCode::OutsideAccessibleDomain => "|h| > h_max(n, j): no real motion",
-            ErrorCode::InvalidState => {
-                "the state is not exactly one of its forms, or does not fit the model"
-            }
-            ErrorCode::InvalidTimes => "the sample times are not exactly one of their forms",
-            ErrorCode::IntegrationFailed => "the numerical integration did not complete",
-            ErrorCode::NotConverged => "the exact inverse did not converge",
-            ErrorCode::UnreachableTarget => "no motion has the target P and precession",
-            ErrorCode::NotFound => "no such resource",
-            ErrorCode::MethodNotAllowed => "method not allowed here (see Allow)",
-            ErrorCode::PayloadTooLarge => "the request body exceeds the configured limit",
-            ErrorCode::UnsupportedMediaType => {
-                "the body is not application/json (or Arrow, where an operation takes it), or has a Content-Encoding"
-            }
-            ErrorCode::NotAcceptable => "no media type that Accept allows can be sent",
-            ErrorCode::Internal => "a fault of the service, logged with the request id",
-            ErrorCode::Timeout => {
-                "the request did not complete within the time limit (408, closing the connection, when its head was not received in time)"
-            }
-            ErrorCode::Overloaded => "at a limit of work, memory or connections; see Retry-After",
-            ErrorCode::Draining => "shutting down (/readyz)",
-        }
-    }
-
     /// The code's schema: a string `enum` of every code, and a description
     /// with one line per code (its status and meaning).
     fn schema() -> Object {
