@@ -25,7 +25,7 @@ fi
 # targets (built and run for each mutant); test-name filters.
 groups=(
   "admission; src/http/runtime/solver_pool.rs src/http/runtime/budget.rs; ; --test=api; budget admission"
-  "errors; src/http/error/mod.rs; ; --test=api; error"
+  "errors; src/http/error/mod.rs src/http/error/from_solver.rs; ; --test=api; error"
   "regime; src/solver/regime.rs; ; --test=solver; regime"
   "sampling; src/solver/trajectory/times.rs src/solver/trajectory/limits.rs; ; --test=solver; trajectory"
 )

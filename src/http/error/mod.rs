@@ -3,9 +3,9 @@
 //! panics).
 
 pub mod code;
+pub mod from_solver;
 
 pub use crate::http::error::code::ErrorCode;
-use crate::solver::{InvalidInput, InvalidKind, SolverError};
 use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
 use serde::Serialize;
@@ -120,29 +120,6 @@ impl ApiError {
         )
     }
 
-    /// 422 for an invalid input whose field path is `prefix.field`: `prefix`
-    /// alone when the solver names no single input, no field at all when
-    /// neither does (`prefix` empty: the field is a query parameter or a key
-    /// at the top of the body).
-    pub fn invalid(prefix: &str, e: InvalidInput) -> Self {
-        let field = if prefix.is_empty() {
-            Field::new(e.field)
-        } else if e.field.is_empty() {
-            Field::new(prefix)
-        } else {
-            Field::new(format!("{prefix}.{}", e.field))
-        };
-        let code = match e.kind {
-            InvalidKind::NotFinite => ErrorCode::NotFinite,
-            InvalidKind::OutOfRange => ErrorCode::OutOfRange,
-            InvalidKind::OutsideAccessibleDomain => ErrorCode::OutsideAccessibleDomain,
-        };
-        ApiError {
-            field,
-            ..ApiError::new(code, e.message)
-        }
-    }
-
     /// This error of a body a query stands for (the GET forms of
     /// `/trajectory` and `/inverse`), its field named as the query parameter:
     /// the last part of the body's path (`state.invariants.n` is `n`).
@@ -182,16 +159,6 @@ impl ApiError {
         ApiError {
             status,
             ..ApiError::new(code, message)
-        }
-    }
-}
-
-impl From<SolverError> for ApiError {
-    fn from(e: SolverError) -> Self {
-        match e {
-            SolverError::Invalid(invalid) => ApiError::invalid("", invalid),
-            SolverError::Elliptic(e) => ApiError::internal(e),
-            SolverError::Numerical(e) => ApiError::new(ErrorCode::IntegrationFailed, e.to_string()),
         }
     }
 }

@@ -13,7 +13,7 @@ use crate::http::wire::{
     parse_alpha, parse_scale, present, required, AmplitudesDto, InvariantsDto, PendulumDto,
     SpringDto,
 };
-use crate::solver::inverse::{inverse_approximate, inverse_exact, Inverse, InverseError, Target};
+use crate::solver::inverse::{inverse_approximate, inverse_exact, Inverse, Target};
 use crate::solver::trajectory::amplitudes_at_turning_point;
 use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
 use crate::solver::{Alpha, Envelope, InvalidInput, Scale};
@@ -170,28 +170,6 @@ fn angle(p: f64, rad: f64) -> EnvelopeTarget {
     }
 }
 
-fn inverse_error(e: InverseError) -> ApiError {
-    match e {
-        InverseError::OutsideDomain { j, h, h_max } => ApiError::new(
-            ErrorCode::OutsideAccessibleDomain,
-            format!(
-                "{} (method \"exact\")",
-                InverseError::OutsideDomain { j, h, h_max }
-            ),
-        )
-        .with_field("p")
-        .with_details(serde_json::json!({"j": j, "h": h, "h_max": h_max, "hint": "method \"exact\" reaches this target"})),
-        InverseError::Unreachable(m) => {
-            ApiError::new(ErrorCode::UnreachableTarget, m).with_field("p")
-        }
-        InverseError::NotConverged(it) => ApiError::new(
-            ErrorCode::NotConverged,
-            InverseError::NotConverged(it).to_string(),
-        ),
-        InverseError::Solver(e) => e.into(),
-    }
-}
-
 /// Invariants and initial conditions for a target envelope.
 ///
 /// Given `n`, a pulsation amplitude `p` and a precession per pulsation (in
@@ -326,7 +304,7 @@ impl InverseRequest {
     fn parse(&self) -> Result<InverseInput, ApiError> {
         let rad = match (self.precession_deg, self.precession_rad) {
             (Some(d), None) => InvalidInput::finite("precession_deg", d)
-                .map_err(|e| ApiError::invalid("", e))?
+                .map_err(ApiError::from)?
                 .to_radians(),
             (None, Some(r)) => r,
             _ => {
@@ -344,7 +322,7 @@ impl InverseRequest {
                     "precession_rad"
                 };
             }
-            ApiError::invalid("", e)
+            ApiError::from(e)
         })?;
         let spring = self
             .pendulum
@@ -385,8 +363,7 @@ fn solve(input: InverseInput) -> Result<InverseResponse, ApiError> {
     } = match method {
         InverseMethod::Exact => inverse_exact(scale, target, alpha),
         InverseMethod::Approximate => inverse_approximate(scale, target, alpha),
-    }
-    .map_err(inverse_error)?;
+    }?;
     let amps = amplitudes_at_turning_point(&invariants)?;
     let achieved = amps
         .invariants()

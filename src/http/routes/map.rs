@@ -398,7 +398,7 @@ pub async fn map_get(
     let n = parse_scale(query.n)?;
     let fields = MapField::parse_list(query.fields.as_deref())?;
     let (nj, nh) = (query.nj, query.nh);
-    crate::solver::map::check_grid(nj, nh).map_err(|e| ApiError::invalid("", e))?;
+    crate::solver::map::check_grid(nj, nh).map_err(ApiError::from)?;
     let predicted = predicted_bytes(nj * nh, fields.len() as u64);
     let mut response = render(&state, predicted, "nj", Caching::Tagged, move || {
         let grid = map(n, nj, nh, alpha)?;

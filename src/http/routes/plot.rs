@@ -49,20 +49,18 @@ impl PlotStateQuery {
         let scale = parse_scale(self.n)?;
         let n = scale.n();
         match (self.j, self.h, self.p, self.precession_deg) {
-            (Some(j), Some(h), None, None) => {
-                Invariants::new(n, j, h).map_err(|e| ApiError::invalid("", e))
-            }
+            (Some(j), Some(h), None, None) => Invariants::new(n, j, h).map_err(ApiError::from),
             (None, None, Some(p), Some(deg)) => {
                 let target = Target::new(
                     p,
                     InvalidInput::finite("precession_deg", deg)
-                        .map_err(|e| ApiError::invalid("", e))?
+                        .map_err(ApiError::from)?
                         .to_radians(),
                 )
-                .map_err(|e| ApiError::invalid("", e))?;
-                let inverse = inverse_exact(scale, target, Alpha::default()).map_err(|e| {
-                    ApiError::new(ErrorCode::UnreachableTarget, e.to_string()).with_field("p")
-                })?;
+                .map_err(ApiError::from)?;
+                // Mapped as `/inverse` maps it: an unreachable target is a 422
+                // naming `p`, an internal failure a 500.
+                let inverse = inverse_exact(scale, target, Alpha::default())?;
                 Ok(inverse.invariants)
             }
             _ => Err(ApiError::new(

@@ -481,8 +481,7 @@ impl StateQuery {
                 bob_invariants(params, [p.x, p.y, p.z, p.vx, p.vy, p.vz], "")?
             }
             QueryState::Invariants(i, spring) => {
-                let invariants =
-                    Invariants::new(i.n, i.j, i.h).map_err(|e| ApiError::invalid("", e))?;
+                let invariants = Invariants::new(i.n, i.j, i.h).map_err(ApiError::from)?;
                 match spring {
                     None => StateOnSpring {
                         invariants,
@@ -490,7 +489,7 @@ impl StateQuery {
                     },
                     Some(s) => {
                         let spring = PendulumParams::new(s.g, s.length, s.omega_z)
-                            .map_err(|e| ApiError::invalid("", e))?;
+                            .map_err(ApiError::from)?;
                         StateOnSpring::on(invariants, spring, "")?
                     }
                 }
@@ -507,13 +506,12 @@ pub fn parse_alpha(alpha: Option<f64>) -> Result<Alpha, ApiError> {
         .map(Alpha::new)
         .transpose()
         .map(Option::unwrap_or_default)
-        .map_err(|e| ApiError::invalid("", e))
+        .map_err(ApiError::from)
 }
 
 /// The optional scale `n` of a request (absent: `N = 1`; errors name `n`).
 pub fn parse_scale(n: Option<f64>) -> Result<Scale, ApiError> {
-    n.map_or(Ok(Scale::ONE), Scale::new)
-        .map_err(|e| ApiError::invalid("", e))
+    n.map_or(Ok(Scale::ONE), Scale::new).map_err(ApiError::from)
 }
 
 /// The invariants of the state as the service used them.

@@ -350,7 +350,7 @@ impl TrajectoryRequestDto {
                 ))
             }
         }
-        .map_err(|e| ApiError::invalid("", e))?;
+        .map_err(ApiError::from)?;
         Ok(TrajectoryRequest {
             state,
             model: match self.model.unwrap_or(ModelDto::ThreeWave) {
@@ -452,7 +452,7 @@ fn at_request_path(e: SolverError) -> ApiError {
             if invalid.field == "omega_z" {
                 invalid.field = "state.pendulum.omega_z";
             }
-            ApiError::invalid("", invalid)
+            ApiError::from(invalid)
         }
         other => other.into(),
     }
