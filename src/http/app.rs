@@ -46,12 +46,12 @@ pub fn app(state: AppState) -> Router {
         // far longer in compression than in the solver.
         .layer(CompressionLayer::new().quality(tower_http::CompressionLevel::Fastest))
         .layer(axum::middleware::from_fn_with_state(
-            state.cache_max_age,
+            state.settings.cache_max_age,
             crate::http::middleware::caching::validators,
         ))
         .layer(TimeoutLayer::with_status_code(
             StatusCode::SERVICE_UNAVAILABLE,
-            state.request_timeout,
+            state.settings.request_timeout,
         ))
         .layer(axum::middleware::from_fn(
             crate::http::middleware::content_encoding::refuse_encoded_bodies,
@@ -61,7 +61,7 @@ pub fn app(state: AppState) -> Router {
         .route_layer(axum::middleware::from_fn(
             crate::http::middleware::metrics::track,
         ))
-        .layer(RequestBodyLimitLayer::new(state.batch_body_limit));
+        .layer(RequestBodyLimitLayer::new(state.settings.batch_body_limit));
     let router = router
         .route(
             "/metrics",
@@ -70,7 +70,7 @@ pub fn app(state: AppState) -> Router {
         .route_layer(axum::middleware::from_fn(
             crate::http::middleware::metrics::track,
         ));
-    let router = if state.fault_routes {
+    let router = if state.settings.fault_routes {
         router.merge(crate::http::routes::fault::routes())
     } else {
         router
@@ -85,7 +85,7 @@ pub fn app(state: AppState) -> Router {
                 .config(utoipa_swagger_ui::Config::new(["../openapi.json"])),
         )
         .fallback(crate::http::error::not_found)
-        .layer(RequestBodyLimitLayer::new(state.body_limit))
+        .layer(RequestBodyLimitLayer::new(state.settings.body_limit))
         .merge(batch_router)
         .with_state(state)
         .layer(layers)
@@ -93,14 +93,15 @@ pub fn app(state: AppState) -> Router {
 
 fn cors(state: &AppState) -> CorsLayer {
     let mut methods = vec![Method::GET, Method::HEAD];
-    if state.cors_allow_post {
+    if state.settings.cors_allow_post {
         methods.push(Method::POST);
     }
-    let origins = if state.cors_origins.trim() == "*" {
+    let origins = if state.settings.cors_origins.trim() == "*" {
         AllowOrigin::any()
     } else {
         AllowOrigin::list(
             state
+                .settings
                 .cors_origins
                 .split(',')
                 .filter_map(|o| HeaderValue::from_str(o.trim()).ok()),

@@ -25,7 +25,7 @@ impl FromRequest<AppState> for BudgetedBody {
     type Rejection = ApiError;
 
     async fn from_request(request: Request, state: &AppState) -> Result<Self, Self::Rejection> {
-        let limit = state.batch_body_limit;
+        let limit = state.settings.batch_body_limit;
         let declared = request
             .headers()
             .get(header::CONTENT_LENGTH)

@@ -758,7 +758,7 @@ pub async fn envelopes_post(
         bytes,
         reservation: body_reservation,
     } = body;
-    let max_states = state.max_batch_states;
+    let max_states = state.settings.max_batch_states;
     let budget = state.responses.clone();
     let (answer, reservation) = state
         .solver
