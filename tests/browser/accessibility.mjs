@@ -24,11 +24,10 @@
 // Each step prints `ok - ...`; the run ends with `accessibility: N passed,
 // N failed` and exits non-zero if any step failed. Every wait is bounded.
 
-import { createServer } from 'node:http';
 import { mkdirSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { AxeBuilder } from '@axe-core/playwright';
-import { BASE_URL, Failure, Run, assert } from './harness.mjs';
+import { BASE_URL, Failure, Run, assert, serveHostPage } from './harness.mjs';
 
 const WAIT_MS = 30_000;
 const TAGS = ['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa', 'wcag22aa'];
@@ -74,20 +73,6 @@ function hostPage() {
   }
 </script>
 </body></html>`;
-}
-
-function serveHost() {
-  return new Promise((resolve) => {
-    const server = createServer((req, res) => {
-      if (req.url === '/' || req.url.startsWith('/?')) {
-        res.writeHead(200, { 'content-type': 'text/html; charset=utf-8' });
-        res.end(hostPage());
-      } else {
-        res.writeHead(404).end();
-      }
-    });
-    server.listen(0, '127.0.0.1', () => resolve(server));
-  });
 }
 
 // ---------------------------------------------------------------- helpers
@@ -478,7 +463,7 @@ step('p. no request outside the service, the host page and the unreachable api-b
 
 // ---------------------------------------------------------------- run
 
-host = await serveHost();
+host = await serveHostPage(hostPage);
 hostOrigin = `http://127.0.0.1:${host.address().port}`;
 await run.start({
   // The unreachable origin is allowed through, so that the element meets a

@@ -10,10 +10,9 @@
 // non-zero if any step failed. It also prints the measurements BENCHMARKS.md
 // records (`measure - ...` lines). Every wait is bounded (WAIT_MS).
 
-import { createServer } from 'node:http';
 import { mkdirSync } from 'node:fs';
 import { dirname, join } from 'node:path';
-import { BASE_URL, Failure, Run, api as apiWithin, assert } from './harness.mjs';
+import { BASE_URL, Failure, Run, api as apiWithin, assert, serveHostPage } from './harness.mjs';
 
 const WAIT_MS = 30_000;
 const TOL_DEG = 1e-9;
@@ -55,21 +54,6 @@ function hostPage() {
   }
 </script>
 </body></html>`;
-}
-
-/** Serve the host page on a free loopback port: its origin differs from the service's. */
-function serveHost() {
-  return new Promise((resolve) => {
-    const server = createServer((req, res) => {
-      if (req.url === '/' || req.url.startsWith('/?')) {
-        res.writeHead(200, { 'content-type': 'text/html; charset=utf-8' });
-        res.end(hostPage());
-      } else {
-        res.writeHead(404).end();
-      }
-    });
-    server.listen(0, '127.0.0.1', () => resolve(server));
-  });
 }
 
 /** Events the host page logged for element `id`, of `type`. */
@@ -307,7 +291,7 @@ step('k. the module\'s size', async () => {
 
 // ---------------------------------------------------------------- run
 
-host = await serveHost();
+host = await serveHostPage(hostPage);
 hostOrigin = `http://127.0.0.1:${host.address().port}`;
 await run.start({
   origins: [new URL(BASE_URL).origin, hostOrigin],

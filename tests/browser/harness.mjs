@@ -9,6 +9,7 @@
 // any step failed.
 
 import { chromium } from 'playwright-core';
+import { createServer } from 'node:http';
 import { mkdtempSync, mkdirSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -32,6 +33,24 @@ export async function api(path, waitMs) {
   } catch {
     throw new Failure(`GET ${path}: ${res.status}, body is not JSON: ${text.slice(0, 200)}`);
   }
+}
+
+/**
+ * Serve a host page (`html()` at `/`, a 404 elsewhere) on loopback `port`
+ * (0: a free one): an origin other than the service's. Resolves to the server.
+ */
+export function serveHostPage(html, port = 0) {
+  return new Promise((resolve) => {
+    const server = createServer((req, res) => {
+      if (req.url === '/' || req.url.startsWith('/?')) {
+        res.writeHead(200, { 'content-type': 'text/html; charset=utf-8' });
+        res.end(html());
+      } else {
+        res.writeHead(404).end();
+      }
+    });
+    server.listen(port, '127.0.0.1', () => resolve(server));
+  });
 }
 
 /** Named steps run in order in one browser profile. */

@@ -10,8 +10,7 @@
 // and the element shows the API's precession; the API documentation at
 // `/spring/docs/` reads the document at `/spring/openapi.json`.
 
-import { createServer } from 'node:http';
-import { BASE_URL, Failure, Run, api, assert } from './harness.mjs';
+import { BASE_URL, Failure, Run, api, assert, serveHostPage } from './harness.mjs';
 
 const WAIT_MS = 30_000;
 const PREFIX = '/spring/';
@@ -106,15 +105,9 @@ run.step('d. no console errors, no request to any other host', async () => {
   assert(run.foreign.length === 0, `requests to other hosts: ${run.foreign.join(', ')}`);
 }, { independent: true });
 
-const host = await new Promise((resolve) => {
-  const server = createServer((req, res) => {
-    res.writeHead(200, { 'content-type': 'text/html; charset=utf-8' });
-    res.end(`<!doctype html><html lang="en"><head><meta charset="utf-8"><title>Prefix</title>
+const host = await serveHostPage(() => `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>Prefix</title>
 <script type="module" src="${BASE_URL}${PREFIX}embed/swinging-spring.js"></script></head>
-<body><swinging-spring id="s" ${INVARIANTS}></swinging-spring></body></html>`);
-  });
-  server.listen(HOST_PORT, '127.0.0.1', () => resolve(server));
-});
+<body><swinging-spring id="s" ${INVARIANTS}></swinging-spring></body></html>`, HOST_PORT);
 hostOrigin = `http://127.0.0.1:${host.address().port}`;
 await run.start({
   origins: [proxyOrigin, hostOrigin],
