@@ -60,6 +60,10 @@ impl std::ops::Deref for Field {
     }
 }
 
+/// The keys of request bodies that hold an object, not a value: a GET form
+/// has no parameter of that name.
+const BODY_OBJECTS: [&str; 5] = ["state", "invariants", "amplitudes", "pendulum", "spring"];
+
 /// An error answered as JSON with a status code.
 #[derive(Debug, Clone)]
 pub struct ApiError {
@@ -123,10 +127,13 @@ impl ApiError {
     /// This error of a body a query stands for (the GET forms of
     /// `/trajectory` and `/inverse`), its field named as the query parameter:
     /// the last part of the body's path (`state.invariants.n` is `n`).
+    /// An error of a whole object of the body (`pendulum`: the bob's
+    /// amplitudes out of range) names no single parameter, so no field.
     pub fn named_by_query_parameter(mut self) -> Self {
-        self.field = self.field.map(|field| match field.rsplit_once('.') {
-            Some((_, last)) => Field::new(last).unwrap_or(field),
-            None => field,
+        self.field = self.field.and_then(|field| match field.rsplit_once('.') {
+            Some((_, last)) => Some(Field::new(last).unwrap_or(field)),
+            None if BODY_OBJECTS.contains(&&*field) => None,
+            None => Some(field),
         });
         self
     }

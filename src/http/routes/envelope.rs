@@ -6,9 +6,8 @@ use crate::http::openapi::refusals::{JsonBodyRejections, QueryRejections, Unavai
 use crate::http::state::AppState;
 use crate::http::wire::physical::{physical_block, PhysicalOut};
 use crate::http::wire::regime::RegimeDto;
-use crate::http::wire::{
-    InvariantsOut, StateOnSpring, StateQuery, StateRequest, StateRequestForms,
-};
+use crate::http::wire::state::{StateOnSpring, StateQuery, StateRequest, StateRequestForms};
+use crate::http::wire::InvariantsOut;
 use crate::solver::{Alpha, Envelope};
 use axum::extract::State;
 use axum::Json;
@@ -133,6 +132,15 @@ impl EnvelopeResponse {
     }
 }
 
+/// The answer to a body (the POST's, or the one a GET's query stands for).
+async fn answer(
+    state: &AppState,
+    request: &StateRequest,
+) -> Result<Json<EnvelopeResponse>, ApiError> {
+    let (input, alpha) = request.parse()?;
+    respond(state, input, alpha).await
+}
+
 async fn respond(
     state: &AppState,
     input: StateOnSpring,
@@ -170,8 +178,7 @@ pub async fn envelope_post(
     State(state): State<AppState>,
     ApiJson(request): ApiJson<StateRequest>,
 ) -> Result<Json<EnvelopeResponse>, ApiError> {
-    let (input, alpha) = request.parse()?;
-    respond(&state, input, alpha).await
+    answer(&state, &request).await
 }
 
 /// Envelope of a state given as query parameters.
@@ -195,6 +202,8 @@ pub async fn envelope_get(
     State(state): State<AppState>,
     ApiQuery(query): ApiQuery<StateQuery>,
 ) -> Result<Json<EnvelopeResponse>, ApiError> {
-    let (input, alpha) = query.parse()?;
-    respond(&state, input, alpha).await
+    let request = query.body()?;
+    answer(&state, &request)
+        .await
+        .map_err(ApiError::named_by_query_parameter)
 }

@@ -5,9 +5,8 @@ use crate::http::extract::{ApiJson, ApiQuery};
 use crate::http::openapi::refusals::{JsonBodyRejections, QueryRejections, Unavailable};
 use crate::http::state::AppState;
 use crate::http::wire::physical::{physical_block, PhysicalOut};
-use crate::http::wire::{
-    InvariantsOut, StateOnSpring, StateQuery, StateRequest, StateRequestForms,
-};
+use crate::http::wire::state::{StateOnSpring, StateQuery, StateRequest, StateRequestForms};
+use crate::http::wire::InvariantsOut;
 use crate::solver::{Alpha, Envelope, ExactForms, FormValue};
 use axum::extract::State;
 use axum::Json;
@@ -155,6 +154,15 @@ impl PrecessionResponse {
     }
 }
 
+/// The answer to a body (the POST's, or the one a GET's query stands for).
+async fn answer(
+    state: &AppState,
+    request: &StateRequest,
+) -> Result<Json<PrecessionResponse>, ApiError> {
+    let (input, alpha) = request.parse()?;
+    respond(state, input, alpha).await
+}
+
 async fn respond(
     state: &AppState,
     input: StateOnSpring,
@@ -193,8 +201,7 @@ pub async fn precession_post(
     State(state): State<AppState>,
     ApiJson(request): ApiJson<StateRequest>,
 ) -> Result<Json<PrecessionResponse>, ApiError> {
-    let (input, alpha) = request.parse()?;
-    respond(&state, input, alpha).await
+    answer(&state, &request).await
 }
 
 /// Precession of a state given as query parameters.
@@ -217,6 +224,8 @@ pub async fn precession_get(
     State(state): State<AppState>,
     ApiQuery(query): ApiQuery<StateQuery>,
 ) -> Result<Json<PrecessionResponse>, ApiError> {
-    let (input, alpha) = query.parse()?;
-    respond(&state, input, alpha).await
+    let request = query.body()?;
+    answer(&state, &request)
+        .await
+        .map_err(ApiError::named_by_query_parameter)
 }

@@ -2,7 +2,7 @@
 //! state on a known spring, in the spring's units.
 
 use crate::http::error::ApiError;
-use crate::http::wire::StateOnSpring;
+use crate::http::wire::state::StateOnSpring;
 use crate::solver::physical::Physical;
 use crate::solver::trajectory::pendulum::PendulumParams;
 use crate::solver::Envelope;
