@@ -9,7 +9,7 @@
 
 use libfuzzer_sys::fuzz_target;
 use swinging_spring::http::routes::envelopes::decode_states;
-use swinging_spring::http::extract::negotiate::Encoding;
+use swinging_spring::http::encode::media::Encoding;
 
 fuzz_target!(|data: &[u8]| {
     static HOOK: std::sync::Once = std::sync::Once::new();

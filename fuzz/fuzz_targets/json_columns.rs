@@ -6,7 +6,7 @@
 
 use libfuzzer_sys::fuzz_target;
 use swinging_spring::http::routes::envelopes::decode_states;
-use swinging_spring::http::extract::negotiate::Encoding;
+use swinging_spring::http::encode::media::Encoding;
 
 fuzz_target!(|data: &[u8]| {
     if let Err(e) = decode_states(Encoding::Json, data) {

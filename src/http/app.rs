@@ -22,6 +22,7 @@ use utoipa_swagger_ui::SwaggerUi;
 /// content-codings refused, body limit).
 pub fn app(state: AppState) -> Router {
     let (router, batch_router, api) = crate::http::router::routes_and_document();
+    let api = crate::http::openapi::with_settings(api, &state.settings);
     let request_id = HeaderName::from_static("x-request-id");
     let layers = ServiceBuilder::new()
         .layer(SetRequestIdLayer::new(request_id.clone(), MakeRequestUuid))

@@ -96,7 +96,7 @@ async fn a_trajectory_is_admitted_by_its_predicted_size() {
     use axum::body::Body;
     use axum::http::Request;
     use swinging_spring::http::routes::trajectory::SeriesDto;
-    use swinging_spring::http::runtime::budget::MAX_JSON_NUMBER_BYTES;
+    const MAX_JSON_NUMBER_BYTES: u64 = swinging_spring::http::encode::size::JSON_NUMBER_MAX as u64;
     use swinging_spring::http::Settings;
 
     let settings = Settings {
@@ -148,7 +148,7 @@ async fn a_map_is_admitted_by_its_predicted_size() {
     use crate::helpers::send_with;
     use axum::body::Body;
     use axum::http::Request;
-    use swinging_spring::http::runtime::budget::MAX_JSON_NUMBER_BYTES;
+    const MAX_JSON_NUMBER_BYTES: u64 = swinging_spring::http::encode::size::JSON_NUMBER_MAX as u64;
     use swinging_spring::http::Settings;
 
     let settings = Settings {

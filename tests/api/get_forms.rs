@@ -155,7 +155,12 @@ async fn get_inverse_is_the_post_of_the_body_it_stands_for() {
         assert_eq!(got.text, posted.text, "{uri}");
     }
     let errors = [
-        ("/inverse?n=1&p=0.9", 422, "invalid_body", None),
+        (
+            "/inverse?n=1&p=0.9",
+            400,
+            "invalid_query",
+            Some("precession_deg"),
+        ),
         (
             "/inverse?n=1&p=1.5&precession_deg=10",
             422,

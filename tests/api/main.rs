@@ -4,6 +4,7 @@
 mod admission;
 mod budget;
 mod caching;
+mod contract;
 mod envelope;
 mod envelopes;
 mod error_mapping;

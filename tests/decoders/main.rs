@@ -18,8 +18,8 @@ use mutate::{Mutator, Rng};
 use seeds::{arrow_seeds, json_seeds, valid_stream, INVARIANTS};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
+use swinging_spring::http::encode::media::Encoding;
 use swinging_spring::http::error::ApiError;
-use swinging_spring::http::extract::negotiate::Encoding;
 use swinging_spring::http::routes::envelopes::decode_states;
 
 #[global_allocator]

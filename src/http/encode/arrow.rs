@@ -3,6 +3,7 @@
 //! (`arrow-ipc`, `arrow-array`).
 
 use crate::http::encode::arrow_framing;
+use crate::http::encode::size;
 use crate::http::encode::table::{sparse_rows, Table, Values};
 use crate::http::error::code::ErrorCode;
 use crate::http::error::ApiError;
@@ -136,7 +137,7 @@ fn encoded_bytes(table: &Table) -> usize {
         .columns
         .iter()
         .map(|c| match &c.values {
-            Values::Numbers(_) => pad(8 * rows) + pad(rows.div_ceil(8)),
+            Values::Numbers(_) => pad(size::F64 * rows) + pad(rows.div_ceil(8)),
             Values::Labels(_) => pad(rows) + pad(rows.div_ceil(8)) + 1024,
             Values::Sparse { entries, .. } => {
                 pad(4 * (rows + 1))

@@ -3,6 +3,8 @@
 //! [`crate::http::encode::arrow`] is its Arrow encoding. Both encode the same columns,
 //! so the two answers of a request hold the same values.
 
+use crate::http::encode::size;
+
 /// A column's values.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Values {
@@ -41,8 +43,8 @@ impl Values {
     fn json_bytes(&self) -> usize {
         match self {
             // `-1.2345678901234567e-100,`
-            Values::Numbers(v) => 25 * v.len(),
-            Values::Labels(v) => 28 * v.len(),
+            Values::Numbers(v) => size::JSON_NUMBER_MAX * v.len(),
+            Values::Labels(v) => size::JSON_LABEL_MAX * v.len(),
             // `null,` in most rows; escapes at most double a text (`\uXXXX`
             // is 6 bytes for 1, but the messages are printable text).
             Values::Sparse { rows, entries } => {

@@ -1,105 +1,127 @@
-//! The media types of the column answers (`POST /envelopes`, `GET /map`): JSON
-//! or an Apache Arrow IPC stream, read from `Content-Type` and chosen by
-//! `Accept`.
+//! Content negotiation, once for every operation: the encoding of a request
+//! body from `Content-Type`, and the encoding of the answer chosen by
+//! `Accept` (with its `q` values) among those the operation offers
+//! ([`Encoding`] for `/map` and `POST /envelopes`, [`SeriesEncoding`] for
+//! `/trajectory`).
 
+#[cfg(doc)]
+use crate::http::encode::media::SeriesEncoding;
+use crate::http::encode::media::{list, Encoding, Media};
 use crate::http::error::code::ErrorCode;
 use crate::http::error::ApiError;
 use axum::http::{header, HeaderMap, HeaderValue};
+use axum::response::Response;
 
-/// The Arrow IPC stream format's registered media type.
-pub const ARROW_STREAM: &str = "application/vnd.apache.arrow.stream";
-
-/// An encoding of a table of columns.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Encoding {
-    /// `application/json`.
-    Json,
-    /// `application/vnd.apache.arrow.stream`.
-    Arrow,
+/// The encoding of a request body among `accepted`, by `Content-Type`
+/// (parameters ignored); anything else, or none, is a 415.
+pub fn body_encoding<M: Media>(headers: &HeaderMap, accepted: &[M]) -> Result<M, ApiError> {
+    let essence = headers
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| v.parse::<mime::Mime>().ok())
+        .map(|m| m.essence_str().to_ascii_lowercase());
+    accepted
+        .iter()
+        .copied()
+        .find(|e| essence.as_deref() == Some(e.essence()))
+        .ok_or_else(|| {
+            ApiError::new(
+                ErrorCode::UnsupportedMediaType,
+                format!("expected Content-Type: {}", list(accepted)),
+            )
+        })
 }
 
-impl Encoding {
-    /// The `Content-Type` of an answer in this encoding.
-    pub fn content_type(self) -> HeaderValue {
-        match self {
-            Encoding::Json => HeaderValue::from_static("application/json"),
-            Encoding::Arrow => HeaderValue::from_static(ARROW_STREAM),
+/// How specifically a media range names `encoding`: 2 by its name, 1 by
+/// `type/*`, 0 by `*/*`, `None` not at all.
+fn specificity<M: Media>(range: &str, encoding: M) -> Option<i32> {
+    let essence = encoding.essence();
+    if range == essence {
+        return Some(2);
+    }
+    if range == "*/*" {
+        return Some(0);
+    }
+    let family = essence.split('/').next().unwrap_or("");
+    (range.strip_suffix("/*") == Some(family)).then_some(1)
+}
+
+/// The encoding `Accept` prefers among `offered`: the one of higher quality
+/// (`q`), named before matched by a wildcard, the first offered (the
+/// default) on a tie and when `Accept` is absent or empty. A header that
+/// allows none of them is a 406.
+pub fn answer_encoding<M: Media>(headers: &HeaderMap, offered: &[M]) -> Result<M, ApiError> {
+    let ranges: Vec<&str> = headers
+        .get_all(header::ACCEPT)
+        .iter()
+        .filter_map(|v| v.to_str().ok())
+        .flat_map(|v| v.split(','))
+        .filter(|range| !range.trim().is_empty())
+        .collect();
+    if ranges.is_empty() {
+        // No preference (an empty header too): the default.
+        if let Some(default) = offered.first() {
+            return Ok(*default);
         }
     }
-
-    /// The encoding of a request body: JSON or Arrow by `Content-Type`
-    /// (parameters ignored); anything else, or none, is a 415.
-    pub fn of_body(headers: &HeaderMap) -> Result<Encoding, ApiError> {
-        let essence = headers
-            .get(header::CONTENT_TYPE)
-            .and_then(|v| v.to_str().ok())
-            .and_then(|v| v.parse::<mime::Mime>().ok())
-            .map(|m| m.essence_str().to_ascii_lowercase());
-        match essence.as_deref() {
-            Some("application/json") => Ok(Encoding::Json),
-            Some(ARROW_STREAM) => Ok(Encoding::Arrow),
-            _ => Err(ApiError::new(
-                ErrorCode::UnsupportedMediaType,
-                format!("expected Content-Type: application/json or {ARROW_STREAM}"),
-            )),
-        }
-    }
-
-    /// The encoding `Accept` prefers: the listed type of higher quality
-    /// (`q`), a named type before a wildcard, JSON on a tie and when `Accept`
-    /// is absent. A header that allows neither is a 406.
-    pub fn accepted(headers: &HeaderMap) -> Result<Encoding, ApiError> {
-        let ranges: Vec<&str> = headers
-            .get_all(header::ACCEPT)
-            .iter()
-            .filter_map(|v| v.to_str().ok())
-            .flat_map(|v| v.split(','))
-            .filter(|range| !range.trim().is_empty())
-            .collect();
-        if ranges.is_empty() {
-            return Ok(Encoding::Json); // no preference (an empty header too)
-        }
-        // (quality, specificity) of each encoding: 2 named, 1 `type/*`, 0 `*/*`.
-        let mut json = (0.0f32, -1);
-        let mut arrow = (0.0f32, -1);
-        for range in ranges {
-            let mut parts = range.split(';');
-            let name = parts.next().unwrap_or("").trim().to_ascii_lowercase();
-            let quality = parts
-                .filter_map(|p| p.trim().strip_prefix("q="))
-                .find_map(|q| q.trim().parse::<f32>().ok())
-                .unwrap_or(1.0);
-            let (for_json, for_arrow) = match name.as_str() {
-                "application/json" => (2, -1),
-                ARROW_STREAM => (-1, 2),
-                "application/*" => (1, 1),
-                "*/*" => (0, 0),
-                _ => (-1, -1),
-            };
-            for (best, specificity) in [(&mut json, for_json), (&mut arrow, for_arrow)] {
-                // The most specific range that names an encoding sets its quality.
-                if specificity > best.1 {
-                    *best = (quality, specificity);
+    // (quality, specificity) of each offered encoding: the most specific
+    // range that names it sets its quality.
+    let mut best: Vec<(f32, i32)> = vec![(0.0, -1); offered.len()];
+    for range in ranges {
+        let mut parts = range.split(';');
+        let name = parts.next().unwrap_or("").trim().to_ascii_lowercase();
+        let quality = parts
+            .filter_map(|p| p.trim().strip_prefix("q="))
+            .find_map(|q| q.trim().parse::<f32>().ok())
+            .unwrap_or(1.0);
+        for (slot, encoding) in best.iter_mut().zip(offered) {
+            if let Some(s) = specificity(&name, *encoding) {
+                if s > slot.1 {
+                    *slot = (quality, s);
                 }
             }
         }
-        let allowed = |(quality, specificity): (f32, i32)| specificity >= 0 && quality > 0.0;
-        match (allowed(json), allowed(arrow)) {
-            (false, false) => Err(ApiError::new(
-                ErrorCode::NotAcceptable,
-                format!("this operation answers application/json or {ARROW_STREAM}"),
-            )),
-            (true, false) => Ok(Encoding::Json),
-            (false, true) => Ok(Encoding::Arrow),
-            (true, true) if arrow > json => Ok(Encoding::Arrow),
-            (true, true) => Ok(Encoding::Json),
+    }
+    let mut chosen: Option<(M, (f32, i32))> = None;
+    for (encoding, rank) in offered.iter().zip(best) {
+        let allowed = rank.1 >= 0 && rank.0 > 0.0;
+        if allowed && chosen.is_none_or(|(_, r)| rank > r) {
+            chosen = Some((*encoding, rank));
         }
+    }
+    chosen.map(|(e, _)| e).ok_or_else(|| {
+        ApiError::new(
+            ErrorCode::NotAcceptable,
+            format!("this operation answers {}", list(offered)),
+        )
+    })
+}
+
+/// Mark an answer chosen by `Accept` as varying with it (`Vary: accept`),
+/// so that caches keep each representation apart.
+pub fn varies_by_accept(mut response: Response) -> Response {
+    response
+        .headers_mut()
+        .append(header::VARY, HeaderValue::from_static("accept"));
+    response
+}
+
+impl Encoding {
+    /// The encoding of a column table in a request body (JSON or Arrow).
+    pub fn of_body(headers: &HeaderMap) -> Result<Encoding, ApiError> {
+        body_encoding(headers, Encoding::ALL)
+    }
+
+    /// The encoding of a column table answer `Accept` prefers (JSON or Arrow).
+    pub fn accepted(headers: &HeaderMap) -> Result<Encoding, ApiError> {
+        answer_encoding(headers, Encoding::ALL)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::http::encode::media::{SeriesEncoding, ARROW_STREAM};
 
     fn accept(value: &str) -> Result<Encoding, ApiError> {
         let mut headers = HeaderMap::new();
@@ -142,6 +164,30 @@ mod tests {
         );
         let refused = accept("text/csv").expect_err("406");
         assert_eq!(refused.code, ErrorCode::NotAcceptable);
+    }
+
+    #[test]
+    fn a_series_is_json_or_csv_by_quality() {
+        let series = |value: &str| {
+            let mut headers = HeaderMap::new();
+            headers.insert(
+                header::ACCEPT,
+                HeaderValue::from_str(value).expect("header"),
+            );
+            answer_encoding(&headers, SeriesEncoding::ALL).map_err(|e| e.code)
+        };
+        use SeriesEncoding::{Csv, Json};
+        assert_eq!(series("text/csv;q=0.1, application/json"), Ok(Json));
+        assert_eq!(series("text/csv"), Ok(Csv));
+        assert_eq!(series("text/*"), Ok(Csv));
+        assert_eq!(series("*/*"), Ok(Json));
+        assert_eq!(series("application/json;q=0.5, text/csv"), Ok(Csv));
+        assert_eq!(series("*/*;q=0.2, text/csv;q=0.1"), Ok(Json));
+        assert_eq!(series("text/html"), Err(ErrorCode::NotAcceptable));
+        assert_eq!(
+            answer_encoding(&HeaderMap::new(), SeriesEncoding::ALL).ok(),
+            Some(Json)
+        );
     }
 
     #[test]

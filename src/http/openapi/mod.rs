@@ -5,6 +5,8 @@
 pub(crate) mod conventions;
 pub(crate) mod refusals;
 
+use crate::http::settings::Settings;
+use utoipa::openapi::schema::Schema;
 use utoipa::OpenApi;
 
 #[derive(OpenApi)]
@@ -27,9 +29,79 @@ use utoipa::OpenApi;
 )]
 pub(crate) struct ApiDoc;
 
-/// The OpenAPI 3.1 document of the service.
+/// The OpenAPI 3.1 document of the service with the default settings (the
+/// committed `openapi/openapi.json`).
 pub fn openapi() -> utoipa::openapi::OpenApi {
-    crate::http::router::routes_and_document().2
+    with_settings(
+        crate::http::router::routes_and_document().2,
+        &Settings::default(),
+    )
+}
+
+/// Where the document states the sample limit of a trajectory: a schema's
+/// property, its `maximum` (a number) or `maxItems` (an array); and the
+/// `samples` parameter of `GET /trajectory`.
+const SAMPLE_LIMITS: [(&str, &str); 3] = [
+    ("TrajectoryAtTimes", "times"),
+    ("TrajectoryUntilTime", "samples"),
+    ("TrajectoryOverPeriods", "samples"),
+];
+
+/// Set the limit a schema states to `limit`: its `maximum` (a number),
+/// its `maxItems` (an array). Whether it stated one.
+fn set_limit(schema: &mut utoipa::openapi::RefOr<Schema>, limit: u64) -> bool {
+    let limit = usize::try_from(limit).unwrap_or(usize::MAX);
+    match schema {
+        utoipa::openapi::RefOr::T(Schema::Object(object)) if object.maximum.is_some() => {
+            object.maximum = Some(utoipa::Number::UInt(limit));
+            true
+        }
+        utoipa::openapi::RefOr::T(Schema::Array(array)) if array.max_items.is_some() => {
+            array.max_items = Some(limit);
+            true
+        }
+        _ => false,
+    }
+}
+
+/// The document as an app built from `settings` serves it: the limits its
+/// schemas state are the running ones (`--max-samples 5` documents
+/// `maximum: 5`), not the defaults the schemas are written with.
+pub fn with_settings(
+    mut document: utoipa::openapi::OpenApi,
+    settings: &Settings,
+) -> utoipa::openapi::OpenApi {
+    let limit = settings.max_samples;
+    if let Some(components) = document.components.as_mut() {
+        for (schema, property) in SAMPLE_LIMITS {
+            if let Some(utoipa::openapi::RefOr::T(Schema::Object(object))) =
+                components.schemas.get_mut(schema)
+            {
+                if let Some(property) = object.properties.get_mut(property) {
+                    set_limit(property, limit);
+                }
+            }
+        }
+    }
+    let get = document
+        .paths
+        .paths
+        .get_mut("/trajectory")
+        .and_then(|item| item.get.as_mut());
+    for parameter in get
+        .and_then(|operation| operation.parameters.as_mut())
+        .into_iter()
+        .flatten()
+    {
+        if let utoipa::openapi::RefOr::T(parameter) = parameter {
+            if parameter.name == "samples" {
+                if let Some(schema) = parameter.schema.as_mut() {
+                    set_limit(schema, limit);
+                }
+            }
+        }
+    }
+    document
 }
 
 /// The OpenAPI document as pretty JSON (the committed `openapi/openapi.json`).
@@ -37,4 +109,46 @@ pub fn openapi_json() -> String {
     openapi()
         .to_pretty_json()
         .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The limit each place states, in the document as JSON.
+    fn limits(document: &utoipa::openapi::OpenApi) -> Vec<Option<serde_json::Value>> {
+        let value = serde_json::to_value(document).expect("JSON");
+        let mut found: Vec<Option<serde_json::Value>> = SAMPLE_LIMITS
+            .iter()
+            .map(|(schema, property)| {
+                let p = &value["components"]["schemas"][schema]["properties"][property];
+                p.get("maximum").or(p.get("maxItems")).cloned()
+            })
+            .collect();
+        let samples = value["paths"]["/trajectory"]["get"]["parameters"]
+            .as_array()
+            .expect("parameters")
+            .iter()
+            .find(|p| p["name"] == "samples")
+            .expect("samples");
+        found.push(samples["schema"].get("maximum").cloned());
+        found
+    }
+
+    /// Every place that states the sample limit exists in the document, and
+    /// follows the settings.
+    #[test]
+    fn the_sample_limit_follows_the_settings() {
+        let settings = Settings {
+            max_samples: 5,
+            ..Settings::default()
+        };
+        let served = with_settings(openapi(), &settings);
+        assert_eq!(limits(&served), vec![Some(serde_json::json!(5)); 4]);
+        let default = Settings::default().max_samples;
+        assert_eq!(
+            limits(&openapi()),
+            vec![Some(serde_json::json!(default)); 4]
+        );
+    }
 }

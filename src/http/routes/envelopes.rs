@@ -3,11 +3,12 @@
 
 use crate::http::encode::arrow;
 use crate::http::encode::arrow::ArrowStream;
+use crate::http::encode::media::{Encoding, Media};
+use crate::http::encode::size;
 use crate::http::encode::table::{Column, Table, Values};
 use crate::http::error::code::ErrorCode;
 use crate::http::error::{ApiError, ErrorBody};
 use crate::http::extract::body::BudgetedBody;
-use crate::http::extract::negotiate::Encoding;
 use crate::http::extract::negotiate::{AnswerEncoding, BodyEncoding};
 use crate::http::extract::ApiQuery;
 use crate::http::openapi::refusals::{QueryRejections, Unavailable};
@@ -167,7 +168,8 @@ pub struct EnvelopesQuery {
     pub alpha: Option<f64>,
     /// The output columns, comma-separated (`p,period,precession_rad,regime`
     /// when absent; the names of `EnvelopeField`). Not with the body's `fields`.
-    #[param(example = "p,period,precession_rad,regime,h_max")]
+    #[param(value_type = Option<Vec<EnvelopeField>>, style = Form, explode = false)]
+    #[param(example = json!(["p", "period", "precession_rad", "regime", "h_max"]))]
     pub fields: Option<String>,
 }
 
@@ -335,7 +337,6 @@ pub struct EnvelopesResponse {
 /// are `null` in a failed row and where the quantity has no value (`period`,
 /// `k_complete` at the homoclinic point, `elliptic_parabolic_rad` at `h = 0`).
 #[derive(Debug, Clone, Default, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
 #[allow(missing_docs)]
 pub struct EnvelopeColumns {
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -599,11 +600,16 @@ fn predicted_bytes(
         .count() as u64;
     let numbers = fields.len() as u64 - labels;
     let (per_number, per_label, per_errors) = match encoding {
-        Encoding::Json => (25, 28, 12),
-        Encoding::Arrow => (8, 24, 9),
+        Encoding::Json => (
+            size::JSON_NUMBER_MAX as u64,
+            size::JSON_LABEL_MAX as u64,
+            12,
+        ),
+        Encoding::Arrow => (size::F64 as u64, 24, 9),
     };
-    let computing = state_columns as u64 * 8 + numbers * 8 + labels;
-    let encoding = numbers * (8 + per_number) + labels * (16 + per_label) + per_errors;
+    const F64: u64 = size::F64 as u64;
+    let computing = state_columns as u64 * F64 + numbers * F64 + labels;
+    let encoding = numbers * (F64 + per_number) + labels * (16 + per_label) + per_errors;
     rows as u64 * computing.max(encoding)
 }
 

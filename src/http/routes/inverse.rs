@@ -10,7 +10,7 @@ use crate::http::extract::{ApiJson, ApiQuery};
 use crate::http::openapi::refusals::{JsonBodyRejections, QueryRejections, Unavailable};
 use crate::http::state::AppState;
 use crate::http::wire::{
-    parse_alpha, parse_scale, present, required, AmplitudesDto, InvariantsDto, PendulumDto,
+    parse_alpha, parse_scale, present, required, AmplitudesOut, InvariantsNjhOut, PendulumOut,
     SpringDto,
 };
 use crate::solver::inverse::{inverse_approximate, inverse_exact, Inverse, Target};
@@ -139,10 +139,10 @@ pub struct EnvelopeTarget {
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct InitialConditions {
     /// The amplitudes.
-    pub amplitudes: AmplitudesDto,
+    pub amplitudes: AmplitudesOut,
     /// The bob, when a spring was given.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub pendulum: Option<PendulumDto>,
+    pub pendulum: Option<PendulumOut>,
 }
 
 /// An inverse.
@@ -151,7 +151,7 @@ pub struct InverseResponse {
     /// Method used.
     pub method: InverseMethod,
     /// The invariants found.
-    pub invariants: InvariantsDto,
+    pub invariants: InvariantsNjhOut,
     /// Initial conditions with these invariants.
     pub initial_conditions: InitialConditions,
     /// `P`, `Δφ` of the exact forward solve from `initial_conditions` (end to end).
@@ -236,6 +236,23 @@ pub struct InverseQuery {
 impl InverseQuery {
     /// The `POST /inverse` body this query stands for.
     fn body(&self) -> Result<InverseRequest, ApiError> {
+        match (self.precession_deg, self.precession_rad) {
+            (None, None) => {
+                return Err(ApiError::new(
+                    ErrorCode::InvalidQuery,
+                    "missing field `precession_deg`: give the target's precession as `precession_deg` or `precession_rad`",
+                )
+                .with_field("precession_deg"))
+            }
+            (Some(_), Some(_)) => {
+                return Err(ApiError::new(
+                    ErrorCode::InvalidQuery,
+                    "give the target's precession as `precession_deg` or `precession_rad`, not both",
+                )
+                .with_field("precession_rad"))
+            }
+            _ => {}
+        }
         let pendulum = match (self.g, self.length) {
             (None, None) => None,
             (g, length) => {
@@ -377,10 +394,10 @@ fn solve(input: InverseInput) -> Result<InverseResponse, ApiError> {
         .map_err(|e| ApiError::invalid("pendulum", e))?;
     Ok(InverseResponse {
         method,
-        invariants: InvariantsDto::from(&invariants),
+        invariants: InvariantsNjhOut::from(&invariants),
         initial_conditions: InitialConditions {
-            amplitudes: AmplitudesDto::from(&amps),
-            pendulum: pendulum.as_ref().map(PendulumDto::from),
+            amplitudes: AmplitudesOut::from(&amps),
+            pendulum: pendulum.as_ref().map(PendulumOut::from),
         },
         achieved: angle(env.p, env.precession_rad),
         target: echoed,

@@ -2,13 +2,13 @@
 
 use crate::http::encode::arrow;
 use crate::http::encode::arrow::ArrowStream;
+use crate::http::encode::media::{Encoding, Media};
+use crate::http::encode::size;
 use crate::http::encode::table::{number_text, Column, Table, Values};
 use crate::http::error::code::ErrorCode;
 use crate::http::error::{ApiError, ErrorBody};
-use crate::http::extract::negotiate::Encoding;
 use crate::http::extract::ApiQuery;
 use crate::http::openapi::refusals::{QueryRejections, Unavailable};
-use crate::http::runtime::budget::MAX_JSON_NUMBER_BYTES;
 use crate::http::runtime::large_response::{render, Caching, Rendered};
 use crate::http::state::AppState;
 use crate::http::wire::{parse_alpha, parse_scale};
@@ -45,12 +45,15 @@ pub struct MapQuery {
     /// The arrays to answer, comma-separated (default: all ten; the names of
     /// `MapResponse`'s arrays, e.g. `precession_rad,p`). The axes (JSON) or
     /// the `j`, `u`, `h` columns (Arrow) always come.
-    #[param(example = "precession_rad,p,error_deg_dgc")]
+    #[param(inline, value_type = Option<Vec<MapField>>, style = Form, explode = false)]
+    #[param(example = json!(["precession_rad", "p", "error_deg_dgc"]))]
     pub fields: Option<String>,
 }
 
-/// One array of the map: a value per grid point.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// One array of the map: a value per grid point, named as in the query's
+/// `fields` and in both encodings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
 pub enum MapField {
     /// Exact `Δφ`.
     PrecessionRad,
@@ -434,5 +437,22 @@ pub async fn map_get(
 /// solver's points, about fifteen doubles, are dropped before the copy). The
 /// Arrow answer (8 bytes a value, and the three coordinates) takes less.
 fn predicted_bytes(points: u64, arrays: u64) -> u64 {
-    points * 2 * arrays.max(3) * MAX_JSON_NUMBER_BYTES
+    points * 2 * arrays.max(3) * size::JSON_NUMBER_MAX as u64
+}
+
+#[cfg(test)]
+mod field_names {
+    use super::MapField;
+
+    /// The schema's names of the arrays (serde's) are the names the query's
+    /// `fields` is read with and the answers use.
+    #[test]
+    fn each_array_has_one_name() {
+        for field in MapField::ALL {
+            assert_eq!(
+                serde_json::to_value(field).expect("name"),
+                serde_json::json!(field.name())
+            );
+        }
+    }
 }

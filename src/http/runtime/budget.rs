@@ -15,10 +15,6 @@ use tokio::sync::{OwnedSemaphorePermit, Semaphore};
 /// The budget is counted in units of this many bytes.
 const UNIT: u64 = 1024;
 
-/// Longest text of a double as serde_json writes it (shortest round trip,
-/// e.g. `-2.2250738585072014e-308`), plus its separator.
-pub const MAX_JSON_NUMBER_BYTES: u64 = 25;
-
 /// Bytes of fixed overhead per response (keys, envelope, headers).
 const OVERHEAD_BYTES: u64 = 64 * 1024;
 

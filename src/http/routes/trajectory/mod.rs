@@ -4,43 +4,32 @@
 pub mod forms;
 pub mod query;
 
+use crate::http::encode::csv;
+use crate::http::encode::media::{Media, SeriesEncoding};
+use crate::http::encode::size;
+use crate::http::encode::table::{Column, Table, Values};
 use crate::http::error::code::ErrorCode;
 use crate::http::error::{ApiError, ErrorBody};
+use crate::http::extract::negotiate::{answer_encoding, varies_by_accept};
 use crate::http::extract::ApiJson;
 use crate::http::openapi::refusals::{JsonBodyRejections, Unavailable};
 use crate::http::routes::trajectory::forms::{MethodDto, ModelDto, TrajectoryRequestForms};
-use crate::http::runtime::budget::MAX_JSON_NUMBER_BYTES;
 use crate::http::runtime::large_response::{render, Caching, Rendered};
 use crate::http::state::AppState;
 use crate::http::wire::regime::RegimeDto;
-use crate::http::wire::{
-    present, AmplitudesDto, InvariantsDto, InvariantsOut, PendulumDto, SpringDto,
-};
+use crate::http::wire::state::{GivenState, StateKeys};
+use crate::http::wire::{present, InvariantsOut, SpringDto};
 use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
 use crate::solver::trajectory::{
     amplitudes_at_turning_point, compute, InitialState, Limits, Method, Model, TimeSpec,
     Trajectory, TrajectoryRequest,
 };
-use crate::solver::{Amplitudes, InvalidInput, Invariants, SolverError};
+use crate::solver::{Amplitudes, SolverError};
 use axum::extract::{Query, State};
-use axum::http::{header, HeaderMap, HeaderValue};
+use axum::http::HeaderMap;
 use axum::response::Response;
 use serde::{Deserialize, Serialize};
 use utoipa::{IntoParams, ToSchema};
-
-/// The initial state as the service reads it: the keys of the three forms of
-/// [`TrajectoryStateForms`](crate::http::routes::trajectory::forms::TrajectoryStateForms), each optional (none or several get the service's
-/// own message), none of them `null`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TrajectoryStateDto {
-    #[serde(default, deserialize_with = "present")]
-    pub invariants: Option<InvariantsDto>,
-    #[serde(default, deserialize_with = "present")]
-    pub amplitudes: Option<AmplitudesDto>,
-    #[serde(default, deserialize_with = "present")]
-    pub pendulum: Option<PendulumDto>,
-}
 
 /// A trajectory request as the service reads it: the keys of the three forms
 /// of [`TrajectoryRequestForms`], the time keys optional (a body with none or
@@ -48,7 +37,7 @@ pub struct TrajectoryStateDto {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrajectoryRequestDto {
-    pub state: TrajectoryStateDto,
+    pub state: StateKeys,
     #[serde(default)]
     pub model: Option<ModelDto>,
     #[serde(default)]
@@ -82,7 +71,8 @@ pub enum FormatDto {
 #[serde(deny_unknown_fields)]
 #[into_params(parameter_in = Query)]
 pub struct TrajectoryQuery {
-    /// `csv` for CSV (as does `Accept: text/csv`); default JSON.
+    /// `csv` for CSV, `json` for JSON, whatever `Accept` says; without it,
+    /// `Accept` chooses (with its `q` values; JSON by default).
     #[param(inline)]
     pub format: Option<FormatDto>,
 }
@@ -176,97 +166,69 @@ pub struct SeriesDto {
 }
 
 impl SeriesDto {
-    fn new(t: &Trajectory) -> SeriesDto {
-        let s = &t.series;
-        let col = |f: &dyn Fn(usize) -> f64| (0..s.t.len()).map(f).collect::<Vec<f64>>();
-        let mut out = SeriesDto {
-            t: s.t.clone(),
-            a_re: col(&|i| s.a[i].re),
-            a_im: col(&|i| s.a[i].im),
-            b_re: col(&|i| s.b[i].re),
-            b_im: col(&|i| s.b[i].im),
-            c_re: col(&|i| s.c[i].re),
-            c_im: col(&|i| s.c[i].im),
-            abs_a: col(&|i| s.a[i].norm()),
-            abs_b: col(&|i| s.b[i].norm()),
-            abs_c: col(&|i| s.c[i].norm()),
-            phi: s.phi.clone(),
-            a_major: col(&|i| s.a[i].norm() + s.b[i].norm()),
-            a_minor: col(&|i| s.a[i].norm() - s.b[i].norm()),
-            ..SeriesDto::default()
-        };
-        if let Some(p) = &s.physical {
-            let c = |k: usize| Some(p.states.iter().map(|y| y[k]).collect());
-            out.x = c(0);
-            out.y = c(1);
-            out.z = c(2);
-            out.vx = c(3);
-            out.vy = c(4);
-            out.vz = c(5);
-            out.energy = Some(p.energy.clone());
-            out.lz = Some(p.lz.clone());
-        }
-        out
-    }
-
-    /// The columns in order, with their names.
     /// Columns of a series without a bob.
     pub const COLUMNS: u64 = 13;
     /// Columns of a series with the bob's `x … vz`, `energy`, `lz`.
     pub const COLUMNS_WITH_BOB: u64 = 21;
+}
 
-    fn columns(&self) -> Vec<(&'static str, &Vec<f64>)> {
-        let mut cols: Vec<(&'static str, &Vec<f64>)> = vec![
-            ("t", &self.t),
-            ("a_re", &self.a_re),
-            ("a_im", &self.a_im),
-            ("b_re", &self.b_re),
-            ("b_im", &self.b_im),
-            ("c_re", &self.c_re),
-            ("c_im", &self.c_im),
-            ("abs_a", &self.abs_a),
-            ("abs_b", &self.abs_b),
-            ("abs_c", &self.abs_c),
-            ("phi", &self.phi),
-            ("a_major", &self.a_major),
-            ("a_minor", &self.a_minor),
-        ];
-        for (name, column) in [
-            ("x", &self.x),
-            ("y", &self.y),
-            ("z", &self.z),
-            ("vx", &self.vx),
-            ("vy", &self.vy),
-            ("vz", &self.vz),
-            ("energy", &self.energy),
-            ("lz", &self.lz),
-        ] {
-            if let Some(c) = column {
-                cols.push((name, c));
-            }
+/// The series of a trajectory as a table: the columns of [`SeriesDto`], in
+/// its order and with its names, from which both the JSON and the CSV
+/// answers are written.
+fn series_table(t: &Trajectory) -> Table {
+    let s = &t.series;
+    let column = |name: &str, values: Vec<f64>| Column::new(name, Values::Numbers(values));
+    let of = |f: &dyn Fn(usize) -> f64| (0..s.t.len()).map(f).collect::<Vec<f64>>();
+    let mut columns = vec![
+        column("t", s.t.clone()),
+        column("a_re", of(&|i| s.a[i].re)),
+        column("a_im", of(&|i| s.a[i].im)),
+        column("b_re", of(&|i| s.b[i].re)),
+        column("b_im", of(&|i| s.b[i].im)),
+        column("c_re", of(&|i| s.c[i].re)),
+        column("c_im", of(&|i| s.c[i].im)),
+        column("abs_a", of(&|i| s.a[i].norm())),
+        column("abs_b", of(&|i| s.b[i].norm())),
+        column("abs_c", of(&|i| s.c[i].norm())),
+        column("phi", s.phi.clone()),
+        column("a_major", of(&|i| s.a[i].norm() + s.b[i].norm())),
+        column("a_minor", of(&|i| s.a[i].norm() - s.b[i].norm())),
+    ];
+    if let Some(p) = &s.physical {
+        for (k, name) in ["x", "y", "z", "vx", "vy", "vz"].into_iter().enumerate() {
+            columns.push(column(name, p.states.iter().map(|y| y[k]).collect()));
         }
-        cols
+        columns.push(column("energy", p.energy.clone()));
+        columns.push(column("lz", p.lz.clone()));
     }
+    Table {
+        columns,
+        metadata: Vec::new(),
+    }
+}
 
-    fn to_csv(&self) -> String {
-        let cols = self.columns();
-        let mut out = String::with_capacity(self.t.len() * cols.len() * TYPICAL_JSON_NUMBER_BYTES);
-        // Shortest round-trip representation, as in the JSON body.
-        let mut number = ryu::Buffer::new();
-        let header: Vec<&str> = cols.iter().map(|(n, _)| *n).collect();
-        out.push_str(&header.join(","));
-        out.push('\n');
-        for i in 0..self.t.len() {
-            for (k, (_, c)) in cols.iter().enumerate() {
-                if k > 0 {
-                    out.push(',');
-                }
-                out.push_str(number.format(c[i]));
-            }
-            out.push('\n');
-        }
-        out
-    }
+/// What a trajectory's JSON answer holds beside its series: the keys of
+/// [`TrajectoryResponse`] before `series`, in its order.
+#[derive(Serialize)]
+struct TrajectoryHead {
+    model: ModelDto,
+    method: MethodDto,
+    invariants: InvariantsOut,
+    envelope: EnvelopeSummary,
+    samples: usize,
+}
+
+/// The JSON answer: [`TrajectoryResponse`]'s keys, the series' columns
+/// written by the table.
+fn trajectory_json(head: &TrajectoryHead, series: &Table) -> Result<Vec<u8>, ApiError> {
+    let mut bytes = Vec::with_capacity(series.json_bytes_bound() + 1024);
+    serde_json::to_writer(&mut bytes, head).map_err(ApiError::internal)?;
+    // `{…}` becomes `{…,"series":{…}}`.
+    bytes.pop();
+    bytes.extend_from_slice(b",\"series\":");
+    series.write_json_columns(&mut bytes);
+    bytes.push(b'}');
+    Ok(bytes)
 }
 
 fn model_of(m: Model) -> ModelDto {
@@ -285,56 +247,25 @@ fn method_of(m: Method) -> MethodDto {
 }
 
 /// The bob of `spring` with the three-wave `amplitudes`.
-fn with_spring(spring: SpringDto, amplitudes: &Amplitudes) -> Result<InitialState, ApiError> {
-    let bad = |e: InvalidInput| ApiError::invalid("spring", e);
-    let params = PendulumParams::new(spring.g, spring.length, spring.omega_z).map_err(bad)?;
+fn with_spring(spring: PendulumParams, amplitudes: &Amplitudes) -> Result<InitialState, ApiError> {
     Ok(InitialState::Pendulum(
-        PendulumState::from_amplitudes(params, amplitudes).map_err(bad)?,
+        PendulumState::from_amplitudes(spring, amplitudes)
+            .map_err(|e| ApiError::invalid("spring", e))?,
     ))
 }
 
 impl TrajectoryRequestDto {
     /// Validate into the solver's request.
     pub fn parse(&self) -> Result<TrajectoryRequest, ApiError> {
-        let s = &self.state;
-        let state = match (&s.invariants, &s.amplitudes, &s.pendulum) {
-            (Some(i), None, None) => {
-                let inv = Invariants::new(i.n, i.j, i.h)
-                    .map_err(|e| ApiError::invalid("state.invariants", e))?;
-                InitialState::Invariants(inv)
-            }
-            (None, Some(a), None) => InitialState::Amplitudes(
-                Amplitudes::new(a.a.into(), a.b.into(), a.c.into())
-                    .map_err(|e| ApiError::invalid("state.amplitudes", e))?,
-            ),
-            (None, None, Some(p)) => {
-                let bad = |e: InvalidInput| ApiError::invalid("state.pendulum", e);
-                let params = PendulumParams::new(p.g, p.length, p.omega_z).map_err(bad)?;
-                InitialState::Pendulum(
-                    PendulumState::new(params, [p.x, p.y, p.z, p.vx, p.vy, p.vz]).map_err(bad)?,
-                )
-            }
-            _ => {
-                return Err(ApiError::new(
-                    ErrorCode::InvalidState,
-                    "give `state` in exactly one form: `invariants`, `amplitudes` or `pendulum`",
-                )
-                .with_field("state"))
-            }
-        };
-        let state = match (self.spring, state) {
-            (None, state) => state,
-            (Some(_), InitialState::Pendulum(_)) => {
-                return Err(ApiError::new(
-                    ErrorCode::InvalidState,
-                    "`spring` is for an `invariants` or `amplitudes` state; a `pendulum` state has its own `g` and `length`",
-                )
-                .with_field("spring"))
-            }
-            (Some(spring), InitialState::Invariants(inv)) => {
+        let parsed = self.state.parse(self.spring, Some("state"))?;
+        let state = match (parsed.state, parsed.spring) {
+            (GivenState::Invariants(inv), None) => InitialState::Invariants(inv),
+            (GivenState::Amplitudes(a), None) => InitialState::Amplitudes(a),
+            (GivenState::Pendulum(bob), _) => InitialState::Pendulum(bob),
+            (GivenState::Invariants(inv), Some(spring)) => {
                 with_spring(spring, &amplitudes_at_turning_point(&inv)?)?
             }
-            (Some(spring), InitialState::Amplitudes(a)) => with_spring(spring, &a)?,
+            (GivenState::Amplitudes(a), Some(spring)) => with_spring(spring, &a)?,
         };
         let t_start = self.t_start.unwrap_or(0.0);
         let times = match (&self.times, self.t_end, self.periods, self.samples) {
@@ -409,13 +340,7 @@ pub async fn trajectory_post(
     let query = query
         .map_err(|e| ApiError::new(ErrorCode::InvalidQuery, e.body_text()))?
         .0;
-    let csv = query.format == Some(FormatDto::Csv)
-        || (query.format.is_none()
-            && headers
-                .get(header::ACCEPT)
-                .and_then(|v| v.to_str().ok())
-                .is_some_and(|v| v.contains("text/csv")));
-    series_response(state, request, csv, false).await
+    series_response(state, request, Answer::of(query.format, &headers)?, false).await
 }
 
 /// Sample a trajectory, as CSV only.
@@ -440,7 +365,37 @@ pub async fn trajectory_csv_post(
     State(state): State<AppState>,
     ApiJson(request): ApiJson<TrajectoryRequestDto>,
 ) -> Result<Response, ApiError> {
-    series_response(state, request, true, false).await
+    series_response(state, request, Answer::always(SeriesEncoding::Csv), false).await
+}
+
+/// The encoding of a trajectory's answer, and whether `Accept` chose it.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Answer {
+    encoding: SeriesEncoding,
+    by_accept: bool,
+}
+
+impl Answer {
+    /// The encoding `format` names, or else the one `Accept` prefers (JSON
+    /// without either; 406 when `Accept` allows neither JSON nor CSV).
+    pub(super) fn of(format: Option<FormatDto>, headers: &HeaderMap) -> Result<Answer, ApiError> {
+        Ok(match format {
+            Some(FormatDto::Json) => Answer::always(SeriesEncoding::Json),
+            Some(FormatDto::Csv) => Answer::always(SeriesEncoding::Csv),
+            None => Answer {
+                encoding: answer_encoding(headers, SeriesEncoding::ALL)?,
+                by_accept: true,
+            },
+        })
+    }
+
+    /// Always `encoding`, whatever `Accept` says.
+    fn always(encoding: SeriesEncoding) -> Answer {
+        Answer {
+            encoding,
+            by_accept: false,
+        }
+    }
 }
 
 /// A solver error with its field as a path in the request body: the bob's
@@ -464,9 +419,10 @@ fn at_request_path(e: SolverError) -> ApiError {
 pub(super) async fn series_response(
     state: AppState,
     request: TrajectoryRequestDto,
-    csv: bool,
+    answer: Answer,
     tagged: bool,
 ) -> Result<Response, ApiError> {
+    let encoding = answer.encoding;
     let request = request.parse()?;
     let limits = state.limits;
     let predicted = predicted_bytes(&request, &limits);
@@ -478,7 +434,7 @@ pub(super) async fn series_response(
         move || {
             let trajectory = compute(&request, &limits).map_err(at_request_path)?;
             let env = &trajectory.envelope;
-            let response = TrajectoryResponse {
+            let head = TrajectoryHead {
                 model: model_of(trajectory.model),
                 method: method_of(trajectory.method),
                 invariants: InvariantsOut::from(env),
@@ -489,33 +445,30 @@ pub(super) async fn series_response(
                     regime: env.regime.into(),
                 },
                 samples: trajectory.series.t.len(),
-                series: SeriesDto::new(&trajectory),
             };
+            let series = series_table(&trajectory);
             drop(trajectory);
             // Rendered here, on the blocking pool: a large body takes tens of
             // milliseconds, too long for an async worker.
-            if csv {
-                Ok(Rendered {
-                    bytes: response.series.to_csv().into_bytes(),
-                    content_type: HeaderValue::from_static("text/csv; charset=utf-8"),
-                })
-            } else {
-                let values = response.samples * response.series.columns().len();
-                let mut bytes = Vec::with_capacity(values * TYPICAL_JSON_NUMBER_BYTES);
-                serde_json::to_writer(&mut bytes, &response).map_err(ApiError::internal)?;
-                Ok(Rendered {
-                    bytes,
-                    content_type: HeaderValue::from_static("application/json"),
-                })
-            }
+            let bytes = match encoding {
+                SeriesEncoding::Csv => csv::encode(&series).map_err(ApiError::internal)?,
+                SeriesEncoding::Json => trajectory_json(&head, &series)?,
+            };
+            Ok(Rendered {
+                bytes,
+                content_type: encoding.content_type(),
+            })
         },
     )
     .await
+    .map(|response| {
+        if answer.by_accept {
+            varies_by_accept(response)
+        } else {
+            response
+        }
+    })
 }
-
-/// Length of a sample's text in JSON, on average (shortest round trip, e.g.
-/// `0.5689191823211712,`): the body's first allocation, which grows if needed.
-const TYPICAL_JSON_NUMBER_BYTES: usize = 20;
 
 /// Memory a trajectory request may take until its body is sent: per value,
 /// its JSON text and, while the body is rendered, the series and its DTO.
@@ -526,14 +479,16 @@ fn predicted_bytes(request: &TrajectoryRequest, limits: &Limits) -> u64 {
     } else {
         SeriesDto::COLUMNS
     };
-    samples * columns * (MAX_JSON_NUMBER_BYTES + 16)
+    samples * columns * (size::JSON_NUMBER_MAX as u64 + 2 * size::F64 as u64)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::http::routes::trajectory::forms::*;
+    use crate::http::wire::{AmplitudesDto, InvariantsDto, PendulumDto};
     use crate::solver::trajectory::Limits;
+    use crate::solver::Invariants;
 
     /// The column counts the response budget predicts with are the columns
     /// the series has.
@@ -559,7 +514,7 @@ mod tests {
                 times: TimeSpec::times(vec![0.0, 1.0]).expect("times"),
             };
             let trajectory = compute(&request, &Limits::default()).expect("trajectory");
-            assert_eq!(SeriesDto::new(&trajectory).columns().len() as u64, expected);
+            assert_eq!(series_table(&trajectory).columns.len() as u64, expected);
         }
     }
 

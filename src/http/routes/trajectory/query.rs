@@ -10,11 +10,13 @@ use crate::http::extract::ApiQuery;
 use crate::http::openapi::refusals::{QueryRejections, Unavailable};
 use crate::http::routes::trajectory::forms::{MethodDto, ModelDto};
 use crate::http::routes::trajectory::{
-    series_response, FormatDto, TrajectoryRequestDto, TrajectoryResponse, TrajectoryStateDto,
+    series_response, Answer, FormatDto, TrajectoryRequestDto, TrajectoryResponse,
 };
 use crate::http::state::AppState;
-use crate::http::wire::{missing, QueryState};
+use crate::http::wire::missing;
+use crate::http::wire::state::state_of_parameters;
 use axum::extract::State;
+use axum::http::HeaderMap;
 use axum::response::Response;
 use serde::Deserialize;
 use utoipa::IntoParams;
@@ -24,7 +26,7 @@ use utoipa::IntoParams;
 /// `length`; the times as `t_end` or `periods`, with `samples` and an
 /// optional `t_start`.
 ///
-/// Its state parameters repeat those of [`crate::http::wire::StateQuery`] (the
+/// Its state parameters repeat those of [`crate::http::wire::state::StateQuery`] (the
 /// envelope's and precession's query) with other meanings for `g`, `length`
 /// and `omega_z` (here they place the bob and may detune the spring; there
 /// they add the `physical` block and must be resonant). They are written out
@@ -76,17 +78,21 @@ pub struct TrajectoryQueryForm {
     #[param(inline)]
     pub method: Option<MethodDto>,
     /// Start of the window (default 0); the motion always starts at `t = 0`.
+    #[param(minimum = 0.0)]
     pub t_start: Option<f64>,
     /// End of the window (with `samples`; not with `periods`).
+    #[param(minimum = 0.0)]
     pub t_end: Option<f64>,
     /// Length of the window in pulsation periods (with `samples`; not with `t_end`).
     #[param(exclusive_minimum = 0.0)]
     pub periods: Option<f64>,
-    /// Uniform samples on the window, at least 1.
-    #[param(minimum = 1)]
+    /// Uniform samples on the window, 1 to the sample limit (100 000 by
+    /// default).
+    #[param(minimum = 1, maximum = 100000)]
     pub samples: Option<u64>,
-    /// `csv` for CSV; default JSON. (The GET answer depends on its URL only:
-    /// `Accept` does not choose the format here.)
+    /// `csv` for CSV, `json` for JSON, whatever `Accept` says; without it,
+    /// `Accept` chooses (with its `q` values; JSON by default), and the
+    /// answer has `Vary: accept`.
     #[param(inline)]
     pub format: Option<FormatDto>,
 }
@@ -94,29 +100,11 @@ pub struct TrajectoryQueryForm {
 impl TrajectoryQueryForm {
     /// The `POST /trajectory` body this query stands for.
     fn body(&self) -> Result<TrajectoryRequestDto, ApiError> {
-        let state = QueryState::from_parameters(
+        let (state, spring) = state_of_parameters(
             [self.n, self.j, self.h],
             [self.x, self.y, self.z, self.vx, self.vy, self.vz],
             [self.g, self.length, self.omega_z],
         )?;
-        let (state, spring) = match state {
-            QueryState::Pendulum(pendulum) => (
-                TrajectoryStateDto {
-                    invariants: None,
-                    amplitudes: None,
-                    pendulum: Some(pendulum),
-                },
-                None,
-            ),
-            QueryState::Invariants(invariants, spring) => (
-                TrajectoryStateDto {
-                    invariants: Some(invariants),
-                    amplitudes: None,
-                    pendulum: None,
-                },
-                spring,
-            ),
-        };
         match (self.t_end, self.periods) {
             (None, None) => {
                 return Err(ApiError::new(
@@ -155,7 +143,8 @@ impl TrajectoryQueryForm {
 /// The same answer as `POST /trajectory` for the body it stands for: the
 /// state `n`, `j`, `h` (optionally with `g`, `length`) or the bob `x` … `vz`
 /// with `g`, `length`; `model`, `method`; `t_end` or `periods`, with
-/// `samples` and an optional `t_start`. JSON, or CSV with `format=csv`. The
+/// `samples` and an optional `t_start`. JSON, or CSV with `format=csv` or
+/// `Accept: text/csv`. The
 /// rules of `POST /trajectory` hold (422 naming the parameter); a GET answer
 /// has a strong `ETag` and `Cache-Control: public` and may be cached.
 #[utoipa::path(
@@ -164,7 +153,7 @@ impl TrajectoryQueryForm {
     tag = "trajectory",
     params(TrajectoryQueryForm),
     responses(
-        (status = 200, description = "Columnar series (JSON), or CSV with `format=csv`", content(
+        (status = 200, description = "Columnar series (JSON), or CSV with `format=csv` or `Accept: text/csv`", content(
             (TrajectoryResponse = "application/json"),
             (String = "text/csv"),
         )),
@@ -175,11 +164,12 @@ impl TrajectoryQueryForm {
 )]
 pub async fn trajectory_get(
     State(state): State<AppState>,
+    headers: HeaderMap,
     ApiQuery(query): ApiQuery<TrajectoryQueryForm>,
 ) -> Result<Response, ApiError> {
     let body = query.body()?;
-    let csv = query.format == Some(FormatDto::Csv);
-    series_response(state, body, csv, true)
+    let answer = Answer::of(query.format, &headers)?;
+    series_response(state, body, answer, true)
         .await
         .map_err(ApiError::named_by_query_parameter)
 }
