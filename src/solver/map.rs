@@ -56,6 +56,77 @@ pub struct Worst {
     pub h: f64,
 }
 
+/// The worst signed error of each approximation over the grid, one field per
+/// approximation (the columns of [`MapPoint`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorstErrors {
+    /// (DulCush), degrees.
+    pub dgc: Worst,
+    /// (Altform), degrees.
+    pub alternative: Worst,
+    /// (Optform) with the map's `α`, degrees.
+    pub optimal: Worst,
+    /// (delphiEP), degrees, over the points where it is defined (`h > 0`).
+    pub elliptic_parabolic: Worst,
+    /// Appendix C, degrees.
+    pub appendix_c: Worst,
+    /// (Papprox), in units of `P`.
+    pub p_approx: Worst,
+}
+
+impl WorstErrors {
+    /// No error yet: every worst `0` at `(0, 0)`.
+    const NONE: WorstErrors = {
+        let none = Worst {
+            error: 0.0,
+            j: 0.0,
+            h: 0.0,
+        };
+        WorstErrors {
+            dgc: none,
+            alternative: none,
+            optimal: none,
+            elliptic_parabolic: none,
+            appendix_c: none,
+            p_approx: none,
+        }
+    };
+
+    /// Each approximation's name (its field's) and worst error, in the order
+    /// of the fields.
+    pub fn named(&self) -> [(&'static str, Worst); 6] {
+        [
+            ("dgc", self.dgc),
+            ("alternative", self.alternative),
+            ("optimal", self.optimal),
+            ("elliptic_parabolic", self.elliptic_parabolic),
+            ("appendix_c", self.appendix_c),
+            ("p_approx", self.p_approx),
+        ]
+    }
+
+    /// The fields, in the order of [`WorstErrors::named`].
+    fn each_mut(&mut self) -> [&mut Worst; 6] {
+        [
+            &mut self.dgc,
+            &mut self.alternative,
+            &mut self.optimal,
+            &mut self.elliptic_parabolic,
+            &mut self.appendix_c,
+            &mut self.p_approx,
+        ]
+    }
+}
+
+/// The `α` that makes (Optform) best over the grid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BestAlpha {
+    /// The `α ∈ [0, 1]` minimising the largest |error| of (Optform) over the grid.
+    pub alpha: f64,
+    /// That largest |error| of (Optform) at `alpha`, degrees.
+    pub max_abs_error_deg: f64,
+}
+
 /// A computed map.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Map {
@@ -71,10 +142,10 @@ pub struct Map {
     pub u: Vec<f64>,
     /// `[nj][nh]` points.
     pub points: Vec<Vec<MapPoint>>,
-    /// Worst signed errors: DGC, alternative, optimal, EP, Appendix C (degrees), `p_approx`.
-    pub worst: [Worst; 6],
-    /// The `α` minimising the largest |error| of the optimal formula over the grid, and that error (degrees).
-    pub best_alpha: (f64, f64),
+    /// Worst signed errors of the approximations.
+    pub worst: WorstErrors,
+    /// The `α` minimising the largest |error| of the optimal formula over the grid, and that error.
+    pub best_alpha: BestAlpha,
 }
 
 /// Validate the grid size.
@@ -120,11 +191,7 @@ pub fn map(scale: Scale, nj: u64, nh: u64, alpha: Alpha) -> Result<Map, SolverEr
                 .collect::<Result<Vec<_>, SolverError>>()
         })
         .collect::<Result<_, _>>()?;
-    let mut worst = [Worst {
-        error: 0.0,
-        j: 0.0,
-        h: 0.0,
-    }; 6];
+    let mut worst = WorstErrors::NONE;
     for (i, row) in points.iter().enumerate() {
         for (k, pt) in row.iter().enumerate() {
             let h = u[k] * edges[i];
@@ -136,7 +203,7 @@ pub fn map(scale: Scale, nj: u64, nh: u64, alpha: Alpha) -> Result<Map, SolverEr
                 Some(pt.error_deg_appendix_c),
                 Some(pt.error_p_approx),
             ];
-            for (w, e) in worst.iter_mut().zip(errors) {
+            for (w, e) in worst.each_mut().into_iter().zip(errors) {
                 if let Some(e) = e {
                     if e.abs() > w.error.abs() {
                         *w = Worst {
@@ -193,7 +260,7 @@ fn point(n: f64, j: f64, h: f64, alpha: Alpha) -> Result<MapPoint, SolverError> 
 /// do exceed it join the subset and the search runs again. The subset starts
 /// as the `h = h_max` edge, where the paper found the extreme errors; in
 /// practice one certification pass over the grid suffices.
-fn best_alpha(n: f64, j: &[f64], edges: &[f64], u: &[f64], points: &[Vec<MapPoint>]) -> (f64, f64) {
+fn best_alpha(n: f64, j: &[f64], edges: &[f64], u: &[f64], points: &[Vec<MapPoint>]) -> BestAlpha {
     let all: Vec<Candidate> = points
         .iter()
         .enumerate()
@@ -225,12 +292,18 @@ fn best_alpha(n: f64, j: &[f64], edges: &[f64], u: &[f64], points: &[Vec<MapPoin
         exceeding.sort_unstable_by(|x, y| y.0.total_cmp(&x.0));
         exceeding.truncate(MAX_ADDED_PER_ROUND);
         if exceeding.is_empty() {
-            return (alpha, max_error(n, &all, alpha).to_degrees());
+            return BestAlpha {
+                alpha,
+                max_abs_error_deg: max_error(n, &all, alpha).to_degrees(),
+            };
         }
         subset.extend(exceeding.into_iter().map(|(_, p)| p));
     }
     let (alpha, grid_max) = golden_section(|alpha| max_error(n, &all, alpha));
-    (alpha, grid_max.to_degrees())
+    BestAlpha {
+        alpha,
+        max_abs_error_deg: grid_max.to_degrees(),
+    }
 }
 
 /// Rounds of the certification in [`best_alpha`] before it falls back to the
@@ -325,7 +398,10 @@ mod tests {
                 })
                 .collect();
             let (alpha, max_rad) = golden_section(|a| max_error(1.0, &all, a));
-            let (found, found_deg) = m.best_alpha;
+            let BestAlpha {
+                alpha: found,
+                max_abs_error_deg: found_deg,
+            } = m.best_alpha;
             assert!(
                 (found_deg - max_rad.to_degrees()).abs() <= 1e-9 * found_deg.max(1e-300)
                     || found_deg <= max_rad.to_degrees(),

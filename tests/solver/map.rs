@@ -2,13 +2,20 @@
 //! (Sec. Numerics, Fig. DgcAna): these are properties of the exact solution,
 //! which the reference tables pin down independently.
 
-use swinging_spring::solver::map::{check_grid, map};
+use swinging_spring::solver::map::{check_grid, map, BestAlpha, WorstErrors};
 use swinging_spring::solver::{Alpha, Scale};
 
 #[test]
 fn the_papers_numbers() {
     let m = map(Scale::ONE, 200, 200, Alpha::default()).expect("map");
-    let [dgc, alternative, optimal, ep, appendix_c, p_approx] = m.worst;
+    let WorstErrors {
+        dgc,
+        alternative,
+        optimal,
+        elliptic_parabolic: ep,
+        appendix_c,
+        p_approx,
+    } = m.worst;
     println!(
         "max errors: DGC {:.3}° at (j={:.3}, h/h_max={:.3}); alternative {:.3}° at j={:.3}; optimal {:.3}°; EP {:.1}°; Appendix C {:.3}°; p_approx {:.3}; best α {:.4} ({:.3}°)",
         dgc.error,
@@ -20,8 +27,8 @@ fn the_papers_numbers() {
         ep.error,
         appendix_c.error,
         p_approx.error,
-        m.best_alpha.0,
-        m.best_alpha.1
+        m.best_alpha.alpha,
+        m.best_alpha.max_abs_error_deg
     );
     // DGC: about 2.2°, near J = ½, on the edge h = h_max.
     assert!((dgc.error.abs() - 2.2).abs() < 0.15, "DGC {}", dgc.error);
@@ -44,11 +51,11 @@ fn the_papers_numbers() {
     );
     // The best α is the paper's 0.458.
     assert!(
-        (m.best_alpha.0 - 0.458).abs() < 0.01,
+        (m.best_alpha.alpha - 0.458).abs() < 0.01,
         "best α {}",
-        m.best_alpha.0
+        m.best_alpha.alpha
     );
-    assert!(m.best_alpha.1 <= optimal.error.abs() + 1e-9);
+    assert!(m.best_alpha.max_abs_error_deg <= optimal.error.abs() + 1e-9);
     assert_eq!(m.points.len(), 200);
     assert!(m.points.iter().all(|row| row.len() == 200));
 }
@@ -67,10 +74,13 @@ fn grid_limits() {
 #[test]
 fn best_alpha_is_a_true_minimax() {
     let m = map(Scale::ONE, 120, 90, Alpha::default()).expect("map");
-    let (best, best_error_deg) = m.best_alpha;
+    let BestAlpha {
+        alpha: best,
+        max_abs_error_deg: best_error_deg,
+    } = m.best_alpha;
     let worst_optimal_at = |alpha: f64| {
         let at = map(Scale::ONE, 120, 90, Alpha::new(alpha).expect("alpha")).expect("map");
-        at.worst[2].error.abs()
+        at.worst.optimal.error.abs()
     };
     let at_best = worst_optimal_at(best);
     assert!(
@@ -144,7 +154,7 @@ fn the_map_is_the_envelope_at_its_grid_points() {
             }
         }
     }
-    for (found, largest) in m.worst.iter().zip(worst) {
+    for ((_, found), largest) in m.worst.named().into_iter().zip(worst) {
         assert_eq!(found.error.abs(), largest);
         // It is where the map says.
         let i = m.j.iter().position(|&j| j == found.j).expect("a grid j");

@@ -278,7 +278,6 @@ impl MapResponse {
     /// The answer with the arrays `fields` (rendered side by side: they are
     /// most of the work of a large response).
     pub fn new(m: &Map, fields: &[MapField]) -> MapResponse {
-        let [dgc, alternative, optimal, ep, appendix_c, worst_p_approx] = m.worst;
         let mut arrays: Vec<(MapField, Box<RawValue>)> = fields
             .par_iter()
             .map(|&f| (f, grid(m, |p| f.value(p))))
@@ -307,16 +306,16 @@ impl MapResponse {
             error_p_approx: take(MapField::ErrorPApprox),
             summary: MapSummary {
                 max_abs_error_deg: MaxErrors {
-                    dgc: worst(dgc),
-                    alternative: worst(alternative),
-                    optimal: worst(optimal),
-                    elliptic_parabolic: worst(ep),
-                    appendix_c: worst(appendix_c),
-                    p_approx: worst(worst_p_approx),
+                    dgc: worst(m.worst.dgc),
+                    alternative: worst(m.worst.alternative),
+                    optimal: worst(m.worst.optimal),
+                    elliptic_parabolic: worst(m.worst.elliptic_parabolic),
+                    appendix_c: worst(m.worst.appendix_c),
+                    p_approx: worst(m.worst.p_approx),
                 },
                 best_alpha: BestAlpha {
-                    alpha: m.best_alpha.0,
-                    max_abs_error_deg: m.best_alpha.1,
+                    alpha: m.best_alpha.alpha,
+                    max_abs_error_deg: m.best_alpha.max_abs_error_deg,
                 },
             },
         }
