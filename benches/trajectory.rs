@@ -5,7 +5,7 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use std::f64::consts::PI;
-use swinging_spring::solver::trajectory::pendulum::{PendulumParams, PendulumState};
+use swinging_spring::solver::spring::{PendulumParams, PendulumState};
 use swinging_spring::solver::trajectory::{
     compute, InitialState, Limits, Method, Model, TimeSpec, TrajectoryRequest,
 };

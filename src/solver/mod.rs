@@ -14,6 +14,7 @@ pub mod map;
 pub mod physical;
 pub mod precession;
 pub mod regime;
+pub mod spring;
 pub mod state;
 pub mod tol;
 pub mod trajectory;

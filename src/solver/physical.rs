@@ -14,7 +14,7 @@
 
 use super::envelope::Envelope;
 use super::error::{InvalidInput, InvalidKind};
-use super::trajectory::pendulum::PendulumParams;
+use super::spring::PendulumParams;
 use std::f64::consts::FRAC_PI_2;
 
 /// The envelope of a state on a given spring, in the spring's units.
@@ -60,7 +60,7 @@ impl Physical {
     /// # Examples
     /// ```
     /// use swinging_spring::solver::physical::Physical;
-    /// use swinging_spring::solver::trajectory::pendulum::PendulumParams;
+    /// use swinging_spring::solver::spring::PendulumParams;
     /// use swinging_spring::solver::{Alpha, Envelope, Invariants};
     /// let spring = PendulumParams::new(9.81, 1.0, None).unwrap();
     /// let state = Invariants::new(1e-4, 3e-5, 0.0).unwrap();

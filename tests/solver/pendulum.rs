@@ -25,7 +25,8 @@
 //! `h` (ε = 0.01, `h = −0.5·h_max`: full −1.067413, cubic −1.070949).
 
 use std::f64::consts::{FRAC_PI_2, PI};
-use swinging_spring::solver::trajectory::pendulum::{lz, PendulumParams, PendulumState};
+use swinging_spring::solver::spring::{PendulumParams, PendulumState};
+use swinging_spring::solver::trajectory::pendulum::lz;
 use swinging_spring::solver::trajectory::{
     amplitudes_at_turning_point, compute, InitialState, Limits, Model, Series, TimeSpec,
     TrajectoryRequest,
@@ -466,7 +467,7 @@ fn three_wave_model_reconstructs_the_given_bob() {
 #[test]
 fn demodulation_and_reconstruction_are_inverse_at_every_time() {
     use num_complex::Complex64;
-    use swinging_spring::solver::trajectory::pendulum::PhaseState;
+    use swinging_spring::solver::spring::PhaseState;
     let a = Complex64::new(0.03, -0.02);
     let b = Complex64::new(-0.01, 0.015);
     let c = Complex64::new(0.004, 0.025);

@@ -274,7 +274,7 @@ fn turning_point_starts_are_exact() {
 /// every model and method and every form of the sample times.
 mod windows {
     use super::amps;
-    use swinging_spring::solver::trajectory::pendulum::{PendulumParams, PendulumState};
+    use swinging_spring::solver::spring::{PendulumParams, PendulumState};
     use swinging_spring::solver::trajectory::{
         compute, InitialState, Limits, Method, Model, Series, TimeSpec, TrajectoryRequest,
     };

@@ -305,7 +305,7 @@ fn the_numerical_cost_counts_the_span_in_periods() {
 /// `ω_R = √(g/ℓ)`: exactly the limit is admitted, a little more refused.
 #[test]
 fn the_span_limit_of_the_bob_counts_pendular_periods() {
-    use swinging_spring::solver::trajectory::pendulum::{PendulumParams, PendulumState};
+    use swinging_spring::solver::spring::{PendulumParams, PendulumState};
     let (g, length) = (9.81, 1.3);
     let params = PendulumParams::new(g, length, None).expect("a spring");
     let bob = PendulumState::new(params, [0.02, 0.0, 0.01, 0.0, 0.03, 0.0]).expect("a bob");

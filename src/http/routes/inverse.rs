@@ -14,8 +14,8 @@ use crate::http::wire::{
     SpringDto,
 };
 use crate::solver::inverse::{inverse_approximate, inverse_exact, Inverse, Target};
+use crate::solver::spring::{PendulumParams, PendulumState};
 use crate::solver::trajectory::amplitudes_at_turning_point;
-use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
 use crate::solver::{Alpha, Envelope, InvalidInput, Scale};
 use axum::extract::State;
 use axum::Json;

@@ -6,7 +6,7 @@ pub mod regime;
 
 use crate::http::error::code::ErrorCode;
 use crate::http::error::ApiError;
-use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
+use crate::solver::spring::{PendulumParams, PendulumState};
 use crate::solver::{Alpha, Amplitudes, Envelope, InvalidInput, Invariants, Scale};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};

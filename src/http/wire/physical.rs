@@ -4,7 +4,7 @@
 use crate::http::error::ApiError;
 use crate::http::wire::StateOnSpring;
 use crate::solver::physical::Physical;
-use crate::solver::trajectory::pendulum::PendulumParams;
+use crate::solver::spring::PendulumParams;
 use crate::solver::Envelope;
 use serde::Serialize;
 use utoipa::ToSchema;

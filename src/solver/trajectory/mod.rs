@@ -11,12 +11,13 @@ pub use limits::{predicted_seconds, Limits};
 pub use times::TimeSpec;
 
 use crate::solver::error::{InvalidInput, InvalidKind, SolverError};
+use crate::solver::spring::{PendulumParams, PendulumState, PhaseState};
 use crate::solver::state::{Amplitudes, Invariants};
 use crate::solver::{Alpha, Envelope};
 use analytic::AnalyticThreeWave;
 use num_complex::Complex64;
 use numerical::integrate_sampled;
-use pendulum::{lz, CubicModel, FullModel, PendulumState, PhaseState, ThreeWaveModel};
+use pendulum::{lz, CubicModel, FullModel, ThreeWaveModel};
 use std::f64::consts::PI;
 
 /// Which equations.
@@ -204,7 +205,7 @@ struct Plan {
     integration: Integration,
     /// The spring whose bob is reconstructed from a three-wave solution
     /// (ModSolA–C), when the state was a bob.
-    reconstructed_bob: Option<pendulum::PendulumParams>,
+    reconstructed_bob: Option<PendulumParams>,
     envelope: Envelope,
 }
 
@@ -372,7 +373,7 @@ where
 
 /// The bob reconstructed from a three-wave series (ModSolA–C), with its
 /// cubic energy.
-fn reconstruct_bob(params: &pendulum::PendulumParams, series: &Series) -> Physical {
+fn reconstruct_bob(params: &PendulumParams, series: &Series) -> Physical {
     let states: Vec<PhaseState> = (0..series.t.len())
         .map(|i| params.reconstruct(series.a[i], series.b[i], series.c[i], series.t[i]))
         .collect();

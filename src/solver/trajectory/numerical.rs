@@ -160,7 +160,8 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solver::trajectory::pendulum::{FullModel, PendulumParams};
+    use crate::solver::spring::PendulumParams;
+    use crate::solver::trajectory::pendulum::FullModel;
 
     /// `ode_solvers` may end a segment an ulp away from the requested time
     /// (`x + (x_end − x)` need not round to `x_end` when the last step starts

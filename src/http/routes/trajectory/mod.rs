@@ -16,7 +16,7 @@ use crate::http::wire::regime::RegimeDto;
 use crate::http::wire::{
     present, AmplitudesDto, InvariantsDto, InvariantsOut, PendulumDto, SpringDto,
 };
-use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
+use crate::solver::spring::{PendulumParams, PendulumState};
 use crate::solver::trajectory::{
     amplitudes_at_turning_point, compute, InitialState, Limits, Method, Model, TimeSpec,
     Trajectory, TrajectoryRequest,
