@@ -19,8 +19,10 @@
 //! refused (every such `Δφ` is approached as `P → 1`).
 
 use super::error::{InvalidInput, InvalidKind, SolverError};
-use super::state::{h_max, Invariants, Scale};
+use super::spring::{PendulumParams, PendulumState};
+use super::state::{h_max, Amplitudes, Invariants, Scale};
 use super::tol::H_MAX_ACCEPT_REL;
+use super::trajectory::amplitudes_at_turning_point;
 use super::{Alpha, Envelope};
 use std::f64::consts::FRAC_PI_2;
 
@@ -132,6 +134,60 @@ pub fn inverse_approximate(
     Ok(Inverse {
         invariants: Invariants::new(n, j, h)?,
         iterations: 0,
+    })
+}
+
+/// Which inverse.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// The exact map solved by damped Newton: [`inverse_exact`].
+    Exact,
+    /// The paper's closed form, eq. (InverseJH): [`inverse_approximate`].
+    Approximate,
+}
+
+/// A target solved end to end: the inverse, the paper's initial condition
+/// with the invariants found, and the envelope that condition achieves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TargetSolution {
+    /// The invariants found and the iterations it took.
+    pub inverse: Inverse,
+    /// The paper's initial amplitudes with these invariants: `|C(0)|² = C2²`,
+    /// Manley–Rowe `|A|²`, `|B|²`, real phases ([`amplitudes_at_turning_point`]).
+    pub amplitudes: Amplitudes,
+    /// The envelope of the exact forward solve from `amplitudes`: `P`,
+    /// `Δφ` (eqs. Pana, dphi) of their invariants.
+    pub achieved: Envelope,
+}
+
+impl TargetSolution {
+    /// The bob on `spring` whose three-wave amplitudes are `amplitudes`
+    /// (ModSolA–C inverted), validated like any bob: an extreme spring and
+    /// `N` can put it beyond the doubles.
+    pub fn bob(&self, spring: PendulumParams) -> Result<PendulumState, InvalidInput> {
+        PendulumState::from_amplitudes(spring, &self.amplitudes)
+    }
+}
+
+/// Solve a target end to end: the inverse by `method`, the paper's initial
+/// amplitudes with the invariants found, and the envelope of the exact
+/// forward solve from them (what the initial condition achieves).
+pub fn solve_target(
+    scale: Scale,
+    target: Target,
+    alpha: Alpha,
+    method: Method,
+) -> Result<TargetSolution, InverseError> {
+    let inverse = match method {
+        Method::Exact => inverse_exact(scale, target, alpha),
+        Method::Approximate => inverse_approximate(scale, target, alpha),
+    }?;
+    let amplitudes = amplitudes_at_turning_point(&inverse.invariants)?;
+    let achieved = Envelope::new(&amplitudes.invariants()?, Alpha::default())?;
+    Ok(TargetSolution {
+        inverse,
+        amplitudes,
+        achieved,
     })
 }
 

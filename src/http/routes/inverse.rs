@@ -13,10 +13,9 @@ use crate::http::wire::{
     parse_alpha, parse_scale, present, required, AmplitudesDto, InvariantsDto, PendulumDto,
     SpringDto,
 };
-use crate::solver::inverse::{inverse_approximate, inverse_exact, Inverse, Target};
-use crate::solver::spring::{PendulumParams, PendulumState};
-use crate::solver::trajectory::amplitudes_at_turning_point;
-use crate::solver::{Alpha, Envelope, InvalidInput, Scale};
+use crate::solver::inverse::{self, solve_target, Target};
+use crate::solver::spring::PendulumParams;
+use crate::solver::{Alpha, InvalidInput, Scale};
 use axum::extract::State;
 use axum::Json;
 use serde::{Deserialize, Serialize};
@@ -30,6 +29,16 @@ pub enum InverseMethod {
     Exact,
     /// The paper's closed form, eq. (InverseJH).
     Approximate,
+}
+
+impl InverseMethod {
+    /// The solver's inverse of this name.
+    fn solver(self) -> inverse::Method {
+        match self {
+            InverseMethod::Exact => inverse::Method::Exact,
+            InverseMethod::Approximate => inverse::Method::Approximate,
+        }
+    }
 }
 
 /// The body of `POST /inverse` as the service reads it: the keys of both
@@ -346,8 +355,8 @@ impl InverseRequest {
     }
 }
 
-/// Solve the inverse, start from the paper's initial condition, and report
-/// the envelope it achieves (and the bob, for a spring).
+/// Solve the target end to end ([`solve_target`]), with the bob for a
+/// spring, as the answer.
 fn solve(input: InverseInput) -> Result<InverseResponse, ApiError> {
     let InverseInput {
         scale,
@@ -357,34 +366,22 @@ fn solve(input: InverseInput) -> Result<InverseResponse, ApiError> {
         method,
         echoed,
     } = input;
-    let Inverse {
-        invariants,
-        iterations,
-    } = match method {
-        InverseMethod::Exact => inverse_exact(scale, target, alpha),
-        InverseMethod::Approximate => inverse_approximate(scale, target, alpha),
-    }?;
-    let amps = amplitudes_at_turning_point(&invariants)?;
-    let achieved = amps
-        .invariants()
-        .map_err(crate::solver::SolverError::from)?;
-    let env = Envelope::new(&achieved, Alpha::default())?;
-    // Validated (finite) like any bob: an extreme spring and `n` can put it
-    // beyond the doubles.
+    let solution = solve_target(scale, target, alpha, method.solver())?;
+    // A bob out of range is named by the body's `pendulum`.
     let pendulum = spring
-        .map(|params| PendulumState::from_amplitudes(params, &amps))
+        .map(|params| solution.bob(params))
         .transpose()
         .map_err(|e| ApiError::invalid("pendulum", e))?;
     Ok(InverseResponse {
         method,
-        invariants: InvariantsDto::from(&invariants),
+        invariants: InvariantsDto::from(&solution.inverse.invariants),
         initial_conditions: InitialConditions {
-            amplitudes: AmplitudesDto::from(&amps),
+            amplitudes: AmplitudesDto::from(&solution.amplitudes),
             pendulum: pendulum.as_ref().map(PendulumDto::from),
         },
-        achieved: angle(env.p, env.precession_rad),
+        achieved: angle(solution.achieved.p, solution.achieved.precession_rad),
         target: echoed,
-        iterations,
+        iterations: solution.inverse.iterations,
     })
 }
 
