@@ -72,8 +72,8 @@ pub struct Series {
     pub c: Vec<Complex64>,
     /// Unwrapped azimuth `φ = ½(arg A − arg B)` of the osculating ellipse.
     pub phi: Vec<f64>,
-    /// Position and velocity of the bob, when there is one.
-    pub physical: Option<Physical>,
+    /// The bob's columns, when there is a bob.
+    pub physical: Option<BobSeries>,
 }
 
 impl Series {
@@ -90,9 +90,10 @@ impl Series {
     }
 }
 
-/// The bob's columns.
+/// The bob's columns of a series: its position and velocity, energy and
+/// `L_z` at each sample.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct Physical {
+pub struct BobSeries {
     /// `(x, y, z, vx, vy, vz)` per sample.
     pub states: Vec<PhaseState>,
     /// Energy per unit mass (of the model integrated; the cubic energy for a
@@ -363,7 +364,7 @@ where
             _ => params.energy_full(y),
         })
         .collect();
-    series.physical = Some(Physical {
+    series.physical = Some(BobSeries {
         energy,
         lz: states.iter().map(lz).collect(),
         states,
@@ -373,11 +374,11 @@ where
 
 /// The bob reconstructed from a three-wave series (ModSolA–C), with its
 /// cubic energy.
-fn reconstruct_bob(params: &PendulumParams, series: &Series) -> Physical {
+fn reconstruct_bob(params: &PendulumParams, series: &Series) -> BobSeries {
     let states: Vec<PhaseState> = (0..series.t.len())
         .map(|i| params.reconstruct(series.a[i], series.b[i], series.c[i], series.t[i]))
         .collect();
-    Physical {
+    BobSeries {
         energy: states.iter().map(|y| params.energy_cubic(y)).collect(),
         lz: states.iter().map(lz).collect(),
         states,
