@@ -7,7 +7,7 @@ pub mod state;
 
 use crate::http::error::code::ErrorCode;
 use crate::http::error::ApiError;
-use crate::solver::trajectory::pendulum::PendulumState;
+use crate::solver::spring::PendulumState;
 use crate::solver::{Alpha, Amplitudes, Envelope, Invariants, Scale};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};

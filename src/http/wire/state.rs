@@ -10,7 +10,7 @@ use crate::http::error::ApiError;
 use crate::http::wire::{
     parse_alpha, present, required, AmplitudesDto, InvariantsDto, PendulumDto, SpringDto,
 };
-use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
+use crate::solver::spring::{PendulumParams, PendulumState};
 use crate::solver::{Alpha, Amplitudes, InvalidInput, Invariants};
 use serde::{Deserialize, Serialize};
 use utoipa::{IntoParams, ToSchema};

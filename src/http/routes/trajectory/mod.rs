@@ -19,7 +19,7 @@ use crate::http::state::AppState;
 use crate::http::wire::regime::RegimeDto;
 use crate::http::wire::state::{GivenState, StateKeys};
 use crate::http::wire::{present, InvariantsOut, SpringDto};
-use crate::solver::trajectory::pendulum::{PendulumParams, PendulumState};
+use crate::solver::spring::{PendulumParams, PendulumState};
 use crate::solver::trajectory::{
     amplitudes_at_turning_point, compute, InitialState, Limits, Method, Model, TimeSpec,
     Trajectory, TrajectoryRequest,
