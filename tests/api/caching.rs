@@ -231,3 +231,114 @@ async fn cacheable_answers_carry_no_request_id() {
     let probe = send(request("/healthz", &id)).await;
     assert_eq!(header(&probe, "x-request-id"), Some("visitor-1"));
 }
+
+/// A URL of each GET operation of the document, by operation id.
+const GET_OPERATIONS: &[(&str, &str)] = &[
+    ("get_envelope", "/envelope?n=1&j=0.3&h=0.05"),
+    ("get_precession", "/precession?n=1&j=0.3&h=0.05"),
+    ("get_inverse", "/inverse?n=1&p=0.9&precession_deg=30"),
+    (
+        "get_trajectory",
+        "/trajectory?n=1&j=0.3&h=0.05&periods=1&samples=3",
+    ),
+    ("get_map", "/map?n=1&nj=3&nh=2"),
+    ("plot_bloom_svg", "/plot/bloom.svg?j=0.3&h=0.05"),
+    (
+        "plot_map_svg",
+        "/plot/map.svg?quantity=error_dgc&nj=10&nh=10",
+    ),
+    (
+        "plot_trajectory_svg",
+        "/plot/trajectory.svg?j=0.3&h=0.05&periods=3",
+    ),
+    ("get_healthz", "/healthz"),
+    ("get_readyz", "/readyz"),
+];
+
+/// The document says what the service answers to each GET: an operation
+/// whose 200 is tagged and `public` declares the 304, the 200's `ETag`,
+/// `Cache-Control` and `Vary` (naming `accept` exactly where the answer
+/// sends it) and the `If-None-Match` parameter, and really answers 304 to
+/// its own tag; the probes (`no-store`) declare none of it.
+#[tokio::test]
+async fn the_document_declares_what_each_get_answers() {
+    let document = swinging_spring::http::openapi();
+    let document = serde_json::to_value(&document).expect("JSON");
+    let mut gets = std::collections::BTreeMap::new();
+    for (path, item) in document["paths"].as_object().expect("paths") {
+        if let Some(get) = item.get("get") {
+            let id = get["operationId"].as_str().expect("operationId");
+            gets.insert(id.to_string(), (path.clone(), get.clone()));
+        }
+    }
+    let listed: std::collections::BTreeSet<String> = GET_OPERATIONS
+        .iter()
+        .map(|(id, _)| id.to_string())
+        .collect();
+    let documented: std::collections::BTreeSet<String> = gets.keys().cloned().collect();
+    assert_eq!(
+        listed, documented,
+        "GET_OPERATIONS lists every GET operation"
+    );
+
+    for (id, uri) in GET_OPERATIONS {
+        let (path, operation) = &gets[*id];
+        assert!(uri.starts_with(path.as_str()), "{id}: {uri} is not {path}");
+        let first = get(uri).await;
+        assert_eq!(first.status, StatusCode::OK, "{uri}: {}", first.text);
+        let ok = &operation["responses"]["200"]["headers"];
+        let not_modified = &operation["responses"]["304"];
+        let if_none_match = operation["parameters"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .find(|p| p["name"] == "If-None-Match");
+        let Some(tag) = header(&first, "etag") else {
+            assert_eq!(header(&first, "cache-control"), Some("no-store"), "{uri}");
+            assert!(not_modified.is_null(), "{id}: no-store, yet a 304");
+            assert!(ok["ETag"].is_null() && if_none_match.is_none(), "{id}");
+            continue;
+        };
+        for name in ["ETag", "Cache-Control"] {
+            assert_eq!(ok[name]["required"], true, "{id}: the 200's {name}");
+            assert_eq!(
+                not_modified["headers"][name]["required"], true,
+                "{id}: {name}"
+            );
+        }
+        assert!(not_modified["content"].is_null(), "{id}: a 304 has no body");
+        let parameter = if_none_match.unwrap_or_else(|| panic!("{id}: no If-None-Match"));
+        assert_eq!(
+            (&parameter["in"], &parameter["required"]),
+            (&"header".into(), &false.into())
+        );
+        // The document's patterns, and the values they stand for.
+        assert_eq!(
+            ok["ETag"]["schema"]["pattern"], "^\"[0-9a-f]{32}(-[a-z]+)?\"$",
+            "{id}"
+        );
+        assert!(is_strong_tag(tag, None), "{id}: {tag}");
+        assert_eq!(
+            ok["Cache-Control"]["schema"]["pattern"], "^public, max-age=[0-9]+$",
+            "{id}"
+        );
+        let cache_control = header(&first, "cache-control").expect("Cache-Control");
+        assert_eq!(cache_control, "public, max-age=86400", "{id}");
+        let vary = header(&first, "vary").unwrap_or("");
+        let says_accept = ok["Vary"]["description"]
+            .as_str()
+            .expect("Vary")
+            .contains("`accept` (");
+        assert_eq!(
+            vary.split(", ").any(|n| n == "accept"),
+            says_accept,
+            "{id}: Vary {vary:?} and the document"
+        );
+
+        let revalidated = send(request(uri, &[("if-none-match", tag)])).await;
+        assert_eq!(revalidated.status, StatusCode::NOT_MODIFIED, "{uri}");
+        assert!(revalidated.text.is_empty(), "{uri}");
+        assert_eq!(header(&revalidated, "etag"), Some(tag), "{uri}");
+        assert_eq!(header(&revalidated, "cache-control"), Some(cache_control));
+    }
+}
