@@ -9,19 +9,26 @@
 #   4. openapi-typescript generates types from it, and
 #      tests/clients/typescript/call_every_operation.ts (openapi-fetch) passes
 #      tsc --strict and then calls every operation;
-#   5. tests/clients/python/arrow_batch.py (pyarrow, pinned) posts Arrow batches to
+#   5. tests/clients/python/validate_responses.py sends valid requests (every form,
+#      every media type: JSON, CSV, SVG, Arrow), refusals and, to every cacheable GET,
+#      `If-None-Match` with its ETag (a 304), and validates every response against the
+#      document with openapi-core (pinned);
+#   6. tests/clients/python/arrow_batch.py (pyarrow, pinned) posts Arrow batches to
 #      POST /envelopes and reads GET /map as Arrow, comparing with the JSON answers
 #      and with the single-state endpoints, and runs the README's Python example.
 #
 #     bash scripts/contract_check.sh      # about a minute once the tools are installed
 #
-# Installs its tools itself, pinned: a venv under target/contract-venv (PyPI) and
+# Installs its tools itself, pinned: a venv under target/contract-venv (PyPI), one for
+# openapi-core under target/contract-core-venv (openapi-core 0.23 requires
+# openapi-spec-validator < 0.9, pinned at 0.9.0 in the other) and
 # tests/clients/typescript/node_modules from its package-lock.json (npm ci).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 step() { printf '\n== %s ==\n' "$*"; }
 
 venv=target/contract-venv
+core_venv=target/contract-core-venv
 work=target/contract
 ts=tests/clients/typescript
 if [ ! -x "$venv/bin/openapi-python-client" ] || [ ! -x "$venv/bin/openapi-spec-validator" ]; then
@@ -31,6 +38,11 @@ if [ ! -x "$venv/bin/openapi-python-client" ] || [ ! -x "$venv/bin/openapi-spec-
 fi
 if ! "$venv/bin/python" -c 'import pyarrow, pandas' 2>/dev/null; then
   "$venv/bin/pip" install -q --disable-pip-version-check -r tests/clients/python/requirements-arrow.txt
+fi
+if ! "$core_venv/bin/python" -c 'import openapi_core, pyarrow' 2>/dev/null; then
+  python3 -m venv "$core_venv"
+  "$core_venv/bin/pip" install -q --disable-pip-version-check \
+    "openapi-core==0.23.1" -r tests/clients/python/requirements-arrow.txt
 fi
 (cd "$ts" && npm ci --no-audit --no-fund --loglevel=error)
 mkdir -p "$work"
@@ -70,6 +82,9 @@ rm -rf "$work/python-client"
 test -f "$work/python-client/setup.py"
 "$venv/bin/pip" install -q --disable-pip-version-check --force-reinstall --no-deps "./$work/python-client"
 "$venv/bin/python" tests/clients/python/call_every_operation.py "$base"
+
+step "every response validated against the document (openapi-core), 304s included"
+"$core_venv/bin/python" tests/clients/python/validate_responses.py "$base"
 
 step "the \"exactly one of\" rules: schema (jsonschema) and service agree"
 "$venv/bin/python" tests/clients/python/exactly_one_of.py "$base"
