@@ -29,7 +29,12 @@ pub enum Command {
     /// Serve HTTP (the default).
     Serve,
     /// Print the OpenAPI document (regenerates `openapi/openapi.json`).
-    Openapi,
+    Openapi {
+        /// Print the OpenAPI 3.0.3 rendering instead (regenerates
+        /// `openapi/openapi-3.0.json`; also served at `/openapi-3.0.json`).
+        #[arg(long = "v3-0")]
+        v3_0: bool,
+    },
     /// GET `/healthz` of the service at `--bind` (as seen from inside its
     /// container: `0.0.0.0` means loopback) and exit 0 if it answers 200
     /// within 2 s, 1 otherwise. For container health checks without a shell.

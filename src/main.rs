@@ -28,8 +28,13 @@ fn main() -> std::process::ExitCode {
         }
     };
     match cli.command {
-        Some(Command::Openapi) => {
-            println!("{}", swinging_spring::http::openapi_json());
+        Some(Command::Openapi { v3_0 }) => {
+            let document = if v3_0 {
+                swinging_spring::http::openapi_3_0_json()
+            } else {
+                swinging_spring::http::openapi_json()
+            };
+            println!("{document}");
             std::process::ExitCode::SUCCESS
         }
         Some(Command::Healthcheck) => {

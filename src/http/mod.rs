@@ -16,6 +16,6 @@ mod state;
 pub mod wire;
 
 pub use app::app;
-pub use openapi::{openapi, openapi_json};
+pub use openapi::{openapi, openapi_json, v3_0::openapi_3_0_json};
 pub use settings::Settings;
 pub use state::AppState;

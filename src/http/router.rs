@@ -3,7 +3,7 @@
 //! with `--batch-body-limit`), and the document they make together.
 
 use crate::http::openapi::conventions::ResponseConventions;
-use crate::http::openapi::ApiDoc;
+use crate::http::openapi::{v3_0, ApiDoc};
 use crate::http::routes::{
     envelope, envelopes, health, inverse, map, plot, precession, trajectory,
 };
@@ -51,5 +51,6 @@ pub(crate) fn routes_and_document() -> (
     let (batch_router, batch_api) = batch_operations().split_for_parts();
     api.merge(batch_api);
     utoipa::Modify::modify(&ResponseConventions, &mut api);
+    let router = router.route("/openapi-3.0.json", v3_0::route(&api));
     (router, batch_router, api)
 }

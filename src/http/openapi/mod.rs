@@ -4,6 +4,7 @@
 
 pub(crate) mod conventions;
 pub(crate) mod refusals;
+pub(crate) mod v3_0;
 
 use utoipa::OpenApi;
 
