@@ -140,3 +140,45 @@ fn every_operation_and_response_is_described() {
         }
     }
 }
+
+/// The OpenAPI 3.0.3 rendering (for 3.0-only generators such as progenitor)
+/// equals the committed `openapi/openapi-3.0.json`.
+/// Regenerate with: `cargo run --release -- openapi --v3-0 > openapi/openapi-3.0.json`.
+#[test]
+fn committed_3_0_rendering_is_byte_identical_to_the_generator() {
+    let generated = swinging_spring::http::openapi_3_0_json();
+    assert_eq!(
+        generated.trim_end(),
+        include_str!("../../openapi/openapi-3.0.json").trim_end(),
+        "openapi/openapi-3.0.json is stale: run `cargo run --release -- openapi --v3-0 > openapi/openapi-3.0.json`"
+    );
+}
+
+#[tokio::test]
+async fn served_3_0_rendering_is_json_of_version_3_0_3() {
+    let reply = get("/openapi-3.0.json").await;
+    assert_eq!(reply.status, StatusCode::OK);
+    assert!(
+        reply.content_type.starts_with("application/json"),
+        "{}",
+        reply.content_type
+    );
+    assert_eq!(reply.json["openapi"], "3.0.3");
+    let committed_3_0: Value = serde_json::from_str(include_str!("../../openapi/openapi-3.0.json"))
+        .expect("committed JSON");
+    assert_eq!(
+        reply.json, committed_3_0,
+        "openapi/openapi-3.0.json is stale: run `cargo run --release -- openapi --v3-0 > openapi/openapi-3.0.json`"
+    );
+    // The same operations as the 3.1 document, and not itself one of them.
+    let paths = |doc: &Value| {
+        doc["paths"]
+            .as_object()
+            .expect("paths")
+            .keys()
+            .cloned()
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(paths(&reply.json), paths(&committed()));
+    assert!(reply.json["paths"].get("/openapi-3.0.json").is_none());
+}
