@@ -9,14 +9,19 @@
 #   4. openapi-typescript generates types from it, and
 #      tests/clients/typescript/call_every_operation.ts (openapi-fetch) passes
 #      tsc --strict and then calls every operation;
-#   5. tests/clients/python/arrow_batch.py (pyarrow, pinned) posts Arrow batches to
+#   5. the OpenAPI 3.0.3 rendering (GET /openapi-3.0.json) equals
+#      openapi/openapi-3.0.json and openapi-spec-validator accepts it as 3.0;
+#      tests/clients/rust (a client progenitor generates from it, pinned by its
+#      Cargo.lock) calls every operation;
+#   6. tests/clients/python/arrow_batch.py (pyarrow, pinned) posts Arrow batches to
 #      POST /envelopes and reads GET /map as Arrow, comparing with the JSON answers
 #      and with the single-state endpoints, and runs the README's Python example.
 #
 #     bash scripts/contract_check.sh      # about a minute once the tools are installed
 #
-# Installs its tools itself, pinned: a venv under target/contract-venv (PyPI) and
-# tests/clients/typescript/node_modules from its package-lock.json (npm ci).
+# Installs its tools itself, pinned: a venv under target/contract-venv (PyPI),
+# tests/clients/typescript/node_modules from its package-lock.json (npm ci), and
+# the Rust client's crates from its Cargo.lock (built in target/contract/rust-client).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 step() { printf '\n== %s ==\n' "$*"; }
@@ -79,6 +84,25 @@ rm -rf "$ts/generated" "$ts/dist"
 "$ts/node_modules/.bin/openapi-typescript" "$work/openapi.json" -o "$ts/generated/schema.d.ts"
 "$ts/node_modules/.bin/tsc" -p "$ts/tsconfig.json" --strict
 node "$ts/dist/call_every_operation.js" "$base"
+
+step "OpenAPI 3.0.3 rendering: the committed openapi/openapi-3.0.json, openapi-spec-validator"
+curl -fsS "$base/openapi-3.0.json" -o "$work/openapi-3.0.json"
+python3 - "$work/openapi-3.0.json" openapi/openapi-3.0.json <<'PY'
+import json, sys
+served, committed = (json.load(open(p)) for p in sys.argv[1:3])
+if served != committed:
+    sys.exit("openapi/openapi-3.0.json differs from the served rendering: "
+             "cargo run --release -- openapi --v3-0 > openapi/openapi-3.0.json")
+if served.get("openapi") != "3.0.3":
+    sys.exit(f"GET /openapi-3.0.json is OpenAPI {served.get('openapi')}, not 3.0.3")
+print("equal")
+PY
+"$venv/bin/openapi-spec-validator" --validation-errors all "$work/openapi-3.0.json"
+
+step "Rust client (progenitor, from openapi/openapi-3.0.json) calling every operation"
+CARGO_TARGET_DIR="$work/rust-client" cargo build -q --locked \
+  --manifest-path tests/clients/rust/Cargo.toml
+"$work/rust-client/debug/swinging-spring-rust-client" "$base"
 
 step "Arrow IPC in and out with pyarrow: POST /envelopes, GET /map"
 "$venv/bin/python" tests/clients/python/arrow_batch.py --base "$base"
