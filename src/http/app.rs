@@ -24,10 +24,7 @@ pub fn app(state: AppState) -> Router {
     let (router, batch_router, api) = crate::http::router::routes_and_document();
     let api = crate::http::openapi::with_settings(api, &state.settings);
     // Both renderings state the running limits.
-    let router = router.route(
-        "/openapi-3.0.json",
-        crate::http::openapi::v3_0::route(&api),
-    );
+    let router = router.route("/openapi-3.0.json", crate::http::openapi::v3_0::route(&api));
     let request_id = HeaderName::from_static("x-request-id");
     let layers = ServiceBuilder::new()
         .layer(SetRequestIdLayer::new(request_id.clone(), MakeRequestUuid))

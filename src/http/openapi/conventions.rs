@@ -27,9 +27,10 @@ pub struct ResponseConventions;
 const NO_STORE_TAG: &str = "health";
 
 /// The GET operations whose representation is chosen by `Accept` (and which
-/// send `Vary: accept`): `GET /map`, JSON or Arrow (`routes/map.rs`). `GET
-/// /trajectory` chooses CSV by its `format` parameter only.
-const NEGOTIATED_BY_ACCEPT: &[&str] = &["get_map"];
+/// send `Vary: accept`): `GET /map`, JSON or Arrow (`routes/map.rs`), and
+/// `GET /trajectory`, JSON or CSV when no `format` parameter names one
+/// (`routes/trajectory/`).
+const NEGOTIATED_BY_ACCEPT: &[&str] = &["get_map", "get_trajectory"];
 
 fn header(schema_type: Type, description: &str) -> Header {
     let mut header = Header::new(
