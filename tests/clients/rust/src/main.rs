@@ -195,6 +195,7 @@ async fn envelope(client: &Client, report: &mut Report) {
                 None,
                 None,
                 None,
+                None,
             )
             .await)?;
         let period = positive_finite("pulsation.period", e.pulsation.period)?;
@@ -216,6 +217,7 @@ async fn envelope(client: &Client, report: &mut Report) {
             Some(0.5),
             None,
             Some(1.0),
+            None,
             None,
             None,
             None,
@@ -277,6 +279,7 @@ async fn precession(client: &Client, report: &mut Report) {
                 None,
                 None,
                 None,
+                None,
             )
             .await)?;
         check(p.exact.deg.is_finite() && p.exact.deg.abs() <= 90.0, || {
@@ -299,6 +302,7 @@ async fn precession(client: &Client, report: &mut Report) {
             Some(0.3),
             None,
             Some(1.0),
+            None,
             None,
             None,
             None,
@@ -406,6 +410,7 @@ async fn trajectory(client: &Client, report: &mut Report) {
                 None,
                 None,
                 None,
+                None,
             )
             .await)?;
         check(t.series.t.len() == 5, || {
@@ -428,6 +433,7 @@ async fn trajectory(client: &Client, report: &mut Report) {
             None,
             Some(-1.0),
             std::num::NonZeroU64::new(3),
+            None,
             None,
             None,
             None,
@@ -527,6 +533,7 @@ async fn inverse(client: &Client, report: &mut Report) {
                 0.9,
                 Some(45.0),
                 None,
+                None,
             )
             .await)?;
         check((r.achieved.precession_deg - 45.0).abs() <= 1e-9, || {
@@ -541,7 +548,7 @@ async fn inverse(client: &Client, report: &mut Report) {
     .await;
     report.record("get_inverse", "P=0.9 at 45 deg, a spring", outcome);
     let bad = client
-        .get_inverse(None, None, None, None, 1.0, 1.5, Some(30.0), None)
+        .get_inverse(None, None, None, None, 1.0, 1.5, Some(30.0), None, None)
         .await;
     report.record(
         "get_inverse",
@@ -550,10 +557,14 @@ async fn inverse(client: &Client, report: &mut Report) {
     );
 }
 
-fn state_of_invariants_of(i: &types::InvariantsDto) -> types::StateRequest {
+fn state_of_invariants_of(i: &types::InvariantsNjhOut) -> types::StateRequest {
     types::StateRequest::Invariants(types::StateFromInvariants {
         alpha: None,
-        invariants: i.clone(),
+        invariants: types::InvariantsDto {
+            n: i.n,
+            j: i.j,
+            h: i.h,
+        },
         spring: None,
     })
 }
@@ -614,7 +625,7 @@ async fn envelopes(client: &Client, report: &mut Report) {
 
 async fn map(client: &Client, report: &mut Report) {
     let outcome = async {
-        let m = ok(client.get_map(None, None, Some(1.0), 5, 6).await)?;
+        let m = ok(client.get_map(None, None, Some(1.0), 5, 6, None).await)?;
         check(
             m.j.len() == 6
                 && m.u.len() == 5
@@ -640,7 +651,9 @@ async fn map(client: &Client, report: &mut Report) {
     }
     .await;
     report.record("get_map", "nj=6 nh=5", outcome);
-    let bad = client.get_map(None, None, Some(1.0), 1000, 1000).await;
+    let bad = client
+        .get_map(None, None, Some(1.0), 1000, 1000, None)
+        .await;
     report.record(
         "get_map",
         "nj = nh = 1000",
@@ -651,7 +664,7 @@ async fn map(client: &Client, report: &mut Report) {
 async fn plots(client: &Client, report: &mut Report) {
     let outcome = text(
         client
-            .plot_bloom_svg(None, None, None, Some(0.9), None, Some(80.0))
+            .plot_bloom_svg(None, None, None, Some(0.9), None, Some(80.0), None)
             .await,
         "image/svg+xml",
         "<svg",
@@ -660,7 +673,7 @@ async fn plots(client: &Client, report: &mut Report) {
     .map(|svg| format!("{} bytes of SVG", svg.len()));
     report.record("plot_bloom_svg", "P=0.9 at 80 deg", outcome);
     let bad = client
-        .plot_bloom_svg(None, None, None, Some(2.0), None, Some(80.0))
+        .plot_bloom_svg(None, None, None, Some(2.0), None, Some(80.0), None)
         .await;
     report.record(
         "plot_bloom_svg",
@@ -671,7 +684,7 @@ async fn plots(client: &Client, report: &mut Report) {
     let quantity = types::PlotMapSvgQuantity::Precession;
     let outcome = text(
         client
-            .plot_map_svg(None, None, Some(10), Some(10), quantity)
+            .plot_map_svg(None, None, Some(10), Some(10), quantity, None)
             .await,
         "image/svg+xml",
         "<svg",
@@ -680,7 +693,7 @@ async fn plots(client: &Client, report: &mut Report) {
     .map(|svg| format!("{} bytes of SVG", svg.len()));
     report.record("plot_map_svg", "precession, 10 x 10", outcome);
     let bad = client
-        .plot_map_svg(Some(5.0), None, None, None, quantity)
+        .plot_map_svg(Some(5.0), None, None, None, quantity, None)
         .await;
     report.record(
         "plot_map_svg",
@@ -690,7 +703,7 @@ async fn plots(client: &Client, report: &mut Report) {
 
     let outcome = text(
         client
-            .plot_trajectory_svg(Some(0.05), Some(0.3), None, None, Some(3.0), None)
+            .plot_trajectory_svg(Some(0.05), Some(0.3), None, None, Some(3.0), None, None)
             .await,
         "image/svg+xml",
         "<svg",
@@ -699,7 +712,7 @@ async fn plots(client: &Client, report: &mut Report) {
     .map(|svg| format!("{} bytes of SVG", svg.len()));
     report.record("plot_trajectory_svg", "J=0.3 H=0.05, 3 periods", outcome);
     let bad = client
-        .plot_trajectory_svg(Some(0.05), Some(0.3), None, None, Some(-1.0), None)
+        .plot_trajectory_svg(Some(0.05), Some(0.3), None, None, Some(-1.0), None, None)
         .await;
     report.record(
         "plot_trajectory_svg",
