@@ -14,7 +14,7 @@ use swinging_spring::http::extract::parse_query;
 use swinging_spring::http::routes::inverse::InverseQuery;
 use swinging_spring::http::routes::map::MapQuery;
 use swinging_spring::http::routes::plot::{PlotMapQuery, PlotStateQuery};
-use swinging_spring::http::routes::trajectory::query::TrajectoryQueryForm;
+use swinging_spring::http::routes::trajectory::query::TrajectoryQuery;
 
 fn four_hundred<T>(result: Result<T, ApiError>) -> Option<T> {
     match result {
@@ -39,5 +39,5 @@ fuzz_target!(|data: &[u8]| {
     four_hundred(parse_query::<MapQuery>(query));
     four_hundred(parse_query::<PlotStateQuery>(query));
     four_hundred(parse_query::<PlotMapQuery>(query));
-    four_hundred(parse_query::<TrajectoryQueryForm>(query));
+    four_hundred(parse_query::<TrajectoryQuery>(query));
 });

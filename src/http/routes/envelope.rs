@@ -6,7 +6,7 @@ use crate::http::openapi::refusals::{JsonBodyRejections, QueryRejections, Unavai
 use crate::http::state::AppState;
 use crate::http::wire::physical::{physical_block, PhysicalOut};
 use crate::http::wire::regime::RegimeDto;
-use crate::http::wire::state::{StateOnSpring, StateQuery, StateRequest, StateRequestForms};
+use crate::http::wire::state::{StateBody, StateBodySchema, StateOnSpring, StateQuery};
 use crate::http::wire::InvariantsOut;
 use crate::solver::{Alpha, Envelope};
 use axum::extract::State;
@@ -133,10 +133,7 @@ impl EnvelopeResponse {
 }
 
 /// The answer to a body (the POST's, or the one a GET's query stands for).
-async fn answer(
-    state: &AppState,
-    request: &StateRequest,
-) -> Result<Json<EnvelopeResponse>, ApiError> {
+async fn answer(state: &AppState, request: &StateBody) -> Result<Json<EnvelopeResponse>, ApiError> {
     let (input, alpha) = request.parse()?;
     respond(state, input, alpha).await
 }
@@ -163,7 +160,7 @@ async fn respond(
     post,
     path = "/envelope", operation_id = "post_envelope",
     tag = "envelope",
-    request_body(content = StateRequestForms, examples(
+    request_body(content = StateBodySchema, examples(
         ("invariants" = (value = json!({"invariants": {"n": 1.0, "j": 0.3, "h": 0.05}}))),
         ("amplitudes" = (value = json!({"amplitudes": {"a": {"re": 0.6, "im": 0.0}, "b": {"re": 0.3, "im": 0.1}, "c": {"re": 0.2, "im": -0.1}}}))),
     )),
@@ -176,7 +173,7 @@ async fn respond(
 )]
 pub async fn envelope_post(
     State(state): State<AppState>,
-    ApiJson(request): ApiJson<StateRequest>,
+    ApiJson(request): ApiJson<StateBody>,
 ) -> Result<Json<EnvelopeResponse>, ApiError> {
     answer(&state, &request).await
 }

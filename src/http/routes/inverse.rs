@@ -42,11 +42,11 @@ impl InverseMethod {
 }
 
 /// The body of `POST /inverse` as the service reads it: the keys of both
-/// forms of [`InverseRequestForms`], the precession keys optional (none or
+/// forms of [`InverseBodySchema`], the precession keys optional (none or
 /// both get the service's own message) and never `null`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct InverseRequest {
+pub struct InverseBody {
     pub n: f64,
     pub p: f64,
     #[serde(default, deserialize_with = "present")]
@@ -67,7 +67,7 @@ pub struct InverseRequest {
 #[derive(Debug, Clone, Serialize, ToSchema)]
 #[serde(untagged)]
 #[schema(as = InverseRequest)]
-pub enum InverseRequestForms {
+pub enum InverseBodySchema {
     /// Precession in degrees.
     Degrees(InverseInDegrees),
     /// Precession in radians.
@@ -191,7 +191,7 @@ fn angle(p: f64, rad: f64) -> EnvelopeTarget {
     post,
     path = "/inverse", operation_id = "post_inverse",
     tag = "inverse",
-    request_body(content = InverseRequestForms, examples(
+    request_body(content = InverseBodySchema, examples(
         ("exact" = (value = json!({"n": 1.0, "p": 0.9, "precession_deg": 30.0}))),
         ("approximate, with the bob" = (value = json!({"n": 0.001, "p": 0.9, "precession_deg": 45.0, "method": "approximate", "pendulum": {"g": 9.81, "length": 1.0}}))),
     )),
@@ -204,7 +204,7 @@ fn angle(p: f64, rad: f64) -> EnvelopeTarget {
 )]
 pub async fn inverse_post(
     State(state): State<AppState>,
-    ApiJson(request): ApiJson<InverseRequest>,
+    ApiJson(request): ApiJson<InverseBody>,
 ) -> Result<Json<InverseResponse>, ApiError> {
     let input = request.parse()?;
     Ok(Json(state.solver.run(move || solve(input)).await?))
@@ -244,7 +244,7 @@ pub struct InverseQuery {
 
 impl InverseQuery {
     /// The `POST /inverse` body this query stands for.
-    fn body(&self) -> Result<InverseRequest, ApiError> {
+    fn body(&self) -> Result<InverseBody, ApiError> {
         match (self.precession_deg, self.precession_rad) {
             (None, None) => {
                 return Err(ApiError::new(
@@ -273,7 +273,7 @@ impl InverseQuery {
                 })
             }
         };
-        Ok(InverseRequest {
+        Ok(InverseBody {
             n: self.n,
             p: self.p,
             precession_deg: self.precession_deg,
@@ -325,7 +325,7 @@ struct InverseInput {
     echoed: EnvelopeTarget,
 }
 
-impl InverseRequest {
+impl InverseBody {
     /// Validate into solver types (errors name the body's keys).
     fn parse(&self) -> Result<InverseInput, ApiError> {
         let rad = match (self.precession_deg, self.precession_rad) {
@@ -410,7 +410,7 @@ mod tests {
     #[test]
     fn both_alternatives_read_as_the_request_the_service_parses() {
         let bodies = [
-            InverseRequestForms::Degrees(InverseInDegrees {
+            InverseBodySchema::Degrees(InverseInDegrees {
                 n: 1.0,
                 p: 0.9,
                 precession_deg: 30.0,
@@ -418,7 +418,7 @@ mod tests {
                 alpha: None,
                 pendulum: None,
             }),
-            InverseRequestForms::Radians(InverseInRadians {
+            InverseBodySchema::Radians(InverseInRadians {
                 n: 1.0,
                 p: 0.9,
                 precession_rad: 0.5,
@@ -433,7 +433,7 @@ mod tests {
         ];
         for body in bodies {
             let json = serde_json::to_string(&body).expect("serialisable");
-            let read: Result<InverseRequest, _> = serde_json::from_str(&json);
+            let read: Result<InverseBody, _> = serde_json::from_str(&json);
             assert!(read.is_ok(), "{json}: {read:?}");
         }
     }

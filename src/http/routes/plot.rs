@@ -74,7 +74,7 @@ impl PlotStateQuery {
 /// Which quantity a map shows.
 #[derive(Debug, Clone, Copy, Deserialize, ToSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
-pub enum Quantity {
+pub enum PictureQuantity {
     /// Exact Δφ in degrees (Fig. NumAna).
     Precession,
     /// Exact P (Fig. Pamp).
@@ -100,7 +100,7 @@ pub enum Quantity {
 pub struct PlotMapQuery {
     /// What to show.
     #[param(inline)]
-    pub quantity: Quantity,
+    pub quantity: PictureQuantity,
     /// `N` (default 1).
     #[param(minimum = 1e-100, maximum = 1e100)]
     pub n: Option<f64>,
@@ -263,29 +263,31 @@ pub async fn map_get(
 
 /// Title, unit and value of a grid point of each quantity drawn from `/map`'s
 /// data; `None` for the regimes diagram, which is drawn from no data.
-fn map_quantity(quantity: Quantity) -> Option<MapQuantity> {
+fn map_quantity(quantity: PictureQuantity) -> Option<MapQuantity> {
     Some(match quantity {
-        Quantity::Precession => ("Exact precession Δφ, eq. (dphi)", "degrees", |p| {
+        PictureQuantity::Precession => ("Exact precession Δφ, eq. (dphi)", "degrees", |p| {
             Some(p.precession_rad.to_degrees())
         }),
-        Quantity::Pulsation => ("Pulsation amplitude P, eq. (Pana)", "P", |p| Some(p.p)),
-        Quantity::ErrorDgc => ("Error of the DGC formula (DulCush)", "degrees", |p| {
+        PictureQuantity::Pulsation => ("Pulsation amplitude P, eq. (Pana)", "P", |p| Some(p.p)),
+        PictureQuantity::ErrorDgc => ("Error of the DGC formula (DulCush)", "degrees", |p| {
             Some(p.error_deg_dgc)
         }),
-        Quantity::ErrorAlternative => (
+        PictureQuantity::ErrorAlternative => (
             "Error of the alternative formula (Altform)",
             "degrees",
             |p| Some(p.error_deg_alternative),
         ),
-        Quantity::ErrorOptimal => ("Error of the optimal formula (Optform)", "degrees", |p| {
-            Some(p.error_deg_optimal)
-        }),
-        Quantity::ErrorAppendixC => ("Error of Appendix C", "degrees", |p| {
+        PictureQuantity::ErrorOptimal => {
+            ("Error of the optimal formula (Optform)", "degrees", |p| {
+                Some(p.error_deg_optimal)
+            })
+        }
+        PictureQuantity::ErrorAppendixC => ("Error of Appendix C", "degrees", |p| {
             Some(p.error_deg_appendix_c)
         }),
-        Quantity::ErrorPApprox => ("Error of P_approx (Papprox)", "P", |p| {
+        PictureQuantity::ErrorPApprox => ("Error of P_approx (Papprox)", "P", |p| {
             Some(p.error_p_approx)
         }),
-        Quantity::Regimes => return None,
+        PictureQuantity::Regimes => return None,
     })
 }

@@ -5,7 +5,7 @@ use crate::http::extract::{ApiJson, ApiQuery};
 use crate::http::openapi::refusals::{JsonBodyRejections, QueryRejections, Unavailable};
 use crate::http::state::AppState;
 use crate::http::wire::physical::{physical_block, PhysicalOut};
-use crate::http::wire::state::{StateOnSpring, StateQuery, StateRequest, StateRequestForms};
+use crate::http::wire::state::{StateBody, StateBodySchema, StateOnSpring, StateQuery};
 use crate::http::wire::InvariantsOut;
 use crate::solver::{Alpha, Envelope, ExactForms, FormValue};
 use axum::extract::State;
@@ -157,7 +157,7 @@ impl PrecessionResponse {
 /// The answer to a body (the POST's, or the one a GET's query stands for).
 async fn answer(
     state: &AppState,
-    request: &StateRequest,
+    request: &StateBody,
 ) -> Result<Json<PrecessionResponse>, ApiError> {
     let (input, alpha) = request.parse()?;
     respond(state, input, alpha).await
@@ -186,7 +186,7 @@ async fn respond(
     post,
     path = "/precession", operation_id = "post_precession",
     tag = "precession",
-    request_body(content = StateRequestForms, examples(
+    request_body(content = StateBodySchema, examples(
         ("invariants" = (value = json!({"invariants": {"n": 1.0, "j": 0.3, "h": 0.05}, "alpha": 0.458}))),
         ("amplitudes" = (value = json!({"amplitudes": {"a": {"re": 0.6, "im": 0.0}, "b": {"re": 0.3, "im": 0.1}, "c": {"re": 0.2, "im": -0.1}}}))),
     )),
@@ -199,7 +199,7 @@ async fn respond(
 )]
 pub async fn precession_post(
     State(state): State<AppState>,
-    ApiJson(request): ApiJson<StateRequest>,
+    ApiJson(request): ApiJson<StateBody>,
 ) -> Result<Json<PrecessionResponse>, ApiError> {
     answer(&state, &request).await
 }

@@ -117,13 +117,13 @@ impl StateKeys {
 }
 
 /// The body of `POST /envelope` and `POST /precession` as the service reads
-/// it: the keys of every form of [`StateRequestForms`], each optional, so that
+/// it: the keys of every form of [`StateBodySchema`], each optional, so that
 /// a body with none or two gets the service's own message. A form's key may
 /// be left out but not sent as `null` (the schema has no `null` for it);
 /// `spring` and `alpha` may be `null`, as the schema says.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct StateRequest {
+pub struct StateBody {
     #[serde(default, deserialize_with = "present")]
     pub invariants: Option<InvariantsDto>,
     #[serde(default, deserialize_with = "present")]
@@ -141,7 +141,7 @@ pub struct StateRequest {
 #[derive(Debug, Clone, Serialize, ToSchema)]
 #[serde(untagged)]
 #[schema(as = StateRequest)]
-pub enum StateRequestForms {
+pub enum StateBodySchema {
     /// The state as invariants.
     Invariants(StateFromInvariants),
     /// The state as complex amplitudes.
@@ -241,7 +241,7 @@ impl StateOnSpring {
     }
 }
 
-impl StateRequest {
+impl StateBody {
     /// Validate into solver types (errors name the body's keys).
     pub fn parse(&self) -> Result<(StateOnSpring, Alpha), ApiError> {
         let alpha = parse_alpha(self.alpha)?;
@@ -364,13 +364,13 @@ pub fn state_of_parameters(
 
 impl StateQuery {
     /// The `POST /envelope` (`/precession`) body this query stands for.
-    pub fn body(&self) -> Result<StateRequest, ApiError> {
+    pub fn body(&self) -> Result<StateBody, ApiError> {
         let (keys, spring) = state_of_parameters(
             [self.n, self.j, self.h],
             [self.x, self.y, self.z, self.vx, self.vy, self.vz],
             [self.g, self.length, self.omega_z],
         )?;
-        Ok(StateRequest {
+        Ok(StateBody {
             invariants: keys.invariants,
             amplitudes: keys.amplitudes,
             pendulum: keys.pendulum,
@@ -390,7 +390,7 @@ mod tests {
     fn every_alternative_reads_as_the_request_the_service_parses() {
         let c = |re, im| ComplexDto { re, im };
         let bodies = [
-            StateRequestForms::Invariants(StateFromInvariants {
+            StateBodySchema::Invariants(StateFromInvariants {
                 invariants: InvariantsDto {
                     n: 1.0,
                     j: 0.3,
@@ -399,7 +399,7 @@ mod tests {
                 spring: None,
                 alpha: Some(0.5),
             }),
-            StateRequestForms::Invariants(StateFromInvariants {
+            StateBodySchema::Invariants(StateFromInvariants {
                 invariants: InvariantsDto {
                     n: 1e-4,
                     j: 3e-5,
@@ -412,7 +412,7 @@ mod tests {
                 }),
                 alpha: None,
             }),
-            StateRequestForms::Amplitudes(StateFromAmplitudes {
+            StateBodySchema::Amplitudes(StateFromAmplitudes {
                 amplitudes: AmplitudesDto {
                     a: c(0.6, 0.0),
                     b: c(0.3, 0.1),
@@ -421,7 +421,7 @@ mod tests {
                 spring: None,
                 alpha: None,
             }),
-            StateRequestForms::Pendulum(StateFromPendulum {
+            StateBodySchema::Pendulum(StateFromPendulum {
                 pendulum: PendulumDto {
                     g: 9.81,
                     length: 1.0,
@@ -438,7 +438,7 @@ mod tests {
         ];
         for body in bodies {
             let json = serde_json::to_string(&body).expect("serialisable");
-            let read: StateRequest =
+            let read: StateBody =
                 serde_json::from_str(&json).unwrap_or_else(|e| panic!("{json}: {e}"));
             assert!(read.parse().is_ok(), "{json}");
         }

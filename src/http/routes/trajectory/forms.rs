@@ -3,7 +3,7 @@
 //! one form of the state and exactly one form of the sample times.
 //!
 //! These types describe the body; the service reads it as
-//! [`TrajectoryRequestDto`](crate::http::routes::trajectory::TrajectoryRequestDto), whose
+//! [`TrajectoryBody`](crate::http::routes::trajectory::TrajectoryBody), whose
 //! optional keys let a body with no form, or a mix, get the service's own
 //! message. The tests below check that every alternative reads as that type.
 //! Rules a schema cannot state are in the descriptions: `spring` only with an
@@ -79,7 +79,7 @@ pub struct InitialPendulum {
 #[derive(Debug, Clone, Serialize, ToSchema)]
 #[serde(untagged)]
 #[schema(as = TrajectoryRequestDto)]
-pub enum TrajectoryRequestForms {
+pub enum TrajectoryBodySchema {
     /// At explicit times.
     AtTimes(TrajectoryAtTimes),
     /// Uniformly on `[t_start, t_end]`.

@@ -13,7 +13,7 @@ use crate::http::error::{ApiError, ErrorBody};
 use crate::http::extract::negotiate::{answer_encoding, varies_by_accept};
 use crate::http::extract::ApiJson;
 use crate::http::openapi::refusals::{JsonBodyRejections, Unavailable};
-use crate::http::routes::trajectory::forms::{MethodDto, ModelDto, TrajectoryRequestForms};
+use crate::http::routes::trajectory::forms::{MethodDto, ModelDto, TrajectoryBodySchema};
 use crate::http::runtime::large_response::{render, Caching, Rendered};
 use crate::http::state::AppState;
 use crate::http::wire::regime::RegimeDto;
@@ -32,11 +32,11 @@ use serde::{Deserialize, Serialize};
 use utoipa::{IntoParams, ToSchema};
 
 /// A trajectory request as the service reads it: the keys of the three forms
-/// of [`TrajectoryRequestForms`], the time keys optional (a body with none or
+/// of [`TrajectoryBodySchema`], the time keys optional (a body with none or
 /// a mix gets the service's own message), none of them `null`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct TrajectoryRequestDto {
+pub struct TrajectoryBody {
     pub state: StateKeys,
     #[serde(default)]
     pub model: Option<ModelDto>,
@@ -70,7 +70,7 @@ pub enum FormatDto {
 #[derive(Debug, Clone, Copy, Deserialize, IntoParams)]
 #[serde(deny_unknown_fields)]
 #[into_params(parameter_in = Query)]
-pub struct TrajectoryQuery {
+pub struct FormatQuery {
     /// `csv` for CSV, `json` for JSON, whatever `Accept` says; without it,
     /// `Accept` chooses (with its `q` values; JSON by default).
     #[param(inline)]
@@ -254,7 +254,7 @@ fn with_spring(spring: PendulumParams, amplitudes: &Amplitudes) -> Result<Initia
     ))
 }
 
-impl TrajectoryRequestDto {
+impl TrajectoryBody {
     /// Validate into the solver's request.
     pub fn parse(&self) -> Result<TrajectoryRequest, ApiError> {
         let parsed = self.state.parse(self.spring, Some("state"))?;
@@ -316,8 +316,8 @@ impl TrajectoryRequestDto {
     post,
     path = "/trajectory", operation_id = "post_trajectory",
     tag = "trajectory",
-    params(TrajectoryQuery),
-    request_body(content = TrajectoryRequestForms, examples(
+    params(FormatQuery),
+    request_body(content = TrajectoryBodySchema, examples(
         ("analytic three-wave" = (value = json!({"state": {"amplitudes": {"a": {"re": 0.6, "im": 0.0}, "b": {"re": 0.3, "im": 0.1}, "c": {"re": 0.2, "im": -0.1}}}, "t_end": 20.0, "samples": 5}))),
         ("full pendulum over 2 pulsation periods" = (value = json!({"state": {"pendulum": {"g": 9.81, "length": 1.0, "x": 0.02, "y": 0.0, "z": 0.03, "vx": 0.0, "vy": 0.01, "vz": 0.0}}, "model": "full", "periods": 2.0, "samples": 400}))),
     )),
@@ -333,9 +333,9 @@ impl TrajectoryRequestDto {
 )]
 pub async fn trajectory_post(
     State(state): State<AppState>,
-    query: Result<Query<TrajectoryQuery>, axum::extract::rejection::QueryRejection>,
+    query: Result<Query<FormatQuery>, axum::extract::rejection::QueryRejection>,
     headers: HeaderMap,
-    ApiJson(request): ApiJson<TrajectoryRequestDto>,
+    ApiJson(request): ApiJson<TrajectoryBody>,
 ) -> Result<Response, ApiError> {
     let query = query
         .map_err(|e| ApiError::new(ErrorCode::InvalidQuery, e.body_text()))?
@@ -351,7 +351,7 @@ pub async fn trajectory_post(
     post,
     path = "/trajectory.csv", operation_id = "post_trajectory_csv",
     tag = "trajectory",
-    request_body(content = TrajectoryRequestForms, examples(
+    request_body(content = TrajectoryBodySchema, examples(
         ("analytic three-wave" = (value = json!({"state": {"invariants": {"n": 1.0, "j": 0.3, "h": 0.05}}, "periods": 1.0, "samples": 3}))),
     )),
     responses(
@@ -363,7 +363,7 @@ pub async fn trajectory_post(
 )]
 pub async fn trajectory_csv_post(
     State(state): State<AppState>,
-    ApiJson(request): ApiJson<TrajectoryRequestDto>,
+    ApiJson(request): ApiJson<TrajectoryBody>,
 ) -> Result<Response, ApiError> {
     series_response(state, request, Answer::always(SeriesEncoding::Csv), false).await
 }
@@ -418,7 +418,7 @@ fn at_request_path(e: SolverError) -> ApiError {
 /// `ETag` of its bytes.
 pub(super) async fn series_response(
     state: AppState,
-    request: TrajectoryRequestDto,
+    request: TrajectoryBody,
     answer: Answer,
     tagged: bool,
 ) -> Result<Response, ApiError> {
@@ -561,14 +561,14 @@ mod tests {
         ];
         for state in states {
             let bodies = [
-                TrajectoryRequestForms::AtTimes(TrajectoryAtTimes {
+                TrajectoryBodySchema::AtTimes(TrajectoryAtTimes {
                     state: state.clone(),
                     model: Some(ModelDto::ThreeWave),
                     method: None,
                     spring: None,
                     times: vec![0.5, 1.0],
                 }),
-                TrajectoryRequestForms::UntilTime(TrajectoryUntilTime {
+                TrajectoryBodySchema::UntilTime(TrajectoryUntilTime {
                     state: state.clone(),
                     model: None,
                     method: Some(MethodDto::Numerical),
@@ -577,7 +577,7 @@ mod tests {
                     t_start: Some(1.0),
                     samples: 3,
                 }),
-                TrajectoryRequestForms::OverPeriods(TrajectoryOverPeriods {
+                TrajectoryBodySchema::OverPeriods(TrajectoryOverPeriods {
                     state: state.clone(),
                     model: None,
                     method: None,
@@ -589,7 +589,7 @@ mod tests {
             ];
             for body in bodies {
                 let json = serde_json::to_string(&body).expect("serialisable");
-                let read: TrajectoryRequestDto =
+                let read: TrajectoryBody =
                     serde_json::from_str(&json).unwrap_or_else(|e| panic!("{json}: {e}"));
                 if let Err(e) = read.parse() {
                     panic!("{json}: {e:?}");

@@ -10,7 +10,7 @@ use crate::http::extract::ApiQuery;
 use crate::http::openapi::refusals::{QueryRejections, Unavailable};
 use crate::http::routes::trajectory::forms::{MethodDto, ModelDto};
 use crate::http::routes::trajectory::{
-    series_response, Answer, FormatDto, TrajectoryRequestDto, TrajectoryResponse,
+    series_response, Answer, FormatDto, TrajectoryBody, TrajectoryResponse,
 };
 use crate::http::state::AppState;
 use crate::http::wire::missing;
@@ -36,7 +36,7 @@ use utoipa::IntoParams;
 #[derive(Debug, Clone, Copy, Deserialize, IntoParams)]
 #[serde(deny_unknown_fields)]
 #[into_params(parameter_in = Query)]
-pub struct TrajectoryQueryForm {
+pub struct TrajectoryQuery {
     /// `N`, in `[1e-100, 1e100]` (with `j`, `h`; not with the bob).
     #[param(example = 1.0, minimum = 1e-100, maximum = 1e100)]
     pub n: Option<f64>,
@@ -97,9 +97,9 @@ pub struct TrajectoryQueryForm {
     pub format: Option<FormatDto>,
 }
 
-impl TrajectoryQueryForm {
+impl TrajectoryQuery {
     /// The `POST /trajectory` body this query stands for.
-    fn body(&self) -> Result<TrajectoryRequestDto, ApiError> {
+    fn body(&self) -> Result<TrajectoryBody, ApiError> {
         let (state, spring) = state_of_parameters(
             [self.n, self.j, self.h],
             [self.x, self.y, self.z, self.vx, self.vy, self.vz],
@@ -124,7 +124,7 @@ impl TrajectoryQueryForm {
         if self.samples.is_none() {
             return Err(missing("samples"));
         }
-        Ok(TrajectoryRequestDto {
+        Ok(TrajectoryBody {
             state,
             model: self.model,
             method: self.method,
@@ -151,7 +151,7 @@ impl TrajectoryQueryForm {
     get,
     path = "/trajectory", operation_id = "get_trajectory",
     tag = "trajectory",
-    params(TrajectoryQueryForm),
+    params(TrajectoryQuery),
     responses(
         (status = 200, description = "Columnar series (JSON), or CSV with `format=csv` or `Accept: text/csv`", content(
             (TrajectoryResponse = "application/json"),
@@ -165,7 +165,7 @@ impl TrajectoryQueryForm {
 pub async fn trajectory_get(
     State(state): State<AppState>,
     headers: HeaderMap,
-    ApiQuery(query): ApiQuery<TrajectoryQueryForm>,
+    ApiQuery(query): ApiQuery<TrajectoryQuery>,
 ) -> Result<Response, ApiError> {
     let body = query.body()?;
     let answer = Answer::of(query.format, &headers)?;
