@@ -332,3 +332,78 @@ async fn no_error_names_an_empty_field() {
         );
     }
 }
+
+/// `fields` in a query is an array of the enum the body's `fields` uses,
+/// sent comma-separated (`style: form, explode: false`), on `/map` and
+/// `POST /envelopes`.
+#[tokio::test]
+async fn query_fields_are_a_comma_separated_enum_list() {
+    let document: Value =
+        serde_json::from_str(&swinging_spring::http::openapi_json()).expect("document");
+    for (path, method) in [("/map", "get"), ("/envelopes", "post")] {
+        let fields = document["paths"][path][method]["parameters"]
+            .as_array()
+            .expect("parameters")
+            .iter()
+            .find(|p| p["name"] == "fields")
+            .unwrap_or_else(|| panic!("{path}: no `fields`"));
+        assert_eq!(fields["style"], "form", "{path}");
+        assert_eq!(fields["explode"], false, "{path}");
+        assert_eq!(fields["schema"]["type"], "array", "{path}");
+        let items = &fields["schema"]["items"];
+        let items = match items.get("$ref").and_then(Value::as_str) {
+            Some(reference) => document
+                .pointer(reference.trim_start_matches('#'))
+                .expect("resolves"),
+            None => items,
+        };
+        let names = items["enum"].as_array().expect("an enum");
+        assert!(names.len() >= 3, "{path}: {names:?}");
+    }
+    // What the document says is what the service reads.
+    let map = get("/map?n=1&nj=3&nh=3&fields=p,period").await;
+    assert_eq!(map.status, StatusCode::OK, "{}", map.json);
+}
+
+/// Answers are open to new keys: no schema an answer uses says
+/// `additionalProperties: false` (requests stay strict).
+#[tokio::test]
+async fn answer_schemas_are_open_to_new_keys() {
+    let document: Value =
+        serde_json::from_str(&swinging_spring::http::openapi_json()).expect("document");
+    let mut names = Vec::new();
+    fn refs(value: &Value, out: &mut Vec<String>) {
+        match value {
+            Value::Object(map) => {
+                for (key, inner) in map {
+                    match (key.as_str(), inner.as_str()) {
+                        ("$ref", Some(r)) => out.push(r.rsplit('/').next().unwrap_or("").into()),
+                        _ => refs(inner, out),
+                    }
+                }
+            }
+            Value::Array(items) => items.iter().for_each(|v| refs(v, out)),
+            _ => {}
+        }
+    }
+    for item in document["paths"].as_object().expect("paths").values() {
+        for operation in item.as_object().expect("item").values() {
+            refs(&operation["responses"], &mut names);
+        }
+    }
+    let schemas = &document["components"]["schemas"];
+    let mut seen = std::collections::BTreeSet::new();
+    while let Some(name) = names.pop() {
+        if !seen.insert(name.clone()) {
+            continue;
+        }
+        let schema = &schemas[&name];
+        assert_ne!(
+            schema.get("additionalProperties"),
+            Some(&Value::Bool(false)),
+            "{name} is used by an answer and closed to new keys"
+        );
+        refs(schema, &mut names);
+    }
+    assert!(seen.len() >= 15, "only {} answer schemas", seen.len());
+}
