@@ -12,7 +12,8 @@
 #
 #     bash scripts/schema_fuzz.sh      # about 6 minutes (300 s of fuzzing)
 #
-# Makes a venv under target/schemathesis-venv (schemathesis from PyPI).
+# Makes a venv under target/schemathesis-venv (schemathesis from PyPI); the hooks
+# are in scripts/schemathesis_hooks.py.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 venv=target/schemathesis-venv
@@ -27,7 +28,9 @@ target/release/swinging-spring --bind "127.0.0.1:${port}" --log warn >"$log" 2>&
 pid=$!
 trap 'kill "$pid" 2>/dev/null || true' EXIT
 for _ in $(seq 1 60); do curl -fsS "http://127.0.0.1:${port}/healthz" >/dev/null 2>&1 && break; sleep 0.5; done
-"$venv/bin/schemathesis" run "http://127.0.0.1:${port}/openapi.json" \
+# A query parameter drawn as an object is not generated: see the hook's docstring.
+SCHEMATHESIS_HOOKS=schemathesis_hooks PYTHONPATH="$PWD/scripts" \
+  "$venv/bin/schemathesis" run "http://127.0.0.1:${port}/openapi.json" \
   -c "${CHECKS:-not_a_server_error,response_schema_conformance,negative_data_rejection}" \
   -n 100 --max-time 300 --seed 20261213
 if grep -q "ERROR" "$log"; then
