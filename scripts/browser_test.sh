@@ -9,7 +9,8 @@
 # Installs Chromium with apt-get when /usr/bin/chromium is absent (needs root), the npm
 # packages from tests/browser/package-lock.json, builds `cargo build --release`, starts the
 # service on a free loopback port and always stops it on exit.
-# Env: SCREENSHOT, EMBED_SCREENSHOT (where the full-page PNGs go), CHROMIUM (the browser binary).
+# Env: SCREENSHOT, EMBED_SCREENSHOT (where the full-page PNGs go), CHROMIUM (the browser binary),
+# SPRING_BIN (a binary to test instead of building target/release: scripts/service_binary.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -53,9 +54,7 @@ say "npm ci (tests/browser)"
 (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error)
 
 # ---- the service
-say "cargo build --release"
-cargo build --release
-bin=target/release/swinging-spring
+source scripts/service_binary.sh
 
 port="$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')"
 export BASE_URL="http://127.0.0.1:${port}"

@@ -8,16 +8,21 @@
 # container (runc: "error setting rlimit ... operation not permitted").
 #
 #     bash scripts/container_smoke.sh      # needs root for apt-get (podman, runc)
+#
+# Env: SPRING_BIN (the binary to put in the image; it must be statically linked).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if ! command -v podman >/dev/null || [ ! -x /usr/sbin/runc ]; then
   echo "-- installing podman and runc (apt-get)"
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq podman runc >/dev/null
 fi
-echo "-- static binary (crt-static)"
-RUSTFLAGS="-C target-feature=+crt-static" CARGO_TARGET_DIR=target/static \
-  cargo build -q --release --locked --target x86_64-unknown-linux-gnu
-bin=target/static/x86_64-unknown-linux-gnu/release/swinging-spring
+# SPRING_BIN: the static binary .ci/run built already; otherwise built here.
+if [ -n "${SPRING_BIN:-}" ]; then
+  bin="$SPRING_BIN"
+else
+  echo "-- static binary (crt-static)"
+  bin="$(bash scripts/build_static.sh)"
+fi
 if ldd "$bin" 2>&1 | grep -q "=>"; then
   echo "the binary is not statically linked:" >&2
   ldd "$bin" >&2

@@ -28,6 +28,8 @@
 # openapi-spec-validator < 0.9, pinned at 0.9.0 in the other),
 # tests/clients/typescript/node_modules from its package-lock.json (npm ci), and
 # the Rust client's crates from its Cargo.lock (built in target/contract/rust-client).
+# Env: SPRING_BIN (a binary to test instead of building target/release:
+# scripts/service_binary.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 step() { printf '\n== %s ==\n' "$*"; }
@@ -52,11 +54,11 @@ fi
 (cd "$ts" && npm ci --no-audit --no-fund --loglevel=error)
 mkdir -p "$work"
 
-cargo build -q --release
+source scripts/service_binary.sh
 port="$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')"
 base="http://127.0.0.1:${port}"
 log="$work/service.log"
-target/release/swinging-spring --bind "127.0.0.1:${port}" --log warn >"$log" 2>&1 &
+"$bin" --bind "127.0.0.1:${port}" --log warn >"$log" 2>&1 &
 pid=$!
 trap 'kill "$pid" 2>/dev/null || true' EXIT
 for _ in $(seq 1 60); do curl -fsS "$base/healthz" >/dev/null 2>&1 && break; sleep 0.5; done

@@ -18,7 +18,8 @@
 # nginx: the one on PATH, else Debian's `nginx` package unpacked under
 # target/nginx (`apt-get download`, no service started, nothing installed).
 # Chromium and the npm packages as scripts/browser_test.sh sets them up.
-# Env: SPRING_BIN (a binary to test instead of building target/release).
+# Env: SPRING_BIN (a binary to test instead of building target/release:
+# scripts/service_binary.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -61,13 +62,7 @@ if [ ! -d tests/browser/node_modules/playwright-core ]; then
 fi
 
 # ---- the service
-if [ -n "${SPRING_BIN:-}" ]; then
-  bin="$SPRING_BIN" # e.g. an earlier release, to see what a check catches
-else
-  say "cargo build --release"
-  cargo build --release --locked
-  bin=target/release/swinging-spring
-fi
+source scripts/service_binary.sh
 work="$(mktemp -d -t swinging-spring-proxy.XXXXXX)"
 service_port="$(free_port)"
 proxy_port="$(free_port)"

@@ -14,6 +14,8 @@
 #
 # Makes a venv under target/schemathesis-venv (schemathesis from PyPI); the hooks
 # are in scripts/schemathesis_hooks.py.
+# Env: SPRING_BIN (a binary to test instead of building target/release:
+# scripts/service_binary.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 venv=target/schemathesis-venv
@@ -21,10 +23,10 @@ if [ ! -x "$venv/bin/schemathesis" ]; then
   python3 -m venv "$venv"
   "$venv/bin/pip" install -q "schemathesis==4.32.5"
 fi
-cargo build -q --release
+source scripts/service_binary.sh
 port="$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')"
 log="$(mktemp -t swinging-spring-fuzz.XXXXXX.log)"
-target/release/swinging-spring --bind "127.0.0.1:${port}" --log warn >"$log" 2>&1 &
+"$bin" --bind "127.0.0.1:${port}" --log warn >"$log" 2>&1 &
 pid=$!
 trap 'kill "$pid" 2>/dev/null || true' EXIT
 for _ in $(seq 1 60); do curl -fsS "http://127.0.0.1:${port}/healthz" >/dev/null 2>&1 && break; sleep 0.5; done
