@@ -95,7 +95,7 @@ async fn a_trajectory_is_admitted_by_its_predicted_size() {
     use crate::helpers::send_with;
     use axum::body::Body;
     use axum::http::Request;
-    use swinging_spring::http::routes::trajectory::SeriesDto;
+    use swinging_spring::http::routes::trajectory::SeriesOut;
     const MAX_JSON_NUMBER_BYTES: u64 = swinging_spring::http::encode::size::JSON_NUMBER_MAX as u64;
     use swinging_spring::http::Settings;
 
@@ -108,11 +108,11 @@ async fn a_trajectory_is_admitted_by_its_predicted_size() {
     for (state, columns) in [
         (
             r#"{"invariants": {"n": 1, "j": 0.3, "h": 0.05}}"#,
-            SeriesDto::COLUMNS,
+            SeriesOut::COLUMNS,
         ),
         (
             r#"{"pendulum": {"g": 9.81, "length": 1, "x": 0.05, "y": 0, "z": 0.03, "vx": 0, "vy": 0.1, "vz": 0}}"#,
-            SeriesDto::COLUMNS_WITH_BOB,
+            SeriesOut::COLUMNS_WITH_BOB,
         ),
     ] {
         let largest = (MIB - OVERHEAD) / (columns * per_value);

@@ -5,7 +5,7 @@ use crate::http::extract::{ApiJson, ApiQuery};
 use crate::http::openapi::refusals::{JsonBodyRejections, QueryRejections, Unavailable};
 use crate::http::state::AppState;
 use crate::http::wire::physical::{physical_block, PhysicalOut};
-use crate::http::wire::regime::RegimeDto;
+use crate::http::wire::regime::RegimeOut;
 use crate::http::wire::state::{StateBody, StateBodySchema, StateOnSpring, StateQuery};
 use crate::http::wire::InvariantsOut;
 use crate::solver::{Alpha, Envelope};
@@ -28,7 +28,7 @@ pub struct EnvelopeResponse {
     /// Elliptic-function data.
     pub elliptic: EllipticOut,
     /// Where the state sits in the domain (the paper's Fig. QED).
-    pub regime: RegimeDto,
+    pub regime: RegimeOut,
     /// The `α` used for `p_approx`.
     pub alpha: f64,
     /// The envelope in the units of the spring, when one is known (a

@@ -16,7 +16,7 @@ use crate::http::runtime::budget::Reservation;
 use crate::http::runtime::large_response::{respond, Caching, Rendered};
 use crate::http::state::AppState;
 use crate::http::wire::parse_alpha;
-use crate::http::wire::regime::RegimeDto;
+use crate::http::wire::regime::RegimeOut;
 use crate::solver::batch::{self, Batch, Quantity, StateColumns};
 use crate::solver::Alpha;
 use axum::extract::State;
@@ -374,7 +374,7 @@ pub struct EnvelopeColumns {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub k_complete: Option<Vec<Option<f64>>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub regime: Option<Vec<Option<RegimeDto>>>,
+    pub regime: Option<Vec<Option<RegimeOut>>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dgc_rad: Option<Vec<Option<f64>>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -636,7 +636,7 @@ fn table(batch: Batch, fields: &[EnvelopeField]) -> Table {
             }
             batch::Column::Regimes(v) => Values::Labels(
                 v.into_iter()
-                    .map(|r| r.map(|r| RegimeDto::from(r).as_str()))
+                    .map(|r| r.map(|r| RegimeOut::from(r).as_str()))
                     .collect(),
             ),
         };
@@ -848,7 +848,7 @@ mod tests {
             Regime::EllipticParabolic,
             Regime::Pulsating,
         ] {
-            let dto = RegimeDto::from(regime);
+            let dto = RegimeOut::from(regime);
             assert_eq!(serde_json::to_value(dto).expect("json"), dto.as_str());
         }
     }

@@ -6,9 +6,12 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 /// The regime of a state (Fig. QED), each equality to a relative 1e-10.
+// An answer's part (`…Out`); the document keeps its first name, `RegimeDto`,
+// which generated clients use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
-pub enum RegimeDto {
+#[schema(as = RegimeDto)]
+pub enum RegimeOut {
     /// `j = h = 0`: homoclinic orbit, infinite period.
     Homoclinic,
     /// `|j| = n`: conical motion.
@@ -25,31 +28,31 @@ pub enum RegimeDto {
     Pulsating,
 }
 
-impl RegimeDto {
+impl RegimeOut {
     /// The name the JSON answers use.
     pub fn as_str(self) -> &'static str {
         match self {
-            RegimeDto::Homoclinic => "homoclinic",
-            RegimeDto::Conical => "conical",
-            RegimeDto::Cup => "cup",
-            RegimeDto::Cap => "cap",
-            RegimeDto::Planar => "planar",
-            RegimeDto::EllipticParabolic => "elliptic_parabolic",
-            RegimeDto::Pulsating => "pulsating",
+            RegimeOut::Homoclinic => "homoclinic",
+            RegimeOut::Conical => "conical",
+            RegimeOut::Cup => "cup",
+            RegimeOut::Cap => "cap",
+            RegimeOut::Planar => "planar",
+            RegimeOut::EllipticParabolic => "elliptic_parabolic",
+            RegimeOut::Pulsating => "pulsating",
         }
     }
 }
 
-impl From<Regime> for RegimeDto {
+impl From<Regime> for RegimeOut {
     fn from(r: Regime) -> Self {
         match r {
-            Regime::Homoclinic => RegimeDto::Homoclinic,
-            Regime::Conical => RegimeDto::Conical,
-            Regime::Cup => RegimeDto::Cup,
-            Regime::Cap => RegimeDto::Cap,
-            Regime::Planar => RegimeDto::Planar,
-            Regime::EllipticParabolic => RegimeDto::EllipticParabolic,
-            Regime::Pulsating => RegimeDto::Pulsating,
+            Regime::Homoclinic => RegimeOut::Homoclinic,
+            Regime::Conical => RegimeOut::Conical,
+            Regime::Cup => RegimeOut::Cup,
+            Regime::Cap => RegimeOut::Cap,
+            Regime::Planar => RegimeOut::Planar,
+            Regime::EllipticParabolic => RegimeOut::EllipticParabolic,
+            Regime::Pulsating => RegimeOut::Pulsating,
         }
     }
 }

@@ -16,7 +16,7 @@ use crate::http::openapi::refusals::{JsonBodyRejections, Unavailable};
 use crate::http::routes::trajectory::forms::{MethodDto, ModelDto, TrajectoryBodySchema};
 use crate::http::runtime::large_response::{render, Caching, Rendered};
 use crate::http::state::AppState;
-use crate::http::wire::regime::RegimeDto;
+use crate::http::wire::regime::RegimeOut;
 use crate::http::wire::state::{GivenState, StateKeys};
 use crate::http::wire::{present, InvariantsOut, SpringDto};
 use crate::solver::spring::{PendulumParams, PendulumState};
@@ -91,7 +91,7 @@ pub struct TrajectoryResponse {
     /// Number of samples.
     pub samples: usize,
     /// The columns, each of length `samples`.
-    pub series: SeriesDto,
+    pub series: SeriesOut,
 }
 
 /// The envelope of the initial state.
@@ -105,14 +105,17 @@ pub struct EnvelopeSummary {
     /// Exact precession per pulsation, eq. (dphi).
     pub precession_rad: f64,
     /// Where the state sits in the domain (the paper's Fig. QED).
-    pub regime: RegimeDto,
+    pub regime: RegimeOut,
 }
 
 /// Columns of the trajectory. Three-wave columns always; the bob's
 /// (`x` … `lz`) for the cubic and full models and for a three-wave model given
 /// a pendulum state.
+// An answer's part (`…Out`); the document keeps its first name, `SeriesDto`,
+// which generated clients use.
 #[derive(Debug, Clone, Default, Serialize, ToSchema)]
-pub struct SeriesDto {
+#[schema(as = SeriesDto)]
+pub struct SeriesOut {
     /// Time.
     pub t: Vec<f64>,
     /// `Re A`.
@@ -165,14 +168,14 @@ pub struct SeriesDto {
     pub lz: Option<Vec<f64>>,
 }
 
-impl SeriesDto {
+impl SeriesOut {
     /// Columns of a series without a bob.
     pub const COLUMNS: u64 = 13;
     /// Columns of a series with the bob's `x … vz`, `energy`, `lz`.
     pub const COLUMNS_WITH_BOB: u64 = 21;
 }
 
-/// The series of a trajectory as a table: the columns of [`SeriesDto`], in
+/// The series of a trajectory as a table: the columns of [`SeriesOut`], in
 /// its order and with its names, from which both the JSON and the CSV
 /// answers are written.
 fn series_table(t: &Trajectory) -> Table {
@@ -475,9 +478,9 @@ pub(super) async fn series_response(
 fn predicted_bytes(request: &TrajectoryRequest, limits: &Limits) -> u64 {
     let samples = request.times.sample_count().min(limits.max_samples);
     let columns = if matches!(request.state, InitialState::Pendulum(_)) {
-        SeriesDto::COLUMNS_WITH_BOB
+        SeriesOut::COLUMNS_WITH_BOB
     } else {
-        SeriesDto::COLUMNS
+        SeriesOut::COLUMNS
     };
     samples * columns * (size::JSON_NUMBER_MAX as u64 + 2 * size::F64 as u64)
 }
@@ -498,13 +501,13 @@ mod tests {
         for (state, expected) in [
             (
                 InitialState::Invariants(Invariants::new(1.0, 0.3, 0.05).expect("invariants")),
-                SeriesDto::COLUMNS,
+                SeriesOut::COLUMNS,
             ),
             (
                 InitialState::Pendulum(
                     PendulumState::new(spring, [0.02, 0.0, 0.01, 0.0, 0.01, 0.0]).expect("bob"),
                 ),
-                SeriesDto::COLUMNS_WITH_BOB,
+                SeriesOut::COLUMNS_WITH_BOB,
             ),
         ] {
             let request = TrajectoryRequest {
