@@ -52,7 +52,7 @@ fn main() -> std::process::ExitCode {
 
 fn serve(config: swinging_spring::config::Config) -> std::process::ExitCode {
     let logging = swinging_spring::telemetry::init(config.log_format, &config.log);
-    swinging_spring::http::middleware::metrics::report_dropped_log_lines(
+    swinging_spring::http::internals::report_dropped_log_lines(
         swinging_spring::telemetry::dropped_log_lines,
     );
     let code = run(config);

@@ -5,8 +5,8 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use swinging_spring::http::routes::envelopes::decode_states;
-use swinging_spring::http::encode::media::Encoding;
+use swinging_spring::http::internals::decode_states;
+use swinging_spring::http::internals::Encoding;
 
 fuzz_target!(|data: &[u8]| {
     if let Err(e) = decode_states(Encoding::Json, data) {

@@ -7,14 +7,14 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use swinging_spring::http::wire::StateQuery;
-use swinging_spring::http::routes::envelopes::EnvelopesQuery;
-use swinging_spring::http::error::ApiError;
-use swinging_spring::http::extract::parse_query;
-use swinging_spring::http::routes::inverse::InverseQuery;
-use swinging_spring::http::routes::map::MapQuery;
-use swinging_spring::http::routes::plot::{PlotMapQuery, PlotStateQuery};
-use swinging_spring::http::routes::trajectory::query::TrajectoryQuery;
+use swinging_spring::http::internals::StateQuery;
+use swinging_spring::http::internals::EnvelopesQuery;
+use swinging_spring::http::internals::ApiError;
+use swinging_spring::http::internals::parse_query;
+use swinging_spring::http::internals::InverseQuery;
+use swinging_spring::http::internals::MapQuery;
+use swinging_spring::http::internals::{PlotMapQuery, PlotStateQuery};
+use swinging_spring::http::internals::TrajectoryQuery;
 
 fn four_hundred<T>(result: Result<T, ApiError>) -> Option<T> {
     match result {

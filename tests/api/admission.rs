@@ -15,8 +15,9 @@ use std::future::Future;
 use std::pin::Pin;
 use std::sync::mpsc;
 use std::task::Poll;
-use swinging_spring::http::error::{ApiError, ErrorCode};
-use swinging_spring::http::runtime::solver_pool::SolverPool;
+use swinging_spring::http::internals::ApiError;
+use swinging_spring::http::internals::SolverPool;
+use swinging_spring::http::ErrorCode;
 use swinging_spring::http::{app, AppState, Settings};
 use tower::ServiceExt;
 

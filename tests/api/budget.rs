@@ -5,8 +5,8 @@
 //! `overloaded` with `Retry-After: 1`.
 
 use axum::http::StatusCode;
-use swinging_spring::http::error::ErrorCode;
-use swinging_spring::http::runtime::budget::ResponseBudget;
+use swinging_spring::http::internals::ResponseBudget;
+use swinging_spring::http::ErrorCode;
 
 const KIB: u64 = 1024;
 const MIB: u64 = 1024 * KIB;
@@ -95,8 +95,8 @@ async fn a_trajectory_is_admitted_by_its_predicted_size() {
     use crate::helpers::send_with;
     use axum::body::Body;
     use axum::http::Request;
-    use swinging_spring::http::routes::trajectory::SeriesOut;
-    const MAX_JSON_NUMBER_BYTES: u64 = swinging_spring::http::encode::size::JSON_NUMBER_MAX as u64;
+    use swinging_spring::http::internals::SeriesOut;
+    const MAX_JSON_NUMBER_BYTES: u64 = swinging_spring::http::internals::JSON_NUMBER_MAX as u64;
     use swinging_spring::http::Settings;
 
     let settings = Settings {
@@ -148,7 +148,7 @@ async fn a_map_is_admitted_by_its_predicted_size() {
     use crate::helpers::send_with;
     use axum::body::Body;
     use axum::http::Request;
-    const MAX_JSON_NUMBER_BYTES: u64 = swinging_spring::http::encode::size::JSON_NUMBER_MAX as u64;
+    const MAX_JSON_NUMBER_BYTES: u64 = swinging_spring::http::internals::JSON_NUMBER_MAX as u64;
     use swinging_spring::http::Settings;
 
     let settings = Settings {

@@ -7,7 +7,8 @@ use axum::body::Body;
 use axum::http::{header, Response, StatusCode};
 use http_body_util::BodyExt;
 use serde_json::Value;
-use swinging_spring::http::error::{json_error_bodies, ApiError, ErrorCode};
+use swinging_spring::http::internals::{json_error_bodies, ApiError};
+use swinging_spring::http::ErrorCode;
 
 /// Every framework status, the code it is answered with, and the status sent.
 const FRAMEWORK_STATUSES: [(StatusCode, ErrorCode); 14] = [

@@ -437,7 +437,8 @@ async fn a_bob_out_of_range_names_no_field_and_its_message_names_the_inputs() {
 /// field, and a query form's parameter is the last part of the body's path.
 #[test]
 fn an_error_field_is_never_the_empty_name() {
-    use swinging_spring::http::error::{ApiError, ErrorCode, Field};
+    use swinging_spring::http::internals::{ApiError, Field};
+    use swinging_spring::http::ErrorCode;
     assert_eq!(Field::new(""), None);
     assert_eq!(Field::new("h").as_deref(), Some("h"));
     let named = ApiError::new(ErrorCode::OutOfRange, "m")

@@ -88,7 +88,7 @@ fn no_module_imports_through_the_layer_s_root() {
     // names are also modules: `crate::http::openapi::refusals` is a module
     // path, `crate::http::openapi()` the re-export); and `super::` from a
     // file beside mod.rs.
-    let types = ["AppState", "Settings"];
+    let types = ["AppState", "ErrorCode", "Settings"];
     let functions = ["app", "openapi", "openapi_json"];
     let mut breaches = Vec::new();
     for path in sources(Path::new(HTTP)) {

@@ -11,7 +11,7 @@ async fn fetch(uri: &str) -> (String, axum::http::HeaderMap, String) {
 
 /// The versioned path of a web file (`/embed/v/{version}/{name}`).
 fn versioned(name: &str) -> String {
-    swinging_spring::http::routes::page::versioned_path(name)
+    swinging_spring::http::internals::versioned_path(name)
 }
 
 #[tokio::test]
@@ -102,7 +102,7 @@ async fn modules() -> Vec<(String, String)> {
 async fn the_page_is_built_from_the_element_s_modules() {
     let modules = modules().await;
     let paths: Vec<&str> = modules.iter().map(|(p, _)| p.as_str()).collect();
-    for (name, _) in swinging_spring::http::routes::page::EMBED_MODULES {
+    for (name, _) in swinging_spring::http::internals::EMBED_MODULES {
         let path = versioned(name);
         assert!(
             paths.contains(&path.as_str()),
@@ -154,7 +154,7 @@ async fn the_scripts_call_only_documented_endpoints() {
 async fn the_element_s_modules_answer_cross_origin_requests() {
     use axum::body::Body;
     use axum::http::Request;
-    let paths = swinging_spring::http::routes::page::EMBED_MODULES
+    let paths = swinging_spring::http::internals::EMBED_MODULES
         .iter()
         .flat_map(|(name, _)| [format!("/embed/{name}"), versioned(name)]);
     for path in paths {
@@ -191,7 +191,7 @@ async fn the_element_s_modules_answer_cross_origin_requests() {
 #[tokio::test]
 async fn versioned_files_are_immutable_and_loaders_short_lived() {
     use crate::helpers::get;
-    for (name, text) in swinging_spring::http::routes::page::EMBED_MODULES {
+    for (name, text) in swinging_spring::http::internals::EMBED_MODULES {
         let file = get(&versioned(name)).await;
         assert_eq!(file.status, 200, "{name}");
         assert_eq!(
@@ -201,7 +201,7 @@ async fn versioned_files_are_immutable_and_loaders_short_lived() {
         assert_eq!(file.text, text, "{name}");
         let (headers, loader) = get_text(&format!("/embed/{name}")).await;
         assert_eq!(headers["cache-control"], "public, max-age=60", "{name}");
-        let version = swinging_spring::http::routes::page::web_version();
+        let version = swinging_spring::http::internals::web_version();
         assert!(
             loader.contains(&format!("export * from \"./v/{version}/{name}\";")),
             "{name}: {loader}"

@@ -18,9 +18,9 @@ use mutate::{Mutator, Rng};
 use seeds::{arrow_seeds, json_seeds, valid_stream, INVARIANTS};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
-use swinging_spring::http::encode::media::Encoding;
-use swinging_spring::http::error::ApiError;
-use swinging_spring::http::routes::envelopes::decode_states;
+use swinging_spring::http::internals::decode_states;
+use swinging_spring::http::internals::ApiError;
+use swinging_spring::http::internals::Encoding;
 
 #[global_allocator]
 static ALLOCATOR: counting::Counting = counting::Counting;

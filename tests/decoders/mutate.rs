@@ -4,7 +4,7 @@
 
 #![allow(dead_code)] // each test binary that includes it uses a part of it
 
-use swinging_spring::http::encode::media::Encoding;
+use swinging_spring::http::internals::Encoding;
 
 /// splitmix64: a small seeded generator, so that every run tries the same cases.
 pub struct Rng(u64);

@@ -11,7 +11,7 @@ mod seeds;
 
 use crate::support::Service;
 use mutate::{Mutator, Rng};
-use swinging_spring::http::encode::media::Encoding;
+use swinging_spring::http::internals::Encoding;
 
 const CASES: usize = 3_000;
 const PEAK_RSS_LIMIT_KIB: u64 = 150 * 1024;

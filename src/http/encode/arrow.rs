@@ -21,6 +21,10 @@ use std::sync::Arc;
 /// An Apache Arrow IPC stream (`application/vnd.apache.arrow.stream`).
 #[derive(Debug, Clone, utoipa::ToSchema)]
 #[schema(value_type = String, format = Binary)]
+#[allow(
+    dead_code,
+    reason = "a schema for the document: utoipa reads its shape, no answer is built from it"
+)]
 pub struct ArrowStream(pub Vec<u8>);
 
 /// The table as an Arrow IPC stream: one record batch, numbers as nullable

@@ -34,11 +34,6 @@ impl Values {
         }
     }
 
-    /// Whether the column has no rows.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
     /// Bytes the column's JSON text takes at most.
     fn json_bytes(&self) -> usize {
         match self {

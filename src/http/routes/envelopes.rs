@@ -313,7 +313,11 @@ pub struct EnvelopesFromAmplitudes {
 #[derive(Debug, Clone, Serialize, ToSchema)]
 #[serde(untagged)]
 #[schema(as = EnvelopesRequest)]
-pub enum EnvelopesRequestForms {
+#[allow(
+    dead_code,
+    reason = "the document's twin of the body: utoipa reads its shape, the body is read by its own parser"
+)]
+pub enum EnvelopesBodySchema {
     /// Invariant columns.
     Invariants(EnvelopesFromInvariants),
     /// Amplitude columns.
@@ -736,7 +740,7 @@ fn json_answer(table: &Table, fields: &[EnvelopeField]) -> Vec<u8> {
     tag = "envelope",
     params(EnvelopesQuery),
     request_body(content(
-        (EnvelopesRequestForms = "application/json"),
+        (EnvelopesBodySchema = "application/json"),
         (ArrowStream = "application/vnd.apache.arrow.stream"),
     )),
     responses(
@@ -856,27 +860,23 @@ mod tests {
     #[test]
     fn every_alternative_reads_as_the_request_the_service_parses() {
         let bodies = [
-            serde_json::to_vec(&EnvelopesRequestForms::Invariants(
-                EnvelopesFromInvariants {
-                    n: vec![Some(1.0), None],
-                    j: vec![Some(0.3), Some(0.1)],
-                    h: vec![Some(0.05), Some(0.0)],
-                    alpha: Some(0.5),
-                    fields: Some(vec![EnvelopeField::P]),
-                },
-            )),
-            serde_json::to_vec(&EnvelopesRequestForms::Amplitudes(
-                EnvelopesFromAmplitudes {
-                    a_re: vec![Some(0.6)],
-                    a_im: vec![Some(0.0)],
-                    b_re: vec![Some(0.3)],
-                    b_im: vec![Some(0.1)],
-                    c_re: vec![Some(0.2)],
-                    c_im: vec![Some(-0.1)],
-                    alpha: None,
-                    fields: None,
-                },
-            )),
+            serde_json::to_vec(&EnvelopesBodySchema::Invariants(EnvelopesFromInvariants {
+                n: vec![Some(1.0), None],
+                j: vec![Some(0.3), Some(0.1)],
+                h: vec![Some(0.05), Some(0.0)],
+                alpha: Some(0.5),
+                fields: Some(vec![EnvelopeField::P]),
+            })),
+            serde_json::to_vec(&EnvelopesBodySchema::Amplitudes(EnvelopesFromAmplitudes {
+                a_re: vec![Some(0.6)],
+                a_im: vec![Some(0.0)],
+                b_re: vec![Some(0.3)],
+                b_im: vec![Some(0.1)],
+                c_re: vec![Some(0.2)],
+                c_im: vec![Some(-0.1)],
+                alpha: None,
+                fields: None,
+            })),
         ];
         for body in bodies {
             let body = body.expect("serialise");

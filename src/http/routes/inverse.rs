@@ -67,6 +67,10 @@ pub struct InverseBody {
 #[derive(Debug, Clone, Serialize, ToSchema)]
 #[serde(untagged)]
 #[schema(as = InverseRequest)]
+#[allow(
+    dead_code,
+    reason = "the document's twin of the body: utoipa reads its shape, the body is read by its own parser"
+)]
 pub enum InverseBodySchema {
     /// Precession in degrees.
     Degrees(InverseInDegrees),

@@ -141,6 +141,10 @@ pub struct StateBody {
 #[derive(Debug, Clone, Serialize, ToSchema)]
 #[serde(untagged)]
 #[schema(as = StateRequest)]
+#[allow(
+    dead_code,
+    reason = "the document's twin of the body: utoipa reads its shape, the body is read by its own parser"
+)]
 pub enum StateBodySchema {
     /// The state as invariants.
     Invariants(StateFromInvariants),

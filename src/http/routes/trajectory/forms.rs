@@ -40,7 +40,11 @@ pub enum MethodDto {
 #[derive(Debug, Clone, Serialize, ToSchema)]
 #[serde(untagged)]
 #[schema(as = TrajectoryStateDto)]
-pub enum TrajectoryStateForms {
+#[allow(
+    dead_code,
+    reason = "the document's twin of the body: utoipa reads its shape, the body is read by its own parser"
+)]
+pub enum TrajectoryStateSchema {
     /// By invariants.
     Invariants(InitialInvariants),
     /// By three-wave amplitudes.
@@ -79,6 +83,10 @@ pub struct InitialPendulum {
 #[derive(Debug, Clone, Serialize, ToSchema)]
 #[serde(untagged)]
 #[schema(as = TrajectoryRequestDto)]
+#[allow(
+    dead_code,
+    reason = "the document's twin of the body: utoipa reads its shape, the body is read by its own parser"
+)]
 pub enum TrajectoryBodySchema {
     /// At explicit times.
     AtTimes(TrajectoryAtTimes),
@@ -93,7 +101,7 @@ pub enum TrajectoryBodySchema {
 #[serde(deny_unknown_fields)]
 pub struct TrajectoryAtTimes {
     /// Initial state.
-    pub state: TrajectoryStateForms,
+    pub state: TrajectoryStateSchema,
     /// Model; default `three_wave`.
     #[serde(default)]
     pub model: Option<ModelDto>,
@@ -114,7 +122,7 @@ pub struct TrajectoryAtTimes {
 #[serde(deny_unknown_fields)]
 pub struct TrajectoryUntilTime {
     /// Initial state.
-    pub state: TrajectoryStateForms,
+    pub state: TrajectoryStateSchema,
     /// Model; default `three_wave`.
     #[serde(default)]
     pub model: Option<ModelDto>,
@@ -142,7 +150,7 @@ pub struct TrajectoryUntilTime {
 #[serde(deny_unknown_fields)]
 pub struct TrajectoryOverPeriods {
     /// Initial state.
-    pub state: TrajectoryStateForms,
+    pub state: TrajectoryStateSchema,
     /// Model; default `three_wave`.
     #[serde(default)]
     pub model: Option<ModelDto>,

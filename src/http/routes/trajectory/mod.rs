@@ -548,17 +548,17 @@ mod tests {
     #[test]
     fn every_alternative_reads_as_the_request_the_service_parses() {
         let states = [
-            TrajectoryStateForms::Invariants(InitialInvariants {
+            TrajectoryStateSchema::Invariants(InitialInvariants {
                 invariants: invariants(),
             }),
-            TrajectoryStateForms::Amplitudes(InitialAmplitudes {
+            TrajectoryStateSchema::Amplitudes(InitialAmplitudes {
                 amplitudes: AmplitudesDto {
                     a: crate::http::wire::ComplexDto { re: 0.6, im: 0.0 },
                     b: crate::http::wire::ComplexDto { re: 0.3, im: 0.1 },
                     c: crate::http::wire::ComplexDto { re: 0.2, im: -0.1 },
                 },
             }),
-            TrajectoryStateForms::Pendulum(InitialPendulum {
+            TrajectoryStateSchema::Pendulum(InitialPendulum {
                 pendulum: pendulum(),
             }),
         ];
