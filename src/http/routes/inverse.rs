@@ -248,7 +248,7 @@ pub struct InverseQuery {
 
 impl InverseQuery {
     /// The `POST /inverse` body this query stands for.
-    fn body(&self) -> Result<InverseBody, ApiError> {
+    pub fn body(&self) -> Result<InverseBody, ApiError> {
         match (self.precession_deg, self.precession_rad) {
             (None, None) => {
                 return Err(ApiError::new(

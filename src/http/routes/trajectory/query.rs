@@ -99,7 +99,7 @@ pub struct TrajectoryQuery {
 
 impl TrajectoryQuery {
     /// The `POST /trajectory` body this query stands for.
-    fn body(&self) -> Result<TrajectoryBody, ApiError> {
+    pub fn body(&self) -> Result<TrajectoryBody, ApiError> {
         let (state, spring) = state_of_parameters(
             [self.n, self.j, self.h],
             [self.x, self.y, self.z, self.vx, self.vy, self.vz],
