@@ -2,7 +2,12 @@
 //! `Content-Type`, and which encodings each kind of answer is offered in.
 //! How a request chooses one is [`crate::http::extract::negotiate`].
 
+use crate::http::encode::csv;
+use crate::http::encode::table::Table;
+use crate::http::error::ApiError;
 use axum::http::HeaderValue;
+use serde::Deserialize;
+use utoipa::ToSchema;
 
 /// The Arrow IPC stream format's registered media type.
 pub const ARROW_STREAM: &str = "application/vnd.apache.arrow.stream";
@@ -56,8 +61,14 @@ impl Media for Encoding {
     }
 }
 
-/// An encoding of a trajectory's series (`/trajectory`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// An encoding of a trajectory's series (`/trajectory`). Its snake-case name
+/// is the value of the `format` query parameter; every answer of
+/// `TrajectoryResponse` in the document is offered in each encoding of
+/// [`SeriesEncoding::ALL`] (`openapi::conventions`), so a new encoding is a
+/// variant here and its writer in [`SeriesEncoding::encode`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+#[schema(description = "Output format.")]
 pub enum SeriesEncoding {
     /// `application/json`: the series' columns and the envelope.
     Json,
@@ -68,6 +79,20 @@ pub enum SeriesEncoding {
 impl SeriesEncoding {
     /// Every series encoding, JSON first (the default).
     pub const ALL: &'static [SeriesEncoding] = &[SeriesEncoding::Json, SeriesEncoding::Csv];
+
+    /// `series` in this encoding. JSON is the answer's own shape (the series
+    /// beside the envelope), which `json` writes; every other encoding is of
+    /// the table alone.
+    pub fn encode(
+        self,
+        series: &Table,
+        json: impl FnOnce(&Table) -> Result<Vec<u8>, ApiError>,
+    ) -> Result<Vec<u8>, ApiError> {
+        match self {
+            SeriesEncoding::Json => json(series),
+            SeriesEncoding::Csv => csv::encode(series).map_err(ApiError::internal),
+        }
+    }
 }
 
 impl Media for SeriesEncoding {

@@ -11,7 +11,13 @@
 //! names `accept` only where a handler negotiates the representation by
 //! `Accept` ([`NEGOTIATED_BY_ACCEPT`]), `accept-encoding` wherever the body
 //! may be compressed, and `origin` with a list of CORS origins.
+//!
+//! And the encodings of a trajectory: every 200 whose JSON is a
+//! `TrajectoryResponse` is offered in each encoding of `SeriesEncoding::ALL`
+//! (`encode/media.rs`), the others as text, so the operations list them from
+//! one place.
 
+use crate::http::encode::media::{Media, SeriesEncoding};
 use crate::http::settings::DEFAULT_CACHE_MAX_AGE_S;
 use utoipa::openapi::content::ContentBuilder;
 use utoipa::openapi::header::Header;
@@ -57,6 +63,39 @@ fn required_header(pattern: &str, description: &str) -> Header {
 }
 
 /// Whether the operation's 200 may be cached: a GET, not a probe.
+/// The schema of a trajectory answer's JSON (`routes/trajectory/`).
+const SERIES_ANSWER: &str = "#/components/schemas/TrajectoryResponse";
+
+/// A 200 whose JSON is a [`SERIES_ANSWER`] gets every other
+/// [`SeriesEncoding`] as a text content.
+fn offer_series_encodings(operation: &mut Operation) {
+    let Some(RefOr::T(ok)) = operation.responses.responses.get_mut("200") else {
+        return;
+    };
+    let is_series = ok.content.get("application/json").is_some_and(|json| {
+        matches!(json, RefOr::T(json)
+            if matches!(&json.schema, Some(RefOr::Ref(r)) if r.ref_location == SERIES_ANSWER))
+    });
+    if !is_series {
+        return;
+    }
+    for encoding in SeriesEncoding::ALL {
+        ok.content
+            .entry(encoding.essence().to_owned())
+            .or_insert_with(|| {
+                RefOr::T(
+                    ContentBuilder::new()
+                        .schema(Some(
+                            ObjectBuilder::new()
+                                .schema_type(SchemaType::Type(Type::String))
+                                .build(),
+                        ))
+                        .build(),
+                )
+            });
+    }
+}
+
 fn cacheable(operation: &Operation) -> bool {
     !operation
         .tags
@@ -183,6 +222,7 @@ impl utoipa::Modify for ResponseConventions {
                 .into_iter()
                 .flatten()
             {
+                offer_series_encodings(operation);
                 let responses = &mut operation.responses.responses;
                 responses
                     .entry("default".to_owned())

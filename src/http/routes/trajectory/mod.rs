@@ -4,7 +4,6 @@
 pub mod forms;
 pub mod query;
 
-use crate::http::encode::csv;
 use crate::http::encode::media::{Media, SeriesEncoding};
 use crate::http::encode::size;
 use crate::http::encode::table::{Column, Table, Values};
@@ -56,16 +55,6 @@ pub struct TrajectoryBody {
     pub spring: Option<SpringDto>,
 }
 
-/// Output format.
-#[derive(Debug, Clone, Copy, Deserialize, ToSchema, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum FormatDto {
-    /// Columnar JSON (default).
-    Json,
-    /// CSV with a header row (same columns).
-    Csv,
-}
-
 /// Query parameters of `POST /trajectory`.
 #[derive(Debug, Clone, Copy, Deserialize, IntoParams)]
 #[serde(deny_unknown_fields)]
@@ -74,7 +63,7 @@ pub struct FormatQuery {
     /// `csv` for CSV, `json` for JSON, whatever `Accept` says; without it,
     /// `Accept` chooses (with its `q` values; JSON by default).
     #[param(inline)]
-    pub format: Option<FormatDto>,
+    pub format: Option<SeriesEncoding>,
 }
 
 /// A trajectory.
@@ -327,7 +316,6 @@ impl TrajectoryBody {
     responses(
         (status = 200, description = "Columnar series (JSON), or CSV with `Accept: text/csv` or `?format=csv`", content(
             (TrajectoryResponse = "application/json"),
-            (String = "text/csv"),
         )),
         (status = 422, description = "Invalid state, times or limits", body = ErrorBody),
         JsonBodyRejections,
@@ -381,10 +369,12 @@ pub(super) struct Answer {
 impl Answer {
     /// The encoding `format` names, or else the one `Accept` prefers (JSON
     /// without either; 406 when `Accept` allows neither JSON nor CSV).
-    pub(super) fn of(format: Option<FormatDto>, headers: &HeaderMap) -> Result<Answer, ApiError> {
+    pub(super) fn of(
+        format: Option<SeriesEncoding>,
+        headers: &HeaderMap,
+    ) -> Result<Answer, ApiError> {
         Ok(match format {
-            Some(FormatDto::Json) => Answer::always(SeriesEncoding::Json),
-            Some(FormatDto::Csv) => Answer::always(SeriesEncoding::Csv),
+            Some(encoding) => Answer::always(encoding),
             None => Answer {
                 encoding: answer_encoding(headers, SeriesEncoding::ALL)?,
                 by_accept: true,
@@ -453,10 +443,7 @@ pub(super) async fn series_response(
             drop(trajectory);
             // Rendered here, on the blocking pool: a large body takes tens of
             // milliseconds, too long for an async worker.
-            let bytes = match encoding {
-                SeriesEncoding::Csv => csv::encode(&series).map_err(ApiError::internal)?,
-                SeriesEncoding::Json => trajectory_json(&head, &series)?,
-            };
+            let bytes = encoding.encode(&series, |series| trajectory_json(&head, series))?;
             Ok(Rendered {
                 bytes,
                 content_type: encoding.content_type(),

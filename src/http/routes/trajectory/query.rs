@@ -4,13 +4,14 @@
 //! `POST /trajectory` it stands for, and answered by the same code; errors
 //! name the query's parameters.
 
+use crate::http::encode::media::SeriesEncoding;
 use crate::http::error::code::ErrorCode;
 use crate::http::error::{ApiError, ErrorBody};
 use crate::http::extract::ApiQuery;
 use crate::http::openapi::refusals::{QueryRejections, Unavailable};
 use crate::http::routes::trajectory::forms::{MethodDto, ModelDto};
 use crate::http::routes::trajectory::{
-    series_response, Answer, FormatDto, TrajectoryBody, TrajectoryResponse,
+    series_response, Answer, TrajectoryBody, TrajectoryResponse,
 };
 use crate::http::state::AppState;
 use crate::http::wire::missing;
@@ -94,7 +95,7 @@ pub struct TrajectoryQuery {
     /// `Accept` chooses (with its `q` values; JSON by default), and the
     /// answer has `Vary: accept`.
     #[param(inline)]
-    pub format: Option<FormatDto>,
+    pub format: Option<SeriesEncoding>,
 }
 
 impl TrajectoryQuery {
@@ -155,7 +156,6 @@ impl TrajectoryQuery {
     responses(
         (status = 200, description = "Columnar series (JSON), or CSV with `format=csv` or `Accept: text/csv`", content(
             (TrajectoryResponse = "application/json"),
-            (String = "text/csv"),
         )),
         (status = 422, description = "Invalid state, times or limits", body = ErrorBody),
         QueryRejections,
