@@ -40,13 +40,16 @@ pub fn openapi() -> utoipa::openapi::OpenApi {
 }
 
 /// Where the document states the sample limit of a trajectory: a schema's
-/// property, its `maximum` (a number) or `maxItems` (an array); and the
-/// `samples` parameter of `GET /trajectory`.
+/// property, its `maximum` (a number) or `maxItems` (an array); and every
+/// query parameter called [`SAMPLES_PARAMETER`], whichever GET form has it.
 const SAMPLE_LIMITS: [(&str, &str); 3] = [
     ("TrajectoryAtTimes", "times"),
     ("TrajectoryUntilTime", "samples"),
     ("TrajectoryOverPeriods", "samples"),
 ];
+
+/// The query parameter of a trajectory's GET forms that counts samples.
+const SAMPLES_PARAMETER: &str = "samples";
 
 /// Set the limit a schema states to `limit`: its `maximum` (a number),
 /// its `maxItems` (an array). Whether it stated one.
@@ -84,18 +87,18 @@ pub fn with_settings(
             }
         }
     }
-    let get = document
+    let operations = document
         .paths
         .paths
-        .get_mut("/trajectory")
-        .and_then(|item| item.get.as_mut());
-    for parameter in get
-        .and_then(|operation| operation.parameters.as_mut())
-        .into_iter()
+        .values_mut()
+        .flat_map(|item| [item.get.as_mut(), item.post.as_mut()])
+        .flatten();
+    for parameter in operations
+        .filter_map(|operation| operation.parameters.as_mut())
         .flatten()
     {
         if let utoipa::openapi::RefOr::T(parameter) = parameter {
-            if parameter.name == "samples" {
+            if parameter.name == SAMPLES_PARAMETER {
                 if let Some(schema) = parameter.schema.as_mut() {
                     set_limit(schema, limit);
                 }
@@ -126,13 +129,15 @@ mod tests {
                 p.get("maximum").or(p.get("maxItems")).cloned()
             })
             .collect();
-        let samples = value["paths"]["/trajectory"]["get"]["parameters"]
-            .as_array()
-            .expect("parameters")
-            .iter()
-            .find(|p| p["name"] == "samples")
-            .expect("samples");
-        found.push(samples["schema"].get("maximum").cloned());
+        let parameters = value["paths"]
+            .as_object()
+            .expect("paths")
+            .values()
+            .flat_map(|item| item.as_object().expect("item").values())
+            .filter_map(|operation| operation["parameters"].as_array())
+            .flatten()
+            .filter(|p| p["name"] == SAMPLES_PARAMETER);
+        found.extend(parameters.map(|p| p["schema"].get("maximum").cloned()));
         found
     }
 
@@ -145,6 +150,7 @@ mod tests {
             ..Settings::default()
         };
         let served = with_settings(openapi(), &settings);
+        // The three schemas' keys and `GET /trajectory`'s parameter.
         assert_eq!(limits(&served), vec![Some(serde_json::json!(5)); 4]);
         let default = Settings::default().max_samples;
         assert_eq!(

@@ -382,8 +382,9 @@ impl Answer {
         })
     }
 
-    /// Always `encoding`, whatever `Accept` says.
-    fn always(encoding: SeriesEncoding) -> Answer {
+    /// Always `encoding`, whatever `Accept` says (an operation of one media
+    /// type, such as `POST /trajectory.csv`).
+    pub(super) fn always(encoding: SeriesEncoding) -> Answer {
         Answer {
             encoding,
             by_accept: false,
