@@ -1,10 +1,10 @@
 //! Process configuration: command-line flags, each with an environment twin.
 //! Their defaults are the constants of the layers that use them
-//! ([`settings`], [`Limits::DEFAULT`], [`ServeSettings::DEFAULT`]); the flags
-//! become those layers' plain settings values here.
+//! ([`ServeSettings::DEFAULT`] here; the HTTP layer's flags are its own,
+//! [`SettingsFlags`] in `http/settings.rs`); the flags become those layers'
+//! plain settings values here.
 
-use crate::http::settings::{self, Settings};
-use crate::solver::trajectory::Limits;
+use crate::http::settings::{Settings, SettingsFlags};
 use crate::startup::{ConnectionLimits, ServeSettings};
 pub use crate::telemetry::LogFormat;
 use clap::{Parser, Subcommand};
@@ -53,64 +53,12 @@ pub struct Config {
     /// Log filter (tracing-subscriber `EnvFilter` syntax); `RUST_LOG` overrides it.
     #[arg(long, env = "SPRING_LOG", default_value = "info")]
     pub log: String,
-    /// Maximum number of solver computations running at once on the blocking pool.
-    #[arg(long, env = "SPRING_MAX_CONCURRENT_SOLVES", default_value_t = settings::DEFAULT_SOLVER_SLOTS, value_parser = clap::value_parser!(u32).range(1..=4096))]
-    pub max_concurrent_solves: u32,
-    /// Requests that may wait for a solver slot when all are busy; more are
-    /// refused at once (503 `overloaded`, `Retry-After: 1`).
-    #[arg(long, env = "SPRING_MAX_QUEUED_SOLVES", default_value_t = settings::DEFAULT_SOLVER_QUEUE, value_parser = clap::value_parser!(u32).range(0..=100_000))]
-    pub max_queued_solves: u32,
     /// Threads of tokio's blocking pool.
     #[arg(long, env = "SPRING_MAX_BLOCKING_THREADS", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=4096))]
     pub max_blocking_threads: u32,
-    /// Largest accepted request body, in bytes (larger: 413).
-    #[arg(long, env = "SPRING_BODY_LIMIT", default_value_t = settings::DEFAULT_BODY_LIMIT)]
-    pub body_limit: usize,
-    /// Most states of one `POST /envelopes` (more: 422).
-    #[arg(long, env = "SPRING_MAX_BATCH_STATES", default_value_t = settings::DEFAULT_MAX_BATCH_STATES, value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
-    pub max_batch_states: u64,
-    /// Largest body of `POST /envelopes`, in bytes (larger: 413).
-    #[arg(long, env = "SPRING_BATCH_BODY_LIMIT", default_value_t = settings::DEFAULT_BATCH_BODY_LIMIT)]
-    pub batch_body_limit: usize,
-    /// Time limit of a request, in milliseconds (exceeded: 503).
-    #[arg(long, env = "SPRING_REQUEST_TIMEOUT_MS", default_value_t = settings::DEFAULT_REQUEST_TIMEOUT_MS, value_parser = clap::value_parser!(u64).range(1..))]
-    pub request_timeout_ms: u64,
-    /// Origins allowed by CORS: `*` for any, or a comma-separated list.
-    #[arg(long, env = "SPRING_CORS_ORIGINS", default_value = settings::DEFAULT_CORS_ORIGINS)]
-    pub cors_origins: String,
-    /// Also allow cross-origin POST (JSON bodies), not only GET/HEAD.
-    #[arg(long, env = "SPRING_CORS_ALLOW_POST", default_value_t = false)]
-    pub cors_allow_post: bool,
-    /// Most samples of one trajectory request.
-    #[arg(long, env = "SPRING_MAX_SAMPLES", default_value_t = Limits::DEFAULT.max_samples, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
-    pub max_samples: u64,
-    /// Longest three-wave trajectory, in pulsation periods.
-    #[arg(long, env = "SPRING_MAX_PULSATION_PERIODS", default_value_t = Limits::DEFAULT.max_pulsation_periods)]
-    pub max_pulsation_periods: f64,
-    /// Longest cubic or full-model trajectory, in pendular periods 2π/ω_R.
-    #[arg(long, env = "SPRING_MAX_PENDULAR_PERIODS", default_value_t = Limits::DEFAULT.max_pendular_periods)]
-    pub max_pendular_periods: f64,
-    /// Mount the fault-injection routes `/_fault/panic` and `/_fault/sleep`
-    /// (for the robustness tests only; never enable in production).
-    #[arg(
-        long,
-        env = "SPRING_ENABLE_FAULT_ROUTES",
-        default_value_t = false,
-        hide = true
-    )]
-    pub enable_fault_routes: bool,
-    /// Budget, in bytes, of the large response bodies in flight (trajectories,
-    /// maps): each reserves its predicted size before any work and holds its
-    /// body's size until the body is sent; past it, 503 `overloaded` with
-    /// `Retry-After`. Size it to the memory limit minus the baseline and the
-    /// allocator's slack.
-    #[arg(long, env = "SPRING_RESPONSE_BUDGET_BYTES", default_value_t = settings::DEFAULT_RESPONSE_BUDGET_BYTES, value_parser = clap::value_parser!(u64).range(1024..))]
-    pub response_budget_bytes: u64,
-    /// How long browsers and CDNs may keep a GET answer, in seconds
-    /// (`Cache-Control: public, max-age`, with a strong `ETag` for
-    /// revalidation); every GET answer is a pure function of its URL.
-    #[arg(long, env = "SPRING_CACHE_MAX_AGE_S", default_value_t = settings::DEFAULT_CACHE_MAX_AGE_S, value_parser = clap::value_parser!(u64).range(0..=31_536_000))]
-    pub cache_max_age_s: u64,
+    /// Settings of the HTTP layer (`http::settings`).
+    #[command(flatten)]
+    pub http: SettingsFlags,
     /// Grace period for in-flight requests after SIGTERM / Ctrl-C, in milliseconds.
     #[arg(long, env = "SPRING_SHUTDOWN_GRACE_MS", default_value_t = millis(ServeSettings::DEFAULT.shutdown_grace))]
     pub shutdown_grace_ms: u64,
@@ -150,22 +98,7 @@ fn millis(d: Duration) -> u64 {
 impl Config {
     /// The HTTP layer's settings.
     pub fn http_settings(&self) -> Settings {
-        Settings {
-            solver_slots: self.max_concurrent_solves as usize,
-            solver_queue: self.max_queued_solves as usize,
-            body_limit: self.body_limit,
-            max_batch_states: self.max_batch_states,
-            batch_body_limit: self.batch_body_limit,
-            request_timeout: Duration::from_millis(self.request_timeout_ms),
-            cors_origins: self.cors_origins.clone(),
-            cors_allow_post: self.cors_allow_post,
-            max_samples: self.max_samples,
-            max_pulsation_periods: self.max_pulsation_periods,
-            max_pendular_periods: self.max_pendular_periods,
-            response_budget_bytes: self.response_budget_bytes,
-            cache_max_age: Duration::from_secs(self.cache_max_age_s),
-            fault_routes: self.enable_fault_routes,
-        }
+        self.http.settings()
     }
 
     /// Where and how the process serves.
