@@ -3,9 +3,10 @@
 //! Run: `cargo bench --bench solver`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use swinging_spring::solver::batch::{envelopes, Quantity, StateColumns};
+use swinging_spring::solver::batch::{envelopes, envelopes_on, Quantity, StateColumns};
 use swinging_spring::solver::cubic::{roots, Reduced};
 use swinging_spring::solver::envelope::EnvelopeCore;
+use swinging_spring::solver::lanes::KernelPath;
 use swinging_spring::solver::precession::jacobi::{modulus_and_precession, Modulus};
 use swinging_spring::solver::precession::lattice::Lattice;
 use swinging_spring::solver::precession::theta::precession_theta;
@@ -62,6 +63,48 @@ fn bench(c: &mut Criterion) {
             black_box(sum)
         })
     });
+    // The batch on the same grid, one core, on each kernel path this CPU
+    // runs: the core fields (P, T, Δφ, regime) and every field.
+    let (gn, gj, gh): (Vec<f64>, Vec<f64>, Vec<f64>) = {
+        let mut cols = (vec![], vec![], vec![]);
+        for s in &grid {
+            cols.0.push(s.n());
+            cols.1.push(s.j());
+            cols.2.push(s.h());
+        }
+        cols
+    };
+    let one_core = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("pool");
+    let core_fields = [
+        Quantity::P,
+        Quantity::Period,
+        Quantity::PrecessionRad,
+        Quantity::Regime,
+    ];
+    for path in KernelPath::available() {
+        for (what, quantities) in [
+            ("core fields", &core_fields[..]),
+            ("every field", &Quantity::ALL[..]),
+        ] {
+            let name = format!("batch {what} grid 200 x 200, one core, {}", path.name());
+            c.bench_function(&name, |b| {
+                b.iter(|| {
+                    let states = StateColumns::Invariants([&gn, &gj, &gh]);
+                    one_core.install(|| {
+                        black_box(envelopes_on(
+                            path,
+                            black_box(states),
+                            quantities,
+                            Alpha::default(),
+                        ))
+                    })
+                })
+            });
+        }
+    }
     // The batch kernel of `POST /envelopes` on the 400 × 250 grid of
     // `benches/peer/batch_peer.py`, core fields, rayon on every core.
     let (mut bn, mut bj, mut bh) = (vec![], vec![], vec![]);

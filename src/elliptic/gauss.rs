@@ -19,12 +19,12 @@ use std::f64::consts::FRAC_PI_2;
 /// The relative difference of the two means below which the iteration stops:
 /// `ellip::cel`'s `ca` for `f64` (Bulirsch's choice: the error after the last
 /// step is of order `ca²`, below `ε`).
-const CA: f64 = 1e-8;
+pub(crate) const CA: f64 = 1e-8;
 
 /// Steps of the mean before the iteration gives up. Ten suffice for
 /// `mc ≥ 1e-106`; the cap only stops a runaway on bad input (`mc` must be
 /// positive and finite, which the callers guarantee).
-const MAX_STEPS: usize = 40;
+pub(crate) const MAX_STEPS: usize = 40;
 
 /// `K(m)` and `λᵢ Π(nᵢ, m)` for each characteristic `i`, from `mc = 1 − m`.
 ///

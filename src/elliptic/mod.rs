@@ -19,7 +19,7 @@
 
 mod complete;
 pub mod double_double;
-mod gauss;
+pub(crate) mod gauss;
 mod incomplete;
 mod jacobi;
 mod jacobi_complementary;

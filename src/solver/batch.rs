@@ -8,6 +8,9 @@
 //! [`EnvelopeCore`]. Only the quantities asked for are computed (the
 //! approximations cost about as much again as the exact envelope).
 //!
+//! The cores (roots, modulus, `Δφ`) come from the vector kernel of
+//! [`super::lanes`] on the CPU's fastest path, bit for bit the scalar ones.
+//!
 //! Rows are split into chunks that run in parallel on rayon's pool of the
 //! calling thread (the HTTP layer calls this on its blocking pool, behind its
 //! admission).
@@ -15,6 +18,7 @@
 use super::alpha::Alpha;
 use super::envelope::EnvelopeCore;
 use super::error::{InvalidInput, SolverError};
+use super::lanes::{for_each_core, KernelPath};
 use super::precession::Approximations;
 use super::regime::Regime;
 use super::state::{Amplitudes, Invariants};
@@ -71,6 +75,32 @@ pub enum Quantity {
 }
 
 impl Quantity {
+    /// Every quantity, in the enum's order.
+    pub const ALL: [Quantity; 22] = [
+        Quantity::N,
+        Quantity::J,
+        Quantity::H,
+        Quantity::HMax,
+        Quantity::C1Sq,
+        Quantity::C2Sq,
+        Quantity::C3Sq,
+        Quantity::P,
+        Quantity::PApprox,
+        Quantity::Period,
+        Quantity::Frequency,
+        Quantity::EpFrequency,
+        Quantity::PrecessionRad,
+        Quantity::PrecessionRate,
+        Quantity::M,
+        Quantity::KComplete,
+        Quantity::Regime,
+        Quantity::Dgc,
+        Quantity::Alternative,
+        Quantity::Optimal,
+        Quantity::EllipticParabolic,
+        Quantity::AppendixC,
+    ];
+
     /// Whether the quantity is one of the approximate precession angles.
     fn is_approximation(self) -> bool {
         matches!(
@@ -184,12 +214,28 @@ const CHUNK_ROWS: usize = 1024;
 /// assert!(p[1].is_nan() && batch.failures[0].0 == 1); // h beyond h_max
 /// ```
 pub fn envelopes(states: StateColumns<'_>, quantities: &[Quantity], alpha: Alpha) -> Batch {
+    envelopes_on(KernelPath::fastest(), states, quantities, alpha)
+}
+
+/// [`envelopes`] with the kernel's `path` chosen (for tests and
+/// benchmarks); a path this CPU does not run is replaced by the scalar path.
+pub fn envelopes_on(
+    path: KernelPath,
+    states: StateColumns<'_>,
+    quantities: &[Quantity],
+    alpha: Alpha,
+) -> Batch {
+    let path = if path.is_available() {
+        path
+    } else {
+        KernelPath::Scalar
+    };
     let rows = states.rows();
     let chunks: Vec<Batch> = (0..rows.div_ceil(CHUNK_ROWS))
         .into_par_iter()
         .map(|c| {
             let range = c * CHUNK_ROWS..rows.min((c + 1) * CHUNK_ROWS);
-            chunk(&states, range, quantities, alpha)
+            chunk(path, &states, range, quantities, alpha)
         })
         .collect();
     let mut batch = Batch {
@@ -211,6 +257,7 @@ pub fn envelopes(states: StateColumns<'_>, quantities: &[Quantity], alpha: Alpha
 
 /// The rows `range` of a batch.
 fn chunk(
+    path: KernelPath,
     states: &StateColumns<'_>,
     range: std::ops::Range<usize>,
     quantities: &[Quantity],
@@ -224,32 +271,56 @@ fn chunk(
             .collect(),
         failures: Vec::new(),
     };
-    let approximations_needed = quantities.iter().any(|q| q.is_approximation());
-    for i in range {
-        let core = states
-            .state(i)
-            .map_err(SolverError::from)
-            .and_then(|state| EnvelopeCore::new(&state));
-        match core {
-            Ok(core) => {
-                let approximations = approximations_needed.then(|| core.approximations(alpha));
-                for (column, &quantity) in part.columns.iter_mut().zip(quantities) {
-                    match column {
-                        Column::Numbers(v) => {
-                            v.push(number(&core, approximations.as_ref(), quantity, alpha))
-                        }
-                        Column::Regimes(v) => v.push(Some(core.regime())),
-                    }
-                }
+    // Validated first, so that the kernel sees whole vectors of valid
+    // states; a row that fails validation is written where it lies.
+    let mut valid = Vec::with_capacity(range.len());
+    let mut valid_rows = Vec::with_capacity(range.len());
+    let mut invalid = Vec::new();
+    for i in range.clone() {
+        match states.state(i) {
+            Ok(state) => {
+                valid.push(state);
+                valid_rows.push(i);
             }
-            Err(error) => {
-                for column in &mut part.columns {
-                    column.push_missing();
-                }
-                part.failures.push((i, error));
-            }
+            Err(error) => invalid.push((i, SolverError::from(error))),
         }
     }
+    let mut invalid = invalid.into_iter().peekable();
+    let approximations_needed = quantities.iter().any(|q| q.is_approximation());
+    let write = |part: &mut Batch, i: usize, core: Result<&EnvelopeCore, SolverError>| match core {
+        Ok(core) => {
+            let approximations = approximations_needed.then(|| core.approximations(alpha));
+            for (column, &quantity) in part.columns.iter_mut().zip(quantities) {
+                match column {
+                    Column::Numbers(v) => {
+                        v.push(number(core, approximations.as_ref(), quantity, alpha))
+                    }
+                    Column::Regimes(v) => v.push(Some(core.regime())),
+                }
+            }
+        }
+        Err(error) => {
+            for column in &mut part.columns {
+                column.push_missing();
+            }
+            part.failures.push((i, error));
+        }
+    };
+    let mut write_invalid_before = |part: &mut Batch, row: usize| {
+        while let Some((i, error)) = invalid.next_if(|(i, _)| *i < row) {
+            write(part, i, Err(error));
+        }
+    };
+    let mut each = |k: usize, core: Result<&EnvelopeCore, SolverError>| {
+        let row = valid_rows[k];
+        write_invalid_before(&mut part, row);
+        write(&mut part, row, core);
+    };
+    // `envelopes_on` chose a path this CPU runs; the scalar path runs on all.
+    if for_each_core(path, &valid, &mut each).is_none() {
+        for_each_core(KernelPath::Scalar, &valid, &mut each);
+    }
+    write_invalid_before(&mut part, range.end);
     part
 }
 

@@ -166,7 +166,7 @@ fn largest_root_and_steps(n: f64, j: f64, h: f64) -> LargestRoot {
 /// error after a step `s` is at most `0.625 s²/Z`, which for `|s| ≤ 10⁻⁸ Z` is
 /// below `0.3 ε Z`: the step that would confirm it (about a third of the
 /// solve) is not taken.
-const NEWTON_LAST_STEP: f64 = 1e-8;
+pub(crate) const NEWTON_LAST_STEP: f64 = 1e-8;
 
 /// `J²/4` and `H²` where squaring loses nothing (`H²` a normal double): then
 /// `√(J²/4 + H²/Z)` costs one division and one root; `None` (tiny or zero
@@ -181,7 +181,7 @@ struct Squares {
 
 /// Above this `H` (and below 1, as every reduced state is) `H²` and `H²/Z`
 /// are normal doubles, and `J²/4` is either normal or negligible beside them.
-const H_SQUARE_MIN: f64 = 1e-140;
+pub(crate) const H_SQUARE_MIN: f64 = 1e-140;
 
 impl Squares {
     fn of(half_j: f64, h: f64) -> Squares {

@@ -107,13 +107,32 @@ impl EnvelopeCore {
         let reduced = Reduced::new(invariants);
         let roots = roots(&reduced);
         let (modulus, precession_abs) = modulus_and_precession(&reduced, &roots)?;
-        Ok(EnvelopeCore {
+        Ok(EnvelopeCore::from_parts(
+            invariants,
+            reduced,
+            roots,
+            modulus,
+            precession_abs,
+        ))
+    }
+
+    /// The core from what [`EnvelopeCore::new`] computes (the batch's vector
+    /// kernel, [`crate::solver::lanes`], computes the same parts), with
+    /// `Δφ ≥ 0` of the reduced state signed by the convention.
+    pub(crate) fn from_parts(
+        invariants: &Invariants,
+        reduced: Reduced,
+        roots: Roots,
+        modulus: Modulus,
+        precession_abs: f64,
+    ) -> EnvelopeCore {
+        EnvelopeCore {
             invariants: *invariants,
             reduced,
             roots,
             modulus,
             precession_rad: sign_factor(invariants.j(), invariants.h()) * precession_abs,
-        })
+        }
     }
 
     /// The state.

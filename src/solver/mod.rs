@@ -10,6 +10,7 @@ pub mod error;
 pub mod figures;
 pub mod hypot;
 pub mod inverse;
+pub mod lanes;
 pub mod map;
 pub mod physical;
 pub mod precession;

@@ -2,7 +2,8 @@
 //! for bit in every row, across the chunks that run in parallel (the last row
 //! of the last chunk included), with failed rows in place.
 
-use swinging_spring::solver::batch::{envelopes, Column, Quantity, StateColumns};
+use swinging_spring::solver::batch::{envelopes, envelopes_on, Column, Quantity, StateColumns};
+use swinging_spring::solver::lanes::KernelPath;
 use swinging_spring::solver::{h_max, Alpha, Envelope, Invariants, Regime};
 
 /// Every quantity, in an order unlike the enum's.
@@ -80,7 +81,21 @@ fn every_row_of_a_multi_chunk_batch_is_the_single_state_envelope() {
         h[row] = 2.0 * h_max(n[row], j[row]) + 1.0;
     }
     let alpha = Alpha::new(0.3).expect("alpha");
-    let batch = envelopes(StateColumns::Invariants([&n, &j, &h]), &ALL, alpha);
+    // On every kernel path this CPU runs, each forced in turn.
+    for path in KernelPath::available() {
+        let batch = envelopes_on(path, StateColumns::Invariants([&n, &j, &h]), &ALL, alpha);
+        check_batch(&batch, path, (&n, &j, &h), &bad, alpha);
+    }
+}
+
+fn check_batch(
+    batch: &swinging_spring::solver::batch::Batch,
+    path: KernelPath,
+    (n, j, h): (&[f64], &[f64], &[f64]),
+    bad: &[usize],
+    alpha: Alpha,
+) {
+    let path = path.name();
     assert_eq!(batch.rows, n.len());
     let failed: Vec<usize> = batch.failures.iter().map(|(row, _)| *row).collect();
     assert_eq!(failed, bad);
@@ -89,16 +104,22 @@ fn every_row_of_a_multi_chunk_batch_is_the_single_state_envelope() {
         for (column, &quantity) in batch.columns.iter().zip(&ALL) {
             match (column, &single) {
                 (Column::Regimes(v), Ok(Ok(env))) => {
-                    assert_eq!(v[row], Some(env.regime), "row {row}")
+                    assert_eq!(v[row], Some(env.regime), "{path} row {row}")
                 }
-                (Column::Regimes(v), _) => assert_eq!(v[row], None::<Regime>, "row {row}"),
+                (Column::Regimes(v), _) => assert_eq!(v[row], None::<Regime>, "{path} row {row}"),
                 (Column::Numbers(v), Ok(Ok(env))) => match expected(env, quantity) {
                     Some(want) => {
-                        assert_eq!(v[row].to_bits(), want.to_bits(), "row {row} {quantity:?}")
+                        assert_eq!(
+                            v[row].to_bits(),
+                            want.to_bits(),
+                            "{path} row {row} {quantity:?}"
+                        )
                     }
-                    None => assert!(v[row].is_nan(), "row {row} {quantity:?}"),
+                    None => assert!(v[row].is_nan(), "{path} row {row} {quantity:?}"),
                 },
-                (Column::Numbers(v), _) => assert!(v[row].is_nan(), "row {row} {quantity:?}"),
+                (Column::Numbers(v), _) => {
+                    assert!(v[row].is_nan(), "{path} row {row} {quantity:?}")
+                }
             }
         }
     }

@@ -6,6 +6,7 @@ mod dop853;
 mod exact_forms;
 mod figures;
 mod inverse;
+mod lanes;
 mod map;
 mod pendulum;
 mod properties;
