@@ -6,7 +6,7 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use swinging_spring::solver::batch::{envelopes, envelopes_on, Quantity, StateColumns};
 use swinging_spring::solver::cubic::{roots, Reduced};
 use swinging_spring::solver::envelope::EnvelopeCore;
-use swinging_spring::solver::lanes::KernelPath;
+use swinging_spring::solver::lanes::{for_each_core, KernelPath};
 use swinging_spring::solver::precession::jacobi::{modulus_and_precession, Modulus};
 use swinging_spring::solver::precession::lattice::Lattice;
 use swinging_spring::solver::precession::theta::precession_theta;
@@ -84,6 +84,19 @@ fn bench(c: &mut Criterion) {
         Quantity::PrecessionRad,
         Quantity::Regime,
     ];
+    // The kernel alone (validated states in, each core lent to a sum).
+    for path in KernelPath::available() {
+        let name = format!("kernel cores grid 200 x 200, one core, {}", path.name());
+        c.bench_function(&name, |b| {
+            b.iter(|| {
+                let mut sum = 0.0;
+                for_each_core(path, black_box(&grid), |_, core| {
+                    sum += core.map_or(0.0, |c| c.precession_rad());
+                });
+                black_box(sum)
+            })
+        });
+    }
     for path in KernelPath::available() {
         for (what, quantities) in [
             ("core fields", &core_fields[..]),

@@ -84,7 +84,7 @@ impl KernelPath {
     /// The path a batch takes on this CPU: the fastest measured
     /// (`BENCHMARKS.md`) of those it runs.
     pub fn fastest() -> KernelPath {
-        [KernelPath::Avx512, KernelPath::Avx2Pairs]
+        [KernelPath::Avx512, KernelPath::Avx2]
             .into_iter()
             .find(|path| path.is_available())
             .unwrap_or(KernelPath::Scalar)
