@@ -3,9 +3,11 @@
 //! Figs. NumAna, DgcAna and Pamp — and the `α` that makes the optimal formula
 //! best (the paper found 0.458 by experiment).
 
+use super::envelope::EnvelopeCore;
 use super::error::{InvalidInput, InvalidKind, SolverError};
+use super::lanes::{for_each_core, KernelPath};
 use super::state::{h_max, Invariants, Scale};
-use super::{Alpha, Envelope};
+use super::Alpha;
 use rayon::prelude::*;
 use std::f64::consts::SQRT_2;
 
@@ -19,7 +21,37 @@ const ALPHA_RESOLUTION: f64 = 1e-5;
 /// Iteration cap of that search.
 const ALPHA_SEARCH_ITER: usize = 60;
 
-/// One grid point.
+/// What a map computes beyond the exact `Δφ`, `P` and `T` (which come with
+/// the roots at no further cost): the approximations cost about as much
+/// again, and the summary a search over the grid besides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Wanted {
+    /// `p_approx` and `error_p_approx`.
+    pub p_approx: bool,
+    /// The approximate angles' errors.
+    pub approximations: bool,
+    /// The worst errors and the best `α` (which need both of the above).
+    pub summary: bool,
+}
+
+impl Wanted {
+    /// Everything.
+    pub const ALL: Wanted = Wanted {
+        p_approx: true,
+        approximations: true,
+        summary: true,
+    };
+
+    /// The exact `Δφ`, `P` and `T` only.
+    pub const EXACT: Wanted = Wanted {
+        p_approx: false,
+        approximations: false,
+        summary: false,
+    };
+}
+
+/// One grid point. A value the map was not asked for ([`Wanted`]) is NaN
+/// (`None` where the field is optional).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MapPoint {
     /// Exact `Δφ`, eq. (dphi).
@@ -142,6 +174,13 @@ pub struct Map {
     pub u: Vec<f64>,
     /// `[nj][nh]` points.
     pub points: Vec<Vec<MapPoint>>,
+    /// The summary, if it was asked for ([`Wanted::summary`]).
+    pub summary: Option<Summary>,
+}
+
+/// What the map finds over its whole grid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
     /// Worst signed errors of the approximations.
     pub worst: WorstErrors,
     /// The `α` minimising the largest |error| of the optimal formula over the grid, and that error.
@@ -172,9 +211,26 @@ pub fn check_grid(nj: u64, nh: u64) -> Result<(), InvalidInput> {
     Ok(())
 }
 
-/// Compute the map (rows in parallel with rayon).
+/// Compute the whole map (rows in parallel with rayon).
 pub fn map(scale: Scale, nj: u64, nh: u64, alpha: Alpha) -> Result<Map, SolverError> {
+    map_of(scale, nj, nh, alpha, Wanted::ALL)
+}
+
+/// Compute what `wanted` asks of the map (rows in parallel with rayon, the
+/// roots of each row by the batch's vector kernel).
+pub fn map_of(
+    scale: Scale,
+    nj: u64,
+    nh: u64,
+    alpha: Alpha,
+    wanted: Wanted,
+) -> Result<Map, SolverError> {
     check_grid(nj, nh)?;
+    let wanted = if wanted.summary {
+        Wanted::ALL
+    } else {
+        wanted
+    };
     let n = scale.n();
     let (nj, nh) = (nj as usize, nh as usize);
     let j: Vec<f64> = (0..nj)
@@ -182,15 +238,47 @@ pub fn map(scale: Scale, nj: u64, nh: u64, alpha: Alpha) -> Result<Map, SolverEr
         .collect();
     let edges: Vec<f64> = j.iter().map(|&ji| h_max(n, ji)).collect();
     let u: Vec<f64> = (0..nh).map(|k| k as f64 / (nh - 1) as f64).collect();
+    let path = KernelPath::fastest();
     let points: Vec<Vec<MapPoint>> = j
         .par_iter()
         .zip(&edges)
         .map(|(&ji, &edge)| {
-            u.iter()
-                .map(|&uk| point(n, ji, uk * edge, alpha))
-                .collect::<Result<Vec<_>, SolverError>>()
+            let states = u
+                .iter()
+                .map(|&uk| Invariants::new(n, ji, uk * edge))
+                .collect::<Result<Vec<_>, _>>()?;
+            let mut row = Vec::with_capacity(nh);
+            let mut failure = None;
+            let each = |_, core: Result<&EnvelopeCore, SolverError>| match core {
+                Ok(core) => row.push(point(core, alpha, wanted)),
+                Err(error) => failure = failure.take().or(Some(error)),
+            };
+            for_each_core(path, &states, each)
+                .ok_or(SolverError::Elliptic(NO_KERNEL))?;
+            failure.map_or(Ok(row), Err)
         })
-        .collect::<Result<_, _>>()?;
+        .collect::<Result<_, SolverError>>()?;
+    let summary = wanted.summary.then(|| Summary {
+        worst: worst_errors(&j, &edges, &u, &points),
+        best_alpha: best_alpha(n, &j, &edges, &u, &points),
+    });
+    Ok(Map {
+        n,
+        alpha: alpha.value(),
+        j,
+        h_max: edges,
+        u,
+        points,
+        summary,
+    })
+}
+
+/// `KernelPath::fastest` is always a path the CPU runs.
+const NO_KERNEL: crate::elliptic::EllipticError =
+    crate::elliptic::EllipticError("map: the fastest kernel path is not available");
+
+/// The worst signed error of each approximation over the grid, and where.
+fn worst_errors(j: &[f64], edges: &[f64], u: &[f64], points: &[Vec<MapPoint>]) -> WorstErrors {
     let mut worst = WorstErrors::NONE;
     for (i, row) in points.iter().enumerate() {
         for (k, pt) in row.iter().enumerate() {
@@ -216,36 +304,41 @@ pub fn map(scale: Scale, nj: u64, nh: u64, alpha: Alpha) -> Result<Map, SolverEr
             }
         }
     }
-    let best_alpha = best_alpha(n, &j, &edges, &u, &points);
-    Ok(Map {
-        n,
-        alpha: alpha.value(),
-        j,
-        h_max: edges,
-        u,
-        points,
-        worst,
-        best_alpha,
-    })
+    worst
 }
 
-fn point(n: f64, j: f64, h: f64, alpha: Alpha) -> Result<MapPoint, SolverError> {
-    let env = Envelope::new(&Invariants::new(n, j, h)?, alpha)?;
-    let a = env.approximations;
-    let exact = env.precession_rad;
+/// A grid point from its core: what [`crate::solver::Envelope::new`] gives
+/// there, bit for bit (the same methods of the core), the parts `wanted`.
+fn point(core: &EnvelopeCore, alpha: Alpha, wanted: Wanted) -> MapPoint {
+    let exact = core.precession_rad();
+    let p = core.p();
     let err = |v: f64| (v - exact).to_degrees();
-    Ok(MapPoint {
+    let p_approx = if wanted.p_approx {
+        core.p_approx(alpha)
+    } else {
+        f64::NAN
+    };
+    let mut pt = MapPoint {
         precession_rad: exact,
-        p: env.p,
-        p_approx: env.p_approx,
-        period: env.period,
-        error_deg_dgc: err(a.dgc),
-        error_deg_alternative: err(a.alternative),
-        error_deg_optimal: err(a.optimal),
-        error_deg_elliptic_parabolic: a.elliptic_parabolic.map(err),
-        error_deg_appendix_c: err(a.appendix_c),
-        error_p_approx: env.p_approx - env.p,
-    })
+        p,
+        p_approx,
+        period: core.period(),
+        error_deg_dgc: f64::NAN,
+        error_deg_alternative: f64::NAN,
+        error_deg_optimal: f64::NAN,
+        error_deg_elliptic_parabolic: None,
+        error_deg_appendix_c: f64::NAN,
+        error_p_approx: p_approx - p,
+    };
+    if wanted.approximations {
+        let a = core.approximations(alpha);
+        pt.error_deg_dgc = err(a.dgc);
+        pt.error_deg_alternative = err(a.alternative);
+        pt.error_deg_optimal = err(a.optimal);
+        pt.error_deg_elliptic_parabolic = a.elliptic_parabolic.map(err);
+        pt.error_deg_appendix_c = err(a.appendix_c);
+    }
+    pt
 }
 
 /// The `α ∈ [0, 1]` that minimises the largest |error| of (Optform) over the
@@ -401,7 +494,7 @@ mod tests {
             let BestAlpha {
                 alpha: found,
                 max_abs_error_deg: found_deg,
-            } = m.best_alpha;
+            } = m.summary.expect("summary").best_alpha;
             assert!(
                 (found_deg - max_rad.to_degrees()).abs() <= 1e-9 * found_deg.max(1e-300)
                     || found_deg <= max_rad.to_degrees(),

@@ -36,6 +36,41 @@ async fn map_has_axes_arrays_and_summary() {
         .is_some());
 }
 
+/// Only what `fields` names is computed and answered: the summary comes
+/// when it is named or when all six error arrays (its inputs) are, and the
+/// arrays are the same numbers whichever others come beside them.
+#[tokio::test]
+async fn map_answers_the_summary_only_with_its_inputs_or_when_named() {
+    let full = get("/map?n=3&nj=5&nh=7&alpha=0.3").await;
+    assert_eq!(full.status, StatusCode::OK, "{}", full.json);
+    let exact = get("/map?n=3&nj=5&nh=7&alpha=0.3&fields=precession_rad,p,period").await;
+    assert_eq!(exact.status, StatusCode::OK, "{}", exact.json);
+    assert!(exact.json.get("summary").is_none(), "{}", exact.json);
+    for name in ["precession_rad", "p", "period"] {
+        assert_eq!(exact.json[name], full.json[name], "{name}");
+    }
+    let named = get("/map?n=3&nj=5&nh=7&alpha=0.3&fields=p_approx,summary").await;
+    assert_eq!(named.status, StatusCode::OK, "{}", named.json);
+    assert_eq!(named.json["summary"], full.json["summary"]);
+    assert_eq!(named.json["p_approx"], full.json["p_approx"]);
+    assert!(named.json.get("p").is_none(), "only the arrays asked for");
+    let inputs = get(
+        "/map?n=3&nj=5&nh=7&alpha=0.3&fields=error_deg_dgc,error_deg_alternative,\
+         error_deg_optimal,error_deg_elliptic_parabolic,error_deg_appendix_c,error_p_approx",
+    )
+    .await;
+    assert_eq!(inputs.status, StatusCode::OK, "{}", inputs.json);
+    assert_eq!(inputs.json["summary"], full.json["summary"]);
+    for name in ["error_deg_dgc", "error_deg_elliptic_parabolic", "error_p_approx"] {
+        assert_eq!(inputs.json[name], full.json[name], "{name}");
+    }
+    let five = get("/map?n=3&nj=5&nh=7&fields=error_deg_dgc,error_deg_alternative,\
+         error_deg_optimal,error_deg_elliptic_parabolic,error_deg_appendix_c")
+    .await;
+    assert_eq!(five.status, StatusCode::OK, "{}", five.json);
+    assert!(five.json.get("summary").is_none(), "one input missing");
+}
+
 #[tokio::test]
 async fn map_limits_and_bad_parameters() {
     assert_error(

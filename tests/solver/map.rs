@@ -15,7 +15,7 @@ fn the_papers_numbers() {
         elliptic_parabolic: ep,
         appendix_c,
         p_approx,
-    } = m.worst;
+    } = m.summary.expect("summary").worst;
     println!(
         "max errors: DGC {:.3}° at (j={:.3}, h/h_max={:.3}); alternative {:.3}° at j={:.3}; optimal {:.3}°; EP {:.1}°; Appendix C {:.3}°; p_approx {:.3}; best α {:.4} ({:.3}°)",
         dgc.error,
@@ -27,8 +27,8 @@ fn the_papers_numbers() {
         ep.error,
         appendix_c.error,
         p_approx.error,
-        m.best_alpha.alpha,
-        m.best_alpha.max_abs_error_deg
+        m.summary.expect("summary").best_alpha.alpha,
+        m.summary.expect("summary").best_alpha.max_abs_error_deg
     );
     // DGC: about 2.2°, near J = ½, on the edge h = h_max.
     assert!((dgc.error.abs() - 2.2).abs() < 0.15, "DGC {}", dgc.error);
@@ -51,11 +51,11 @@ fn the_papers_numbers() {
     );
     // The best α is the paper's 0.458.
     assert!(
-        (m.best_alpha.alpha - 0.458).abs() < 0.01,
+        (m.summary.expect("summary").best_alpha.alpha - 0.458).abs() < 0.01,
         "best α {}",
-        m.best_alpha.alpha
+        m.summary.expect("summary").best_alpha.alpha
     );
-    assert!(m.best_alpha.max_abs_error_deg <= optimal.error.abs() + 1e-9);
+    assert!(m.summary.expect("summary").best_alpha.max_abs_error_deg <= optimal.error.abs() + 1e-9);
     assert_eq!(m.points.len(), 200);
     assert!(m.points.iter().all(|row| row.len() == 200));
 }
@@ -77,10 +77,10 @@ fn best_alpha_is_a_true_minimax() {
     let BestAlpha {
         alpha: best,
         max_abs_error_deg: best_error_deg,
-    } = m.best_alpha;
+    } = m.summary.expect("summary").best_alpha;
     let worst_optimal_at = |alpha: f64| {
         let at = map(Scale::ONE, 120, 90, Alpha::new(alpha).expect("alpha")).expect("map");
-        at.worst.optimal.error.abs()
+        at.summary.expect("summary").worst.optimal.error.abs()
     };
     let at_best = worst_optimal_at(best);
     assert!(
@@ -154,7 +154,7 @@ fn the_map_is_the_envelope_at_its_grid_points() {
             }
         }
     }
-    for ((_, found), largest) in m.worst.named().into_iter().zip(worst) {
+    for ((_, found), largest) in m.summary.expect("summary").worst.named().into_iter().zip(worst) {
         assert_eq!(found.error.abs(), largest);
         // It is where the map says.
         let i = m.j.iter().position(|&j| j == found.j).expect("a grid j");

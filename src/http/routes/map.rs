@@ -12,7 +12,7 @@ use crate::http::openapi::refusals::{QueryRejections, Unavailable};
 use crate::http::runtime::large_response::{render, Caching, Rendered};
 use crate::http::state::AppState;
 use crate::http::wire::{parse_alpha, parse_scale};
-use crate::solver::map::{map, Map, MapPoint, Worst};
+use crate::solver::map::{map_of, Map, MapPoint, Wanted, Worst};
 use axum::extract::State;
 use axum::http::{header, HeaderMap, HeaderValue};
 use axum::response::Response;
@@ -42,9 +42,17 @@ pub struct MapQuery {
     #[param(example = 0.458)]
     #[param(minimum = 0.0, maximum = 1.0)]
     pub alpha: Option<f64>,
-    /// The arrays to answer, comma-separated (default: all ten; the names of
-    /// `MapResponse`'s arrays, e.g. `precession_rad,p`). The axes (JSON) or
-    /// the `j`, `u`, `h` columns (Arrow) always come.
+    /// The arrays to answer, comma-separated (default: all ten and the
+    /// summary; the names of `MapResponse`'s arrays, e.g.
+    /// `precession_rad,p`), and `summary` for the summary. Only what is named
+    /// is computed: `precession_rad`, `p` and `period` come with the roots;
+    /// `p_approx` and `error_p_approx` cost little more; each `error_deg_…`
+    /// array needs the approximations (about as much again as the exact
+    /// values); the summary needs all of them and a search for the best α
+    /// (about three times the exact values alone). The summary comes when
+    /// `fields` is absent, names `summary`, or names every array it is made
+    /// from (the six error arrays). The axes (JSON) or the `j`, `u`, `h`
+    /// columns (Arrow) always come.
     #[param(inline, value_type = Option<Vec<MapField>>, style = Form, explode = false)]
     #[param(example = json!(["precession_rad", "p", "error_deg_dgc"]))]
     pub fields: Option<String>,
@@ -75,11 +83,38 @@ pub enum MapField {
     ErrorDegAppendixC,
     /// `p_approx − p`.
     ErrorPApprox,
+    /// Not an array: the summary (worst errors, best α).
+    Summary,
 }
 
 impl MapField {
+    /// Every name `fields` takes: the arrays, then `summary`.
+    pub const ALL: [MapField; 11] = [
+        MapField::PrecessionRad,
+        MapField::P,
+        MapField::PApprox,
+        MapField::Period,
+        MapField::ErrorDegDgc,
+        MapField::ErrorDegAlternative,
+        MapField::ErrorDegOptimal,
+        MapField::ErrorDegEllipticParabolic,
+        MapField::ErrorDegAppendixC,
+        MapField::ErrorPApprox,
+        MapField::Summary,
+    ];
+
+    /// The arrays the summary is made from.
+    const SUMMARY_INPUTS: [MapField; 6] = [
+        MapField::ErrorDegDgc,
+        MapField::ErrorDegAlternative,
+        MapField::ErrorDegOptimal,
+        MapField::ErrorDegEllipticParabolic,
+        MapField::ErrorDegAppendixC,
+        MapField::ErrorPApprox,
+    ];
+
     /// Every array, in the order of the answer.
-    pub const ALL: [MapField; 10] = [
+    pub const ARRAYS: [MapField; 10] = [
         MapField::PrecessionRad,
         MapField::P,
         MapField::PApprox,
@@ -105,6 +140,7 @@ impl MapField {
             MapField::ErrorDegEllipticParabolic => "error_deg_elliptic_parabolic",
             MapField::ErrorDegAppendixC => "error_deg_appendix_c",
             MapField::ErrorPApprox => "error_p_approx",
+            MapField::Summary => "summary",
         }
     }
 
@@ -121,13 +157,18 @@ impl MapField {
             MapField::ErrorDegEllipticParabolic => p.error_deg_elliptic_parabolic,
             MapField::ErrorDegAppendixC => Some(p.error_deg_appendix_c),
             MapField::ErrorPApprox => Some(p.error_p_approx),
+            MapField::Summary => None,
         }
     }
 
-    /// The arrays a query's `fields` names (all when absent).
-    fn parse_list(list: Option<&str>) -> Result<Vec<MapField>, ApiError> {
+    /// The arrays a query's `fields` names (all when absent), and whether
+    /// the summary comes.
+    fn parse_list(list: Option<&str>) -> Result<Selection, ApiError> {
         let Some(list) = list else {
-            return Ok(MapField::ALL.to_vec());
+            return Ok(Selection {
+                arrays: MapField::ARRAYS.to_vec(),
+                summary: true,
+            });
         };
         let fields = list
             .split(',')
@@ -145,7 +186,36 @@ impl MapField {
                     })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(fields)
+        let summary = fields.contains(&MapField::Summary)
+            || MapField::SUMMARY_INPUTS.iter().all(|f| fields.contains(f));
+        Ok(Selection {
+            arrays: fields
+                .into_iter()
+                .filter(|&f| f != MapField::Summary)
+                .collect(),
+            summary,
+        })
+    }
+}
+
+/// What a query asks of the map.
+#[derive(Debug, Clone, PartialEq)]
+struct Selection {
+    /// The arrays, in the order named.
+    arrays: Vec<MapField>,
+    /// Whether the summary comes.
+    summary: bool,
+}
+
+impl Selection {
+    /// What the solver computes for it.
+    fn wanted(&self) -> Wanted {
+        let any = |fields: &[MapField]| self.arrays.iter().any(|f| fields.contains(f));
+        Wanted {
+            p_approx: any(&[MapField::PApprox, MapField::ErrorPApprox]),
+            approximations: any(&MapField::SUMMARY_INPUTS[..5]),
+            summary: self.summary,
+        }
     }
 }
 
@@ -248,8 +318,11 @@ pub struct MapResponse {
     #[schema(value_type = Vec<Vec<f64>>)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub error_p_approx: Option<Box<RawValue>>,
-    /// Summary.
-    pub summary: MapSummary,
+    /// Summary: when `fields` is absent, names `summary`, or names the six
+    /// error arrays.
+    #[schema(value_type = MapSummary)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub summary: Option<MapSummary>,
 }
 
 /// `[]`, as raw JSON.
@@ -307,28 +380,33 @@ impl MapResponse {
             error_deg_elliptic_parabolic: take(MapField::ErrorDegEllipticParabolic),
             error_deg_appendix_c: take(MapField::ErrorDegAppendixC),
             error_p_approx: take(MapField::ErrorPApprox),
-            summary: MapSummary {
-                max_abs_error_deg: MaxErrors {
-                    dgc: worst(m.worst.dgc),
-                    alternative: worst(m.worst.alternative),
-                    optimal: worst(m.worst.optimal),
-                    elliptic_parabolic: worst(m.worst.elliptic_parabolic),
-                    appendix_c: worst(m.worst.appendix_c),
-                    p_approx: worst(m.worst.p_approx),
-                },
-                best_alpha: BestAlpha {
-                    alpha: m.best_alpha.alpha,
-                    max_abs_error_deg: m.best_alpha.max_abs_error_deg,
-                },
-            },
+            summary: summary(m),
         }
     }
+}
+
+/// The map's summary in the answer, if it was computed.
+fn summary(m: &Map) -> Option<MapSummary> {
+    m.summary.map(|s| MapSummary {
+        max_abs_error_deg: MaxErrors {
+            dgc: worst(s.worst.dgc),
+            alternative: worst(s.worst.alternative),
+            optimal: worst(s.worst.optimal),
+            elliptic_parabolic: worst(s.worst.elliptic_parabolic),
+            appendix_c: worst(s.worst.appendix_c),
+            p_approx: worst(s.worst.p_approx),
+        },
+        best_alpha: BestAlpha {
+            alpha: s.best_alpha.alpha,
+            max_abs_error_deg: s.best_alpha.max_abs_error_deg,
+        },
+    })
 }
 
 /// The map as a table of one row per grid point (row-major: every `h` of the
 /// first `j`, then the next): `j`, `u`, `h`, then the arrays `fields`; the
 /// grid's shape, `n`, `alpha` and the summary (as JSON text) in the metadata.
-pub fn map_table(m: &Map, fields: &[MapField], summary: &MapSummary) -> Table {
+pub fn map_table(m: &Map, fields: &[MapField], summary: Option<&MapSummary>) -> Table {
     let (nj, nh) = (m.j.len(), m.u.len());
     let points = nj * nh;
     let mut j = Vec::with_capacity(points);
@@ -355,16 +433,18 @@ pub fn map_table(m: &Map, fields: &[MapField], summary: &MapSummary) -> Table {
             .collect();
         Column::new(f.name(), Values::Numbers(values))
     }));
-    let metadata = vec![
+    let mut metadata = vec![
         ("nj".to_string(), nj.to_string()),
         ("nh".to_string(), nh.to_string()),
         ("n".to_string(), number_text(m.n)),
         ("alpha".to_string(), number_text(m.alpha)),
-        (
+    ];
+    if let Some(summary) = summary {
+        metadata.push((
             "summary".to_string(),
             serde_json::to_string(summary).unwrap_or_default(),
-        ),
-    ];
+        ));
+    }
     Table { columns, metadata }
 }
 
@@ -398,12 +478,14 @@ pub async fn map_get(
     let encoding = Encoding::accepted(&headers)?;
     let alpha = parse_alpha(query.alpha)?;
     let n = parse_scale(query.n)?;
-    let fields = MapField::parse_list(query.fields.as_deref())?;
+    let selection = MapField::parse_list(query.fields.as_deref())?;
+    let wanted = selection.wanted();
+    let fields = selection.arrays;
     let (nj, nh) = (query.nj, query.nh);
     crate::solver::map::check_grid(nj, nh).map_err(ApiError::from)?;
     let predicted = predicted_bytes(nj * nh, fields.len() as u64);
     let mut response = render(&state, predicted, "nj", Caching::Tagged, move || {
-        let grid = map(n, nj, nh, alpha)?;
+        let grid = map_of(n, nj, nh, alpha, wanted)?;
         // Rendered on the blocking pool: tens of MB for the largest grids.
         let bytes = match encoding {
             Encoding::Json => {
@@ -412,9 +494,8 @@ pub async fn map_get(
                 serde_json::to_vec(&response).map_err(ApiError::internal)?
             }
             Encoding::Arrow => {
-                // The summary only (no arrays): what the metadata carries.
-                let summary = MapResponse::new(&grid, &[]).summary;
-                let table = map_table(&grid, &fields, &summary);
+                // The summary (if any) is what the metadata carries.
+                let table = map_table(&grid, &fields, summary(&grid).as_ref());
                 drop(grid);
                 arrow::encode(table).map_err(ApiError::internal)?
             }
