@@ -26,6 +26,9 @@ Timings, each the best of 7 (inputs and request bodies built once, outside):
 - map_peer_ms: `map_peer.grid_map` (200 x 200, with the approximations and alpha);
 - map_arrow_ms, map_json_ms: GET /map?n=1&nj=200&nh=200 in Arrow (request + table)
   and in JSON (request + json.loads).
+- map_arrow_3_ms: the same map in Arrow with fields=precession_rad,p,period (MAP_FIELDS),
+  against peer_core_40k_ms (the peer's roots, P, T, Delta phi and regime on that grid:
+  the three fields and a little more).
 The service is asked for the peer's fields (CORE_FIELDS). `--sizes` times Arrow (the default fields, SWEEP_FIELDS)
 batches of 1e3, 1e4, 1e5 and 1e6 states (the grid with 250 h per j; best of 3, of 2
 for 1e6) and reports ms and ns per state, for the table of cost growth.
@@ -51,6 +54,7 @@ CORE_FIELDS = ["c1_sq", "c2_sq", "c3_sq", "p", "period", "precession_rad", "regi
 # The batch-size sweep asks for the service's default columns (what a caller
 # gets without `fields`): a million of them fit the default response budget.
 SWEEP_FIELDS = ["p", "period", "precession_rad", "regime"]
+MAP_FIELDS = ["precession_rad", "p", "period"]
 REGIME_REL_TOL = 1e-10
 REGIMES = ("homoclinic", "conical", "cup", "cap", "planar", "elliptic_parabolic", "pulsating")
 BATCH_NJ, BATCH_NH = 400, 250
@@ -184,7 +188,7 @@ def run_main(args):
     J40, H40 = check_against_map_peer()
     n, J, H = grid_states(BATCH_NJ, BATCH_NH)
     res = {k: None for k in ("peer_core_40k_ms", "peer_core_100k_ms", "envelopes_arrow_ms", "envelopes_json_ms",
-                             "map_peer_ms", "map_arrow_ms", "map_json_ms")}
+                             "map_peer_ms", "map_arrow_ms", "map_json_ms", "map_arrow_3_ms")}
     t, _ = best_of(lambda: envelope_core(1.0, J40, H40))
     res["peer_core_40k_ms"] = t * 1e3
     t, core = best_of(lambda: envelope_core(n, J, H))
@@ -211,6 +215,11 @@ def run_main(args):
         res["map_arrow_ms"] = t * 1e3
         t, _ = best_of(lambda: json.loads(request(url, None, {"Accept": "application/json"})))
         res["map_json_ms"] = t * 1e3
+        url3 = url + "&fields=" + ",".join(MAP_FIELDS)
+        t, mt = best_of(lambda: pa.ipc.open_stream(request(url3, None, {"Accept": ARROW})).read_all())
+        if mt.num_rows != 40_000 or mt.column_names != ["j", "u", "h"] + MAP_FIELDS:
+            raise SystemExit("batch_peer: GET /map?fields=... (Arrow) answered %r" % mt.column_names)
+        res["map_arrow_3_ms"] = t * 1e3
     if args.json:
         print(json.dumps(res))
         return
@@ -233,6 +242,8 @@ def run_main(args):
                                           ratio("map_peer_ms", "map_arrow_ms")))
     print("%-34s %s   JSON/Arrow %s" % ("GET /map 200 x 200, JSON", ms("map_json_ms"),
                                           ratio("map_json_ms", "map_arrow_ms")))
+    print("%-34s %s   peer/Arrow %s" % ("GET /map 200 x 200, 3 fields, Arrow", ms("map_arrow_3_ms"),
+                                          ratio("peer_core_40k_ms", "map_arrow_3_ms")))
     if diff:
         print("peer vs service (largest relative difference): p %.1e, period %.1e, precession_rad %.1e; "
               "regime differs on %d states; the service failed %s states"
