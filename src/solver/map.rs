@@ -226,11 +226,7 @@ pub fn map_of(
     wanted: Wanted,
 ) -> Result<Map, SolverError> {
     check_grid(nj, nh)?;
-    let wanted = if wanted.summary {
-        Wanted::ALL
-    } else {
-        wanted
-    };
+    let wanted = if wanted.summary { Wanted::ALL } else { wanted };
     let n = scale.n();
     let (nj, nh) = (nj as usize, nh as usize);
     let j: Vec<f64> = (0..nj)
@@ -253,8 +249,7 @@ pub fn map_of(
                 Ok(core) => row.push(point(core, alpha, wanted)),
                 Err(error) => failure = failure.take().or(Some(error)),
             };
-            for_each_core(path, &states, each)
-                .ok_or(SolverError::Elliptic(NO_KERNEL))?;
+            for_each_core(path, &states, each).ok_or(SolverError::Elliptic(NO_KERNEL))?;
             failure.map_or(Ok(row), Err)
         })
         .collect::<Result<_, SolverError>>()?;

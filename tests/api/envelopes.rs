@@ -353,7 +353,8 @@ async fn amplitude_columns_and_nulls_fail_their_rows_only() {
 #[tokio::test]
 async fn map_in_arrow_holds_the_json_arrays_row_major() {
     let json_reply =
-        get("/map?n=2&nj=6&nh=4&fields=precession_rad,period,error_deg_elliptic_parabolic,summary").await;
+        get("/map?n=2&nj=6&nh=4&fields=precession_rad,period,error_deg_elliptic_parabolic,summary")
+            .await;
     assert_eq!(json_reply.status, StatusCode::OK);
     assert!(
         json_reply.json.get("p").is_none(),

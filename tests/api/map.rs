@@ -61,11 +61,17 @@ async fn map_answers_the_summary_only_with_its_inputs_or_when_named() {
     .await;
     assert_eq!(inputs.status, StatusCode::OK, "{}", inputs.json);
     assert_eq!(inputs.json["summary"], full.json["summary"]);
-    for name in ["error_deg_dgc", "error_deg_elliptic_parabolic", "error_p_approx"] {
+    for name in [
+        "error_deg_dgc",
+        "error_deg_elliptic_parabolic",
+        "error_p_approx",
+    ] {
         assert_eq!(inputs.json[name], full.json[name], "{name}");
     }
-    let five = get("/map?n=3&nj=5&nh=7&fields=error_deg_dgc,error_deg_alternative,\
-         error_deg_optimal,error_deg_elliptic_parabolic,error_deg_appendix_c")
+    let five = get(
+        "/map?n=3&nj=5&nh=7&fields=error_deg_dgc,error_deg_alternative,\
+         error_deg_optimal,error_deg_elliptic_parabolic,error_deg_appendix_c",
+    )
     .await;
     assert_eq!(five.status, StatusCode::OK, "{}", five.json);
     assert!(five.json.get("summary").is_none(), "one input missing");

@@ -154,7 +154,14 @@ fn the_map_is_the_envelope_at_its_grid_points() {
             }
         }
     }
-    for ((_, found), largest) in m.summary.expect("summary").worst.named().into_iter().zip(worst) {
+    for ((_, found), largest) in m
+        .summary
+        .expect("summary")
+        .worst
+        .named()
+        .into_iter()
+        .zip(worst)
+    {
         assert_eq!(found.error.abs(), largest);
         // It is where the map says.
         let i = m.j.iter().position(|&j| j == found.j).expect("a grid j");
