@@ -21,6 +21,7 @@ use crate::solver::batch::{self, Batch, Quantity, StateColumns};
 use crate::solver::Alpha;
 use axum::extract::State;
 use axum::response::Response;
+use rayon::prelude::*;
 use serde::{Deserialize, Deserializer, Serialize};
 use serde_json::value::RawValue;
 use std::collections::BTreeMap;
@@ -510,8 +511,10 @@ fn json_columns(request: EnvelopesRequest<'_>) -> Result<(bool, Vec<Vec<f64>>), 
                 ))
             }
         };
+    // The columns are independent texts: read side by side (reading the
+    // numbers is most of a large JSON batch's time).
     let columns = form
-        .into_iter()
+        .into_par_iter()
         .map(|(name, c)| c.map_or(Ok(Vec::new()), |raw| json_column(name, raw)))
         .collect::<Result<_, _>>()?;
     Ok((amplitude_form, columns))
