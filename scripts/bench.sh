@@ -131,7 +131,9 @@ rows = [
   ("40 000 states, core fields: NumPy/SciPy / ours (one core)", f"{b['peer_core_40k_ms']:.1f} / {$core_ns/1e6:.1f} ms = {b['peer_core_40k_ms']/($core_ns/1e6):.2f}x", ">= 3x", b['peer_core_40k_ms']/($core_ns/1e6) >= 3),
   ("POST /envelopes 100 000 states, Arrow round trip vs peer in memory", f"{b['peer_core_100k_ms']:.1f} / {b['envelopes_arrow_ms']:.1f} ms = {b['peer_core_100k_ms']/b['envelopes_arrow_ms']:.2f}x", ">= 3x", b['peer_core_100k_ms']/b['envelopes_arrow_ms'] >= 3),
   ("POST /envelopes 100 000 states, JSON round trip vs peer in memory", f"{b['peer_core_100k_ms']:.1f} / {b['envelopes_json_ms']:.1f} ms = {b['peer_core_100k_ms']/b['envelopes_json_ms']:.2f}x", "(stated)", True),
+  ("POST /envelopes 100 000 states, 3 fields, JSON round trip (request + json.loads)", f"{b['envelopes_json_3_ms']:.1f} ms (peer {b['peer_core_100k_ms']:.1f} ms: {b['peer_core_100k_ms']/b['envelopes_json_3_ms']:.2f}x)", "<= 120 ms", b['envelopes_json_3_ms'] <= 120),
   ("GET /map 200 x 200 in Arrow vs the map peer", f"{b['map_peer_ms']:.1f} / {b['map_arrow_ms']:.1f} ms = {b['map_peer_ms']/b['map_arrow_ms']:.2f}x", ">= 2x", b['map_peer_ms']/b['map_arrow_ms'] >= 2),
+  ("GET /map 200 x 200, fields=precession_rad,p,period, Arrow round trip", f"{b['map_arrow_3_ms']:.1f} ms (peer core {b['peer_core_40k_ms']:.1f} ms: {b['peer_core_40k_ms']/b['map_arrow_3_ms']:.2f}x)", "<= 12 ms, >= 3x", b['map_arrow_3_ms'] <= 12 and b['peer_core_40k_ms']/b['map_arrow_3_ms'] >= 3),
   ("peak RSS, POST /envelopes up to 1e6 states (Arrow)", f"{$batch_peak_kb/1024:.1f} MB (baseline {$batch_baseline_kb/1024:.1f})", "<= 256 MiB (the Deployment's limit)", $batch_peak_kb/1024 <= 256),
   ("solve_ivp(DOP853) / ours, same trajectory", f"{$ivp_peer_ms:.1f} ms / {$dop_ns/1e3:.0f} us = {$ivp_peer_ms/($dop_ns/1e6):.0f}x", ">= 100x", $ivp_peer_ms/($dop_ns/1e6) >= 100),
   ("200 x 200 map compute (criterion, 2 threads)", f"{$map_ns/1e6:.1f} ms", "<= 20 ms", $map_ns/1e6 <= 20),
@@ -141,6 +143,18 @@ rows = [
   ("non-2xx responses (all wrk runs)", f"{h_bad + p_bad + e_bad + t_bad}", "0", h_bad + p_bad + e_bad + t_bad == 0),
   ("peak RSS of the service", f"{$peak_rss_kb/1024:.1f} MB (baseline {$baseline_rss_kb/1024:.1f}, end {$end_rss_kb/1024:.1f})", "<= 100 MB", $peak_rss_kb/1024 <= 100),
 ]
+# The batch kernel on each path this CPU runs (criterion, one core, 40 000 states).
+kernel = {}
+for path in ("scalar", "avx2", "avx2-pairs", "avx512"):
+    for what in ("core fields", "every field"):
+        f = pathlib.Path(f"target/criterion/batch {what} grid 200 x 200, one core, {path}/new/estimates.json")
+        if f.exists():
+            kernel[(path, what)] = json.loads(f.read_text())["median"]["point_estimate"] / 4e4
+paths = [p for p in ("scalar", "avx2", "avx2-pairs", "avx512") if (p, "core fields") in kernel]
+best = min(paths, key=lambda p: kernel[(p, "core fields")])
+rows.insert(6, ("batch, core fields (P, T, dphi, regime), per state, one core: " + ", ".join(f"{p} {kernel[(p, 'core fields')]:.0f} ns" for p in paths), f"{kernel[(best, 'core fields')]:.0f} ns ({best})", "<= 100 ns", kernel[(best, 'core fields')] <= 100))
+rows.insert(7, ("batch, every field, per state, one core: " + ", ".join(f"{p} {kernel[(p, 'every field')]:.0f} ns" for p in paths), f"{kernel[(best, 'every field')]:.0f} ns ({best})", "<= 200 ns", kernel[(best, 'every field')] <= 200))
+rows.insert(8, ("40 000 states, core fields: NumPy/SciPy / our batch (one core each)", f"{b['peer_core_40k_ms']:.1f} / {kernel[(best, 'core fields')]*4e4/1e6:.1f} ms = {b['peer_core_40k_ms']/(kernel[(best, 'core fields')]*4e4/1e6):.2f}x", ">= 5x", b['peer_core_40k_ms']/(kernel[(best, 'core fields')]*4e4/1e6) >= 5))
 print()
 print("| measure | measured | target | met |")
 print("|---|---|---|---|")

@@ -23,6 +23,8 @@ Timings, each the best of 7 (inputs and request bodies built once, outside):
   `Accept: application/vnd.apache.arrow.stream`: request + the whole answer read
   into a pyarrow table;
 - envelopes_json_ms: the same as JSON in and out: request + json.loads;
+- envelopes_json_3_ms: JSON in and out with the three fields p, period, precession_rad
+  (MAP_FIELDS), the body encoded once beforehand: request + json.loads;
 - map_peer_ms: `map_peer.grid_map` (200 x 200, with the approximations and alpha);
 - map_arrow_ms, map_json_ms: GET /map?n=1&nj=200&nh=200 in Arrow (request + table)
   and in JSON (request + json.loads).
@@ -188,7 +190,8 @@ def run_main(args):
     J40, H40 = check_against_map_peer()
     n, J, H = grid_states(BATCH_NJ, BATCH_NH)
     res = {k: None for k in ("peer_core_40k_ms", "peer_core_100k_ms", "envelopes_arrow_ms", "envelopes_json_ms",
-                             "map_peer_ms", "map_arrow_ms", "map_json_ms", "map_arrow_3_ms")}
+                             "map_peer_ms", "map_arrow_ms", "map_json_ms", "map_arrow_3_ms",
+                             "envelopes_json_3_ms")}
     t, _ = best_of(lambda: envelope_core(1.0, J40, H40))
     res["peer_core_40k_ms"] = t * 1e3
     t, core = best_of(lambda: envelope_core(n, J, H))
@@ -207,6 +210,11 @@ def run_main(args):
         if ans.get("rows") != n.size:
             raise SystemExit("batch_peer: POST /envelopes (JSON) answered %r rows for %d" % (ans.get("rows"), n.size))
         res["envelopes_json_ms"] = t * 1e3
+        del ans
+        t, ans = best_of(envelopes_json(base, n, J, H, fields=MAP_FIELDS))
+        if ans.get("rows") != n.size or sorted(ans["columns"]) != sorted(MAP_FIELDS + ["error", "error_detail"]):
+            raise SystemExit("batch_peer: POST /envelopes (JSON, 3 fields) answered %r" % sorted(ans))
+        res["envelopes_json_3_ms"] = t * 1e3
         del ans
         url = base + "/map?n=1&nj=200&nh=200"
         t, mt = best_of(lambda: pa.ipc.open_stream(request(url, None, {"Accept": ARROW})).read_all())
@@ -237,6 +245,8 @@ def run_main(args):
                                           ratio("peer_core_100k_ms", "envelopes_arrow_ms")))
     print("%-34s %s   JSON/Arrow %s" % ("POST /envelopes 100k, JSON", ms("envelopes_json_ms"),
                                           ratio("envelopes_json_ms", "envelopes_arrow_ms")))
+    print("%-34s %s   peer/JSON %s" % ("POST /envelopes 100k, 3 fields, JSON", ms("envelopes_json_3_ms"),
+                                         ratio("peer_core_100k_ms", "envelopes_json_3_ms")))
     print("%-34s %s" % ("map_peer.grid_map 200 x 200", ms("map_peer_ms")))
     print("%-34s %s   peer/Arrow %s" % ("GET /map 200 x 200, Arrow", ms("map_arrow_ms"),
                                           ratio("map_peer_ms", "map_arrow_ms")))
