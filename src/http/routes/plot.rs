@@ -9,7 +9,7 @@ use crate::http::wire::{parse_alpha, parse_scale};
 use crate::plot::{bloom::bloom_svg, map::map_svg, trajectory::trajectory_svg};
 use crate::solver::figures;
 use crate::solver::inverse::{inverse_exact, Target};
-use crate::solver::map::map;
+use crate::solver::map::{map_of, Wanted};
 use crate::solver::{Alpha, InvalidInput, InvalidKind, Invariants};
 use axum::extract::State;
 use axum::http::header;
@@ -249,8 +249,20 @@ pub async fn map_get(
             crate::plot::regimes::regimes_svg().map_err(plot_failed)?
         ));
     };
+    let wanted = match q.quantity {
+        PictureQuantity::Precession | PictureQuantity::Pulsation => Wanted::EXACT,
+        PictureQuantity::ErrorPApprox => Wanted {
+            p_approx: true,
+            ..Wanted::EXACT
+        },
+        _ => Wanted {
+            approximations: true,
+            ..Wanted::EXACT
+        },
+    };
     picture(&state, move || {
-        let m = map(n, nj, nh, alpha)?;
+        // Only what the picture shows is computed.
+        let m = map_of(n, nj, nh, alpha, wanted)?;
         let values: Vec<Vec<Option<f64>>> = m
             .points
             .iter()
