@@ -17,10 +17,9 @@ results="$(mktemp -d -t swinging-spring-bench.XXXXXX)"
 say() { printf -- '-- %s\n' "$*" >&2; }
 
 # ---- tools
-if ! command -v wrk >/dev/null; then
-  say "installing wrk (apt-get)"
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq wrk >/dev/null
-fi
+# shellcheck source=scripts/load_tools.sh
+source scripts/load_tools.sh
+ensure_wrk
 venv=target/bench-venv
 if [ ! -x "$venv/bin/python" ]; then
   say "python venv for the peers ($venv)"
@@ -59,7 +58,7 @@ ivp_peer_ms=$(peer_ms "$results/ivp_peer.json")
 # ---- the service under load
 say "cargo build --release"
 cargo build -q --release
-port="$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')"
+port="$(free_port)"
 base="http://127.0.0.1:${port}"
 target/release/swinging-spring --bind "127.0.0.1:${port}" >"$results/service.log" 2>&1 &
 pid=$!

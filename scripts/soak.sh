@@ -18,13 +18,12 @@ MINUTES="${MINUTES:-30}"
 results="$(mktemp -d -t swinging-spring-soak.XXXXXX)"
 say() { printf -- '-- %s\n' "$*" >&2; }
 
-if ! command -v wrk >/dev/null; then
-  say "installing wrk (apt-get)"
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq wrk >/dev/null
-fi
+# shellcheck source=scripts/load_tools.sh
+source scripts/load_tools.sh
+ensure_wrk
 # shellcheck source=scripts/service_binary.sh
 source scripts/service_binary.sh
-port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')
+port=$(free_port)
 base="http://127.0.0.1:${port}"
 "$SPRING_BIN" --bind "127.0.0.1:${port}" >"$results/service.log" 2>&1 &
 pid=$!
