@@ -4,7 +4,6 @@
 //! so the two answers of a request hold the same values.
 
 use crate::http::encode::size;
-use rayon::prelude::*;
 
 /// A column's values.
 #[derive(Debug, Clone, PartialEq)]
@@ -94,68 +93,37 @@ impl Table {
     /// The columns as one JSON object, `{"name": [v, …], …}`, numbers in the
     /// shortest form that reads back as the same double (`ryu`, as
     /// `serde_json` writes them), `null` where a row has no value.
-    ///
-    /// Above [`PARALLEL_JSON_VALUES`] values the columns are written side by
-    /// side (rayon), each into its own buffer, and copied into `out` in
-    /// order, each freed once copied.
     pub fn write_json_columns(&self, out: &mut Vec<u8>) {
         out.push(b'{');
-        let values: usize = self.columns.iter().map(|c| c.values.len()).sum();
-        if values >= PARALLEL_JSON_VALUES && self.columns.len() > 1 {
-            let parts: Vec<Vec<u8>> = self
-                .columns
-                .par_iter()
-                .map(|column| {
-                    let mut part = Vec::with_capacity(column.values.json_bytes() + 64);
-                    write_json_column(&mut part, column);
-                    part
-                })
-                .collect();
-            out.reserve(parts.iter().map(Vec::len).sum::<usize>() + parts.len() + 1);
-            for (c, part) in parts.into_iter().enumerate() {
-                if c > 0 {
-                    out.push(b',');
-                }
-                out.extend_from_slice(&part);
+        for (c, column) in self.columns.iter().enumerate() {
+            if c > 0 {
+                out.push(b',');
             }
-        } else {
-            for (c, column) in self.columns.iter().enumerate() {
-                if c > 0 {
-                    out.push(b',');
+            write_json_string(out, &column.name);
+            out.extend_from_slice(b":[");
+            match &column.values {
+                Values::Numbers(v) => {
+                    let mut buffer = ryu::Buffer::new();
+                    for (i, x) in v.iter().enumerate() {
+                        if i > 0 {
+                            out.push(b',');
+                        }
+                        if x.is_finite() {
+                            out.extend_from_slice(buffer.format_finite(*x).as_bytes());
+                        } else {
+                            out.extend_from_slice(b"null");
+                        }
+                    }
                 }
-                write_json_column(out, column);
+                Values::Labels(v) => write_json_strings(out, v.iter().copied()),
+                Values::Sparse { rows, entries } => {
+                    write_json_strings(out, sparse_rows(*rows, entries))
+                }
             }
+            out.push(b']');
         }
         out.push(b'}');
     }
-}
-
-/// Values of a table above which its JSON columns are written in parallel
-/// (below it the threads' hand-off costs more than it saves).
-const PARALLEL_JSON_VALUES: usize = 50_000;
-
-/// `"name":[v, …]` of one column.
-fn write_json_column(out: &mut Vec<u8>, column: &Column) {
-    write_json_string(out, &column.name);
-    out.extend_from_slice(b":[");
-    match &column.values {
-        Values::Numbers(v) => {
-            let mut buffer = ryu::Buffer::new();
-            for (i, x) in v.iter().enumerate() {
-                if i > 0 {
-                    out.push(b',');
-                }
-                if x.is_finite() {
-                    out.extend_from_slice(buffer.format_finite(*x).as_bytes());
-                } else {
-                    out.extend_from_slice(b"null");
-                }
-            }
-        }
-        Values::Labels(v) => write_json_strings(out, v.iter().copied()),
-        Values::Sparse { rows, entries } => write_json_strings(out, sparse_rows(*rows, entries)),
-    }
-    out.push(b']');
 }
 
 /// Every row of a sparse column: its text or `None`.
@@ -196,41 +164,6 @@ pub fn number_text(x: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A table large enough to be written in parallel gives the bytes
-    /// serde_json writes for the same columns, in the same order, with the
-    /// last row of each column in place.
-    #[test]
-    fn a_large_table_is_written_as_serde_json_writes_it() {
-        let rows = PARALLEL_JSON_VALUES / 2 + 7;
-        let x: Vec<f64> = (0..rows).map(|i| (i as f64 * 0.37).sin() * 1e-3).collect();
-        let mut y: Vec<f64> = (0..rows).map(|i| i as f64 / 3.0).collect();
-        y[rows - 1] = f64::NAN;
-        let labels: Vec<Option<&'static str>> =
-            (0..rows).map(|i| (i % 3 == 0).then_some("cup")).collect();
-        let table = Table {
-            columns: vec![
-                Column::new("x", Values::Numbers(x.clone())),
-                Column::new("y", Values::Numbers(y.clone())),
-                Column::new("r", Values::Labels(labels.clone())),
-            ],
-            metadata: vec![],
-        };
-        let mut out = Vec::new();
-        table.write_json_columns(&mut out);
-        let finite = |v: &[f64]| -> Vec<Option<f64>> {
-            v.iter().map(|&x| x.is_finite().then_some(x)).collect()
-        };
-        let mut want = String::from("{\"x\":");
-        want += &serde_json::to_string(&finite(&x)).expect("json");
-        want += ",\"y\":";
-        want += &serde_json::to_string(&finite(&y)).expect("json");
-        want += ",\"r\":";
-        want += &serde_json::to_string(&labels).expect("json");
-        want += "}";
-        assert!(3 * rows >= PARALLEL_JSON_VALUES);
-        assert_eq!(String::from_utf8(out).expect("utf-8"), want);
-    }
 
     #[test]
     fn json_columns_read_back_as_the_same_values() {
