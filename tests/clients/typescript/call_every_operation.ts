@@ -179,7 +179,8 @@ const calls: Record<OperationId, () => Promise<void>> = {
   },
   async get_map() {
     const ok = expectOk("get_map", await jsonClient.GET("/map", { params: { query: { n: 1, nj: 6, nh: 5 } } }));
-    if (ok && (ok.u.length !== 5 || !isNumber(ok.summary.best_alpha?.alpha))) fail("get_map", "no u grid or best alpha");
+    // Without `fields` the summary comes (it is optional: absent when `fields` leaves out its inputs).
+    if (ok && (ok.u.length !== 5 || !isNumber(ok.summary?.best_alpha?.alpha))) fail("get_map", "no u grid or best alpha");
     const bad = await jsonClient.GET("/map", { params: { query: { n: 1, nj: 1000, nh: 1000 } } });
     expectError("get_map", bad, 422, "nj");
   },

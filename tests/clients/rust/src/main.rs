@@ -644,7 +644,13 @@ async fn map(client: &Client, report: &mut Report) {
             m.p.iter().flatten().all(|p| (0.0..=1.0).contains(p)),
             || "p outside [0, 1]".into(),
         )?;
-        Ok(format!("6 x 5 grid, best alpha {:?}", m.summary.best_alpha)
+        // Without `fields` the summary comes (it is optional: absent when
+        // `fields` leaves out its inputs).
+        let summary = m
+            .summary
+            .as_ref()
+            .ok_or_else(|| "no summary without fields".to_string())?;
+        Ok(format!("6 x 5 grid, best alpha {:?}", summary.best_alpha)
             .chars()
             .take(100)
             .collect())
