@@ -113,20 +113,6 @@ impl MapField {
         MapField::ErrorPApprox,
     ];
 
-    /// Every array, in the order of the answer.
-    pub const ARRAYS: [MapField; 10] = [
-        MapField::PrecessionRad,
-        MapField::P,
-        MapField::PApprox,
-        MapField::Period,
-        MapField::ErrorDegDgc,
-        MapField::ErrorDegAlternative,
-        MapField::ErrorDegOptimal,
-        MapField::ErrorDegEllipticParabolic,
-        MapField::ErrorDegAppendixC,
-        MapField::ErrorPApprox,
-    ];
-
     /// The array's name in both encodings.
     pub fn name(self) -> &'static str {
         match self {
@@ -166,7 +152,10 @@ impl MapField {
     fn parse_list(list: Option<&str>) -> Result<Selection, ApiError> {
         let Some(list) = list else {
             return Ok(Selection {
-                arrays: MapField::ARRAYS.to_vec(),
+                arrays: MapField::ALL
+                    .into_iter()
+                    .filter(|&f| f != MapField::Summary)
+                    .collect(),
                 summary: true,
             });
         };
