@@ -76,8 +76,10 @@ fn run(config: swinging_spring::config::Config) -> std::process::ExitCode {
         }
     };
     let result = runtime.block_on(async move {
-        let app = Application::bind(config.serve_settings(), config.http_settings()).await?;
-        tracing::info!(addr = %app.local_addr()?, "listening");
+        let settings = config.http_settings();
+        let kernel = settings.kernel.name();
+        let app = Application::bind(config.serve_settings(), settings).await?;
+        tracing::info!(addr = %app.local_addr()?, kernel, "listening");
         app.serve().await
     });
     match result {

@@ -4,6 +4,7 @@
 //! flags take their defaults from these constants. A new limit is a field of
 //! both, its default, and the check where a handler reads it.
 
+use crate::solver::lanes::KernelPath;
 use crate::solver::trajectory::Limits;
 use std::time::Duration;
 
@@ -63,6 +64,9 @@ pub struct Settings {
     pub cache_max_age: Duration,
     /// Mount the fault-injection routes (robustness tests only).
     pub fault_routes: bool,
+    /// The kernel that evaluates batches and maps (every path gives the
+    /// same bits; they differ in speed).
+    pub kernel: KernelPath,
 }
 
 impl Default for Settings {
@@ -82,6 +86,7 @@ impl Default for Settings {
             response_budget_bytes: DEFAULT_RESPONSE_BUDGET_BYTES,
             cache_max_age: Duration::from_secs(DEFAULT_CACHE_MAX_AGE_S),
             fault_routes: false,
+            kernel: KernelPath::fastest(),
         }
     }
 }
@@ -145,6 +150,37 @@ pub struct SettingsFlags {
     /// revalidation); every GET answer is a pure function of its URL.
     #[arg(long, env = "SPRING_CACHE_MAX_AGE_S", default_value_t = DEFAULT_CACHE_MAX_AGE_S, value_parser = clap::value_parser!(u64).range(0..=31_536_000))]
     pub cache_max_age_s: u64,
+    /// The kernel of `POST /envelopes` and `/map`: `auto` (the fastest this
+    /// CPU runs), `scalar`, `avx2`, `avx2-pairs` or `avx512`. Every path
+    /// answers the same bits; a path this CPU does not run is refused at
+    /// start.
+    #[arg(long, env = "SPRING_KERNEL", default_value = "auto", value_parser = parse_kernel)]
+    pub kernel: KernelPath,
+}
+
+/// `--kernel`: `auto` or a path's name, which this CPU must run.
+fn parse_kernel(name: &str) -> Result<KernelPath, String> {
+    let runs = || {
+        KernelPath::available()
+            .iter()
+            .map(|path| path.name())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if name == "auto" {
+        return Ok(KernelPath::fastest());
+    }
+    match KernelPath::ALL.into_iter().find(|path| path.name() == name) {
+        Some(path) if path.is_available() => Ok(path),
+        Some(_) => Err(format!(
+            "this CPU does not run `{name}`; it runs auto, {}",
+            runs()
+        )),
+        None => Err(format!(
+            "no kernel `{name}`; this CPU runs auto, {}",
+            runs()
+        )),
+    }
 }
 
 impl SettingsFlags {
@@ -165,6 +201,7 @@ impl SettingsFlags {
             response_budget_bytes: self.response_budget_bytes,
             cache_max_age: Duration::from_secs(self.cache_max_age_s),
             fault_routes: self.enable_fault_routes,
+            kernel: self.kernel,
         }
     }
 }

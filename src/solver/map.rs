@@ -213,12 +213,14 @@ pub fn check_grid(nj: u64, nh: u64) -> Result<(), InvalidInput> {
 
 /// Compute the whole map (rows in parallel with rayon).
 pub fn map(scale: Scale, nj: u64, nh: u64, alpha: Alpha) -> Result<Map, SolverError> {
-    map_of(scale, nj, nh, alpha, Wanted::ALL)
+    map_of(KernelPath::fastest(), scale, nj, nh, alpha, Wanted::ALL)
 }
 
 /// Compute what `wanted` asks of the map (rows in parallel with rayon, the
-/// roots of each row by the batch's vector kernel).
+/// roots of each row by the batch's vector kernel on `path`; a path this
+/// CPU does not run is replaced by the scalar path).
 pub fn map_of(
+    path: KernelPath,
     scale: Scale,
     nj: u64,
     nh: u64,
@@ -234,7 +236,11 @@ pub fn map_of(
         .collect();
     let edges: Vec<f64> = j.iter().map(|&ji| h_max(n, ji)).collect();
     let u: Vec<f64> = (0..nh).map(|k| k as f64 / (nh - 1) as f64).collect();
-    let path = KernelPath::fastest();
+    let path = if path.is_available() {
+        path
+    } else {
+        KernelPath::Scalar
+    };
     let points: Vec<Vec<MapPoint>> = j
         .par_iter()
         .zip(&edges)

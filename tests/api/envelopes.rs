@@ -2,7 +2,7 @@
 //! the single-state answer bit for bit (JSON and Arrow), bad rows reported
 //! per row, every limit a 4xx.
 
-use crate::helpers::{assert_error, get, send, Reply};
+use crate::helpers::{assert_error, get, send, send_with, Reply};
 use arrow_array::types::Int8Type;
 use arrow_array::{Array, DictionaryArray, Float64Array, RecordBatch, StringArray};
 use arrow_ipc::reader::StreamReader;
@@ -681,4 +681,55 @@ async fn an_empty_batch_is_an_empty_answer() {
         answer["summary"],
         json!({"rows": 0, "ok": 0, "failed": 0, "errors": []})
     );
+}
+
+/// `--kernel` changes the speed only: on every path this CPU runs, the
+/// batch (JSON and Arrow) and the map answer the scalar path's bytes.
+#[tokio::test]
+async fn every_kernel_setting_answers_the_same_bytes() {
+    use swinging_spring::solver::lanes::KernelPath;
+    let (n, j, h) = states();
+    let fields: Vec<&str> = ALL_FIELDS.split(',').collect();
+    let json_body = json!({"n": n, "j": j, "h": h, "fields": fields}).to_string();
+    let arrow_body = arrow_stream(&[("n", &n), ("j", &j), ("h", &h)], 31);
+    let arrow_uri = format!("/envelopes?fields={ALL_FIELDS}");
+    let answers = |kernel: KernelPath| {
+        let (json_body, arrow_body, arrow_uri) =
+            (json_body.clone(), arrow_body.clone(), arrow_uri.clone());
+        async move {
+            let settings = Settings {
+                kernel,
+                ..Settings::default()
+            };
+            let json = post_with(
+                settings.clone(),
+                "/envelopes",
+                "application/json",
+                "application/json",
+                json_body.into_bytes(),
+            )
+            .await;
+            let arrow = post_with(settings.clone(), &arrow_uri, ARROW, ARROW, arrow_body).await;
+            let map = send_with(
+                settings,
+                Request::get("/map?n=2.5&nj=7&nh=5")
+                    .body(Body::empty())
+                    .expect("request"),
+            )
+            .await;
+            assert_eq!(json.0, StatusCode::OK);
+            assert_eq!(arrow.0, StatusCode::OK);
+            assert_eq!(map.status, StatusCode::OK);
+            (json.2, arrow.2, map.text)
+        }
+    };
+    let scalar = answers(KernelPath::Scalar).await;
+    for path in KernelPath::available() {
+        eprintln!("kernel {}", path.name());
+        assert!(
+            answers(path).await == scalar,
+            "{}: other bytes",
+            path.name()
+        );
+    }
 }

@@ -773,6 +773,7 @@ pub async fn envelopes_post(
     } = body;
     let max_states = state.settings.max_batch_states;
     let budget = state.responses.clone();
+    let kernel = state.settings.kernel;
     let (answer, reservation) = state
         .solver
         .run(move || {
@@ -786,7 +787,7 @@ pub async fn envelopes_post(
                 "fields",
             )?;
             let quantities: Vec<Quantity> = parsed.fields.iter().map(|f| f.quantity()).collect();
-            let batch = batch::envelopes(parsed.states(), &quantities, parsed.alpha);
+            let batch = batch::envelopes_on(kernel, parsed.states(), &quantities, parsed.alpha);
             let fields = parsed.fields;
             drop(parsed.columns);
             let table = table(batch, &fields);

@@ -473,8 +473,9 @@ pub async fn map_get(
     let (nj, nh) = (query.nj, query.nh);
     crate::solver::map::check_grid(nj, nh).map_err(ApiError::from)?;
     let predicted = predicted_bytes(nj * nh, fields.len() as u64);
+    let kernel = state.settings.kernel;
     let mut response = render(&state, predicted, "nj", Caching::Tagged, move || {
-        let grid = map_of(n, nj, nh, alpha, wanted)?;
+        let grid = map_of(kernel, n, nj, nh, alpha, wanted)?;
         // Rendered on the blocking pool: tens of MB for the largest grids.
         let bytes = match encoding {
             Encoding::Json => {

@@ -260,9 +260,10 @@ pub async fn map_get(
             ..Wanted::EXACT
         },
     };
+    let kernel = state.settings.kernel;
     picture(&state, move || {
         // Only what the picture shows is computed.
-        let m = map_of(n, nj, nh, alpha, wanted)?;
+        let m = map_of(kernel, n, nj, nh, alpha, wanted)?;
         let values: Vec<Vec<Option<f64>>> = m
             .points
             .iter()
