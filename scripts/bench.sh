@@ -3,7 +3,7 @@
 # with wrk against a release build, and the service's peak memory; prints a table
 # of the numbers and ratios against the targets of BENCHMARKS.md.
 #
-#     bash scripts/bench.sh            # about 6 minutes on the 2-core VM
+#     bash scripts/bench.sh            # about 7 minutes on the 2-core VM (scaling.sh included)
 #     DURATION=10 bash scripts/bench.sh  # seconds per wrk run (default 5)
 #
 # Needs: the Rust toolchain, python3 (a venv with benches/peer/requirements.txt is
@@ -195,4 +195,10 @@ icpt = my - slope * mx
 points = ", ".join(f"{x}: {y / 1e3:.1f} ms ({s['ns_per_state']:.0f} ns/state)" for x, y, s in zip(xs, ys, done))
 print(f"POST /envelopes (Arrow in and out, 2 cores), by states: {icpt:.0f} us + {slope * 1e3:.0f} ns per state  ({points})")
 PY
+# ---- cost by batch size, for each kernel path, encoding and number of cores
+say "scripts/scaling.sh (each kernel path x Arrow, JSON x one, two cores)"
+kill "$pid" 2>/dev/null || true
+wait "$pid" 2>/dev/null || true
+echo
+RESULTS="$results/scaling" bash scripts/scaling.sh
 say "raw outputs in $results"

@@ -12,7 +12,7 @@ the regime of Fig. QED by the service's comparisons (relative 1e-10).
     python3 -m venv .venv && .venv/bin/pip install -r benches/peer/requirements.txt
     .venv/bin/python benches/peer/batch_peer.py                        # the peer alone
     .venv/bin/python benches/peer/batch_peer.py --url http://127.0.0.1:8080 [--json]
-    .venv/bin/python benches/peer/batch_peer.py --url http://127.0.0.1:8080 --sizes [--json]
+    .venv/bin/python benches/peer/batch_peer.py --url http://127.0.0.1:8080 --sizes [--encoding json] [--json]
 
 Timings, each the best of 7 (inputs and request bodies built once, outside):
 - peer_core_40k_ms: `envelope_core` on the 200 x 200 grid of map_peer;
@@ -31,9 +31,11 @@ Timings, each the best of 7 (inputs and request bodies built once, outside):
 - map_arrow_3_ms: the same map in Arrow with fields=precession_rad,p,period (MAP_FIELDS),
   against peer_core_40k_ms (the peer's roots, P, T, Delta phi and regime on that grid:
   the three fields and a little more).
-The service is asked for the peer's fields (CORE_FIELDS). `--sizes` times Arrow (the default fields, SWEEP_FIELDS)
-batches of 1e3, 1e4, 1e5 and 1e6 states (the grid with 250 h per j; best of 3, of 2
-for 1e6) and reports ms and ns per state, for the table of cost growth.
+The service is asked for the peer's fields (CORE_FIELDS). `--sizes` times batches of
+1e3, 1e4, 1e5 and 1e6 states of the fields SWEEP_FIELDS (the grid with 250 h per j;
+best of 3, of 2 for 1e6) in Arrow, or with `--encoding json` in JSON (the body
+encoded beforehand; request + json.loads), and reports ms and ns per state, for the
+tables of cost growth (scripts/bench.sh, scripts/scaling.sh).
 """
 import argparse
 import io
@@ -61,6 +63,8 @@ REGIME_REL_TOL = 1e-10
 REGIMES = ("homoclinic", "conical", "cup", "cap", "planar", "elliptic_parabolic", "pulsating")
 BATCH_NJ, BATCH_NH = 400, 250
 SIZES = (1_000, 10_000, 100_000, 1_000_000)
+# The per-request floor: a batch this small costs what any request costs.
+FLOOR_STATES = 10
 
 
 def envelope_core(n, J, H):
@@ -266,22 +270,29 @@ def run_sizes(args):
         raise SystemExit("batch_peer: --sizes needs --url")
     base = args.url.rstrip("/")
     rows = []
-    for size in SIZES:
-        n, J, H = grid_states(size // BATCH_NH, BATCH_NH)
-        body = arrow_body(n, J, H)
+    for size in ((FLOOR_STATES,) if args.floor else ()) + SIZES:
+        n, J, H = grid_states(size // BATCH_NH, BATCH_NH) if size >= BATCH_NH else grid_states(1, size)
+        if args.encoding == "arrow":
+            body = arrow_body(n, J, H)
+            call = envelopes_arrow(base, body, SWEEP_FIELDS)
+            body_bytes = len(body)
+        else:
+            call = envelopes_json(base, n, J, H, SWEEP_FIELDS)
+            body_bytes = None
         try:
-            t, table = best_of(envelopes_arrow(base, body, SWEEP_FIELDS), repeat=2 if size >= 1_000_000 else 3)
+            t, table = best_of(call, repeat=2 if size >= 1_000_000 else 3)
         except ServiceError as e:
             rows.append({"states": size, "ms": None, "ns_per_state": None, "refused": str(e)})
             continue
-        if table.num_rows != size:
-            raise SystemExit("batch_peer: POST /envelopes answered %d rows for %d" % (table.num_rows, size))
+        answered = table.num_rows if args.encoding == "arrow" else table["rows"]
+        if answered != size:
+            raise SystemExit("batch_peer: POST /envelopes answered %d rows for %d" % (answered, size))
         del table
-        rows.append({"states": size, "ms": t * 1e3, "ns_per_state": t * 1e9 / size, "request_bytes": len(body)})
+        rows.append({"states": size, "ms": t * 1e3, "ns_per_state": t * 1e9 / size, "request_bytes": body_bytes})
     if args.json:
-        print(json.dumps({"envelopes_arrow_sizes": rows}))
+        print(json.dumps({"envelopes_%s_sizes" % args.encoding: rows}))
         return
-    print("POST /envelopes, Arrow in and out, fields %s (best of 3; 1e6 best of 2)" % ",".join(SWEEP_FIELDS))
+    print("POST /envelopes, %s in and out, fields %s (best of 3; 1e6 best of 2)" % (args.encoding, ",".join(SWEEP_FIELDS)))
     print("%10s %12s %12s" % ("states", "ms", "ns/state"))
     for r in rows:
         if r["ms"] is None:
@@ -295,6 +306,9 @@ def main():
     ap.add_argument("--url", default=None, help="also time POST /envelopes and GET /map on a running service")
     ap.add_argument("--json", action="store_true", help="one JSON line for scripts/bench.sh")
     ap.add_argument("--sizes", action="store_true", help="only the batch-size sweep 1e3 .. 1e6 (needs --url)")
+    ap.add_argument("--encoding", choices=("arrow", "json"), default="arrow",
+                    help="--sizes: the body and answer encoding (JSON: the round trip includes json.loads, not json.dumps)")
+    ap.add_argument("--floor", action="store_true", help="--sizes: also a batch of %d states (the per-request floor)" % FLOOR_STATES)
     args = ap.parse_args()
     try:
         run_sizes(args) if args.sizes else run_main(args)
