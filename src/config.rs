@@ -13,7 +13,7 @@ use std::time::Duration;
 
 /// The swinging-spring service.
 #[derive(Debug, Clone, Parser)]
-#[command(name = "swinging-spring", version, about)]
+#[command(name = "swinging-spring", version = crate::build_info::version_line(), about)]
 pub struct Cli {
     /// What to do (default: serve).
     #[command(subcommand)]

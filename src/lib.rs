@@ -9,6 +9,7 @@
 //! [`solver`] (the paper's mathematics), [`http`] (routes, DTOs, errors,
 //! OpenAPI), and [`config`] / [`telemetry`] / [`startup`] (the process).
 
+pub mod build_info;
 pub mod config;
 pub mod elliptic;
 pub mod healthcheck;

@@ -52,6 +52,13 @@ fn main() -> std::process::ExitCode {
 
 fn serve(config: swinging_spring::config::Config) -> std::process::ExitCode {
     let logging = swinging_spring::telemetry::init(config.log_format, &config.log);
+    // The first line: what this binary is.
+    tracing::info!(
+        version = swinging_spring::build_info::VERSION,
+        commit = swinging_spring::build_info::commit(),
+        tree = swinging_spring::build_info::tree(),
+        "starting swinging-spring"
+    );
     swinging_spring::http::internals::report_dropped_log_lines(
         swinging_spring::telemetry::dropped_log_lines,
     );

@@ -3,6 +3,7 @@
 //! points it at `target/release/swinging-spring`), otherwise the one Cargo
 //! builds for these tests.
 
+mod build_info;
 mod draining;
 mod hostile_bodies;
 mod lifecycle;

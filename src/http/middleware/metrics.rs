@@ -1,6 +1,7 @@
 //! `/metrics`: request counts and latency histograms per endpoint, in the
 //! Prometheus text format (`metrics` + `metrics-exporter-prometheus`), and
-//! `log_lines_dropped_total`: the log lines lost to a stalled log sink.
+//! `log_lines_dropped_total`: the log lines lost to a stalled log sink, and
+//! `build_info`: what the binary was built from.
 
 use axum::extract::{MatchedPath, Request};
 use axum::http::header;
@@ -35,9 +36,30 @@ fn handle() -> Option<&'static PrometheusHandle> {
                 .ok()
                 .and_then(|builder| builder.install_recorder().ok())?;
             start_upkeep(handle.clone());
+            record_build_info();
             Some(handle)
         })
         .as_ref()
+}
+
+/// `build_info{version, commit, dirty} 1`: what the binary was built from
+/// (the Prometheus convention: a constant 1, the facts in its labels).
+fn record_build_info() {
+    metrics::describe_gauge!(
+        "build_info",
+        "Always 1; its labels say what the binary was built from: the crate's version, the git commit, and whether the tree had uncommitted changes (true, false, unknown)"
+    );
+    let dirty = match crate::build_info::dirty() {
+        Some(dirty) => dirty.to_string(),
+        None => "unknown".to_string(),
+    };
+    metrics::gauge!(
+        "build_info",
+        "version" => crate::build_info::VERSION,
+        "commit" => crate::build_info::commit(),
+        "dirty" => dirty
+    )
+    .set(1.0);
 }
 
 /// Fold the recorded samples into the buckets every [`UPKEEP_INTERVAL`], on
