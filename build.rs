@@ -29,7 +29,7 @@ fn main() {
         .unwrap_or_default();
     let dirty = from_env("SPRING_GIT_DIRTY")
         .or_else(|| {
-            git(&["status", "--porcelain", "--untracked-files=no"])
+            git(&["--no-optional-locks", "status", "--porcelain", "--untracked-files=no"])
                 .map(|changes| (!changes.is_empty()).to_string())
         })
         .unwrap_or_default();
