@@ -26,12 +26,9 @@ snapshot="${SPRING_ADVISORY_SNAPSHOT:-../shared/advisory-db}"
   exit 1
 }
 
-tools="$PWD/target/tools"
-deny="$tools/bin/cargo-deny"
-if [ "$("$deny" --version 2>/dev/null)" != "cargo-deny $DENY_VERSION" ]; then
-  printf -- '-- installing cargo-deny %s into %s\n' "$DENY_VERSION" "$tools" >&2
-  cargo install --quiet --locked cargo-deny --version "$DENY_VERSION" --root "$tools"
-fi
+# shellcheck source=scripts/cargo_tools.sh
+source scripts/cargo_tools.sh
+ensure_cargo_tool cargo-deny "$DENY_VERSION"
 
 # The snapshot as a one-commit repository, dated as the snapshot.
 dbs="$PWD/target/advisory-dbs"
@@ -53,5 +50,5 @@ echo "advisory database: $(head -1 "$snapshot/SNAPSHOT")"
 
 # The crates' sources (cargo-deny reads their manifests and licence files).
 cargo fetch --locked --quiet
-SPRING_ADVISORY_DBS="$dbs" "$deny" --offline --locked --config deny.toml check \
+SPRING_ADVISORY_DBS="$dbs" cargo deny --offline --locked --config deny.toml check \
   advisories licenses bans sources
