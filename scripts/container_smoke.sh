@@ -31,9 +31,14 @@ fi
 context="$(mktemp -d -t swinging-spring-image.XXXXXX)"
 cp "$bin" "$context/swinging-spring"
 port="$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')"
-# The Dockerfile's runtime stage, with the locally built binary.
+# The Dockerfile's runtime stage, with the locally built binary: its own
+# ARG and LABEL lines (between `FROM scratch` and the binary's COPY).
+labels="$(awk '/^FROM scratch/ {on = 1; next} /^COPY --from=builder/ {on = 0} on' Dockerfile)"
+grep -q "org.opencontainers.image.revision" <<<"$labels" || { echo "no OCI labels found in the Dockerfile's runtime stage" >&2; exit 1; }
+commit="$("$bin" --version | sed -n 's/.*(commit \([^,]*\),.*/\1/p')"
 cat >"$context/Containerfile" <<CONTAINERFILE
 FROM scratch
+${labels}
 COPY swinging-spring /swinging-spring
 USER 65532:65532
 ENV SPRING_BIND=0.0.0.0:${port} SPRING_LOG_FORMAT=json
@@ -42,7 +47,8 @@ ENTRYPOINT ["/swinging-spring"]
 CONTAINERFILE
 image="localhost/swinging-spring-smoke:latest"
 echo "-- podman build --isolation=chroot"
-podman build -q --isolation=chroot -t "$image" "$context"
+podman build -q --isolation=chroot --build-arg SPRING_GIT_COMMIT="$commit" \
+  --build-arg SOURCE_URL="https://example.invalid/swinging-spring" -t "$image" "$context"
 name="swinging-spring-smoke-$$"
 cleanup() {
   podman --runtime /usr/sbin/runc rm -f "$name" >/dev/null 2>&1 || true
@@ -50,6 +56,13 @@ cleanup() {
   rm -rf "$context"
 }
 trap cleanup EXIT
+label() { podman image inspect --format "{{ index .Labels \"org.opencontainers.image.$1\" }}" "$image"; }
+version="$(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -1)"
+echo "-- OCI labels: version $(label version), licenses $(label licenses), revision $(label revision)"
+[ "$(label version)" = "$version" ] || { echo "label version $(label version), Cargo.toml $version" >&2; exit 1; }
+[ "$(label licenses)" = "MIT" ] || { echo "label licenses $(label licenses)" >&2; exit 1; }
+[ "$(label revision)" = "$commit" ] || { echo "label revision $(label revision), the binary's commit $commit" >&2; exit 1; }
+[ -n "$(label source)" ] || { echo "no source label" >&2; exit 1; }
 echo "-- podman run (host network, port ${port})"
 podman --runtime /usr/sbin/runc run -d --name "$name" --network=host \
   --ulimit nofile=1024:1024 --ulimit nproc=1024:1024 "$image" >/dev/null

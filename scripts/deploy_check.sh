@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Offline checks of the container recipe and the Kubernetes manifests:
-# hadolint on the Dockerfile, then every kustomization rendered with
+# hadolint on the Dockerfile, its OCI labels against Cargo.toml, then every kustomization rendered with
 # `kubectl kustomize` and validated by kubernetes-validate (which ships the
 # schemas) in strict mode.
 #
@@ -18,6 +18,13 @@ if ! command -v kubectl >/dev/null; then
 fi
 echo "-- hadolint Dockerfile"
 "$venv/bin/hadolint" --failure-threshold error Dockerfile
+echo "-- the image's OCI labels say Cargo.toml's version and licence"
+version="$(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -1)"
+license="$(sed -n 's/^license = "\(.*\)"/\1/p' Cargo.toml | head -1)"
+for label in "org.opencontainers.image.version=\"$version\"" "org.opencontainers.image.licenses=\"$license\"" \
+  'org.opencontainers.image.revision="${SPRING_GIT_COMMIT}"' 'org.opencontainers.image.source="${SOURCE_URL}"'; do
+  grep -qF "$label" Dockerfile || { echo "the Dockerfile lacks the label $label" >&2; exit 1; }
+done
 for dir in deploy/base deploy/overlays/*/; do
   echo "-- kubectl kustomize ${dir%/} | kubernetes-validate --strict"
   kubectl kustomize "${dir%/}" | "$venv/bin/kubernetes-validate" --strict -
