@@ -29,8 +29,13 @@ fn main() {
         .unwrap_or_default();
     let dirty = from_env("SPRING_GIT_DIRTY")
         .or_else(|| {
-            git(&["--no-optional-locks", "status", "--porcelain", "--untracked-files=no"])
-                .map(|changes| (!changes.is_empty()).to_string())
+            git(&[
+                "--no-optional-locks",
+                "status",
+                "--porcelain",
+                "--untracked-files=no",
+            ])
+            .map(|changes| (!changes.is_empty()).to_string())
         })
         .unwrap_or_default();
     println!("cargo:rustc-env=SPRING_GIT_COMMIT={commit}");
