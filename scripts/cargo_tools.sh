@@ -7,11 +7,14 @@ tools_root="$PWD/target/tools"
 export PATH="$tools_root/bin:$PATH"
 
 # ensure_cargo_tool CRATE VERSION: installs CRATE at VERSION into
-# target/tools unless that version is installed there.
+# target/tools unless that version is installed there. The tools share one
+# build directory, so a crate they have in common at the same version and
+# features is compiled once.
 ensure_cargo_tool() {
   local crate="$1" version="$2"
   if ! cargo install --list --root "$tools_root" 2>/dev/null | grep -qx "$crate v$version:"; then
     printf -- '-- installing %s %s into %s\n' "$crate" "$version" "$tools_root" >&2
-    cargo install --quiet --locked "$crate" --version "$version" --root "$tools_root" >&2
+    cargo install --quiet --locked "$crate" --version "$version" --root "$tools_root" \
+      --target-dir "$PWD/target/tools-build" >&2
   fi
 }
