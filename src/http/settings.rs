@@ -218,3 +218,28 @@ impl Settings {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `--kernel`: `auto` is the fastest path, a name the CPU runs is that
+    /// path, and anything else is refused with the paths it does run.
+    #[test]
+    fn kernel_names_parse_or_are_refused_with_what_runs() {
+        assert_eq!(parse_kernel("auto"), Ok(KernelPath::fastest()));
+        assert_eq!(parse_kernel("scalar"), Ok(KernelPath::Scalar));
+        let unknown = parse_kernel("sse9").expect_err("no such path");
+        assert!(unknown.contains("no kernel `sse9`"), "{unknown}");
+        assert!(unknown.contains("auto, scalar"), "{unknown}");
+        for path in KernelPath::ALL {
+            match parse_kernel(path.name()) {
+                Ok(parsed) => assert!(parsed == path && path.is_available()),
+                Err(refused) => {
+                    assert!(!path.is_available(), "{refused}");
+                    assert!(refused.contains("this CPU does not run"), "{refused}");
+                }
+            }
+        }
+    }
+}
