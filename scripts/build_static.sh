@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=scripts/cargo_tools.sh
 source scripts/cargo_tools.sh
-ensure_cargo_tool cargo-auditable 0.7.7
+ensure_cargo_tool cargo-auditable
 RUSTFLAGS="-C target-feature=+crt-static" CARGO_TARGET_DIR=target/static \
   cargo auditable build -q --release --locked --target x86_64-unknown-linux-gnu >&2
 echo "$PWD/target/static/x86_64-unknown-linux-gnu/release/swinging-spring"

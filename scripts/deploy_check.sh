@@ -25,6 +25,12 @@ for label in "org.opencontainers.image.version=\"$version\"" "org.opencontainers
   'org.opencontainers.image.revision="${SPRING_GIT_COMMIT}"' 'org.opencontainers.image.source="${SOURCE_URL}"'; do
   grep -qF "$label" Dockerfile || { echo "the Dockerfile lacks the label $label" >&2; exit 1; }
 done
+echo "-- the Dockerfile installs the cargo-auditable that scripts/cargo_tools.sh pins"
+auditable="$(bash -c 'source scripts/cargo_tools.sh; echo "${CARGO_TOOL_VERSION[cargo-auditable]}"')"
+grep -qF "cargo install --locked cargo-auditable --version $auditable" Dockerfile || {
+  echo "the Dockerfile does not install cargo-auditable $auditable (scripts/cargo_tools.sh)" >&2
+  exit 1
+}
 for dir in deploy/base deploy/overlays/*/; do
   echo "-- kubectl kustomize ${dir%/} | kubernetes-validate --strict"
   kubectl kustomize "${dir%/}" | "$venv/bin/kubernetes-validate" --strict -

@@ -15,7 +15,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=scripts/cargo_tools.sh
 source scripts/cargo_tools.sh
-ensure_cargo_tool cargo-cyclonedx 0.5.10
+ensure_cargo_tool cargo-cyclonedx
 bin="${SPRING_BIN:-$(bash scripts/build_static.sh)}"
 venv=target/sbom-venv
 if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c 'import cyclonedx.validation.json' 2>/dev/null; then

@@ -15,7 +15,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-DENY_VERSION=0.22.2
 # cargo-deny 0.22's directory name for the default database URL
 # (https://github.com/RustSec/advisory-db).
 DB_DIR_NAME=advisory-db-3157b0e258782691
@@ -28,7 +27,7 @@ snapshot="${SPRING_ADVISORY_SNAPSHOT:-../shared/advisory-db}"
 
 # shellcheck source=scripts/cargo_tools.sh
 source scripts/cargo_tools.sh
-ensure_cargo_tool cargo-deny "$DENY_VERSION"
+ensure_cargo_tool cargo-deny
 
 # The snapshot as a one-commit repository, dated as the snapshot.
 dbs="$PWD/target/advisory-dbs"
