@@ -1,23 +1,35 @@
-//! Memory independent of the number of requests served: a million cheap
-//! requests over kept-alive connections, with nobody scraping `/metrics`,
-//! leave the resident set where the first half million left it. (Latency
-//! samples that were drained only by a scrape once grew it by ~20 bytes a
-//! request.)
+//! Memory independent of the number of requests served: cheap requests over
+//! kept-alive connections, with nobody scraping `/metrics`, leave the
+//! resident set where a warm-up left it. (Latency samples that were drained
+//! only by a scrape once grew it by ~20 bytes a request.) The limit is set
+//! in bytes a request, so that fewer requests prove the same: CI serves
+//! 100 000 to warm up and 300 000 measured, in three rounds;
+//! `SPRING_SOAK_REQUESTS` sets the measured count (the million the test once
+//! served: 900000), and `scripts/soak.sh` is the long mixed soak.
 
 use crate::support::Service;
 use std::time::{Duration, Instant};
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::TcpStream;
 
-const REQUESTS: usize = 1_000_000;
+/// Requests served before the resident set is taken as the baseline: the
+/// allocator's arenas, the connections' buffers and the metrics' histograms
+/// reach their size.
+const WARM_UP: usize = 100_000;
+/// Requests measured, in [`ROUNDS`] rounds (the resident set after each is
+/// printed), unless `SPRING_SOAK_REQUESTS` says otherwise.
+const MEASURED: usize = 300_000;
+const ROUNDS: usize = 3;
+/// Growth allowed per measured request: half the ~20 bytes the leak this
+/// test guards against cost, so that leak fails at any count.
+const GROWTH_LIMIT_BYTES_PER_REQUEST: u64 = 10;
+/// Growth allowed on top for allocator noise at any count.
+const NOISE_KIB: u64 = 1024;
 const CONNECTIONS: usize = 16;
 /// Requests written at once on a connection before their answers are read.
 const DEPTH: usize = 32;
 /// A stalled server fails the test instead of hanging it.
 const STALL: Duration = Duration::from_secs(30);
-/// Growth of the resident set over the second half allowed for allocator
-/// noise; the leak this test guards against grew it by ~10 MB there.
-const GROWTH_LIMIT_KIB: u64 = 5 * 1024;
 
 const PATH: &str = "/envelope?n=1&j=0.3&h=0.05";
 
@@ -106,25 +118,33 @@ async fn serve(addr: std::net::SocketAddr, count: usize) -> usize {
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn a_million_requests_without_a_scrape_do_not_grow_memory() {
+async fn requests_without_a_scrape_do_not_grow_memory() {
+    let measured: usize = std::env::var("SPRING_SOAK_REQUESTS")
+        .map(|v| v.parse().expect("SPRING_SOAK_REQUESTS: a count"))
+        .unwrap_or(MEASURED);
     let service = Service::start(&["--log", "warn"]);
     let at_start = service.rss_kib();
     let started = Instant::now();
-    let first = serve(service.addr, REQUESTS / 2).await;
-    let after_first_half = service.rss_kib();
-    let second = serve(service.addr, REQUESTS - REQUESTS / 2).await;
-    let after_second_half = service.rss_kib();
+    assert_eq!(serve(service.addr, WARM_UP).await, WARM_UP);
+    let baseline = service.rss_kib();
+    assert!(baseline > 0, "no VmRSS for the service");
+    let mut rounds = Vec::with_capacity(ROUNDS);
+    for round in 0..ROUNDS {
+        let share = measured / ROUNDS + usize::from(round < measured % ROUNDS);
+        assert_eq!(serve(service.addr, share).await, share);
+        rounds.push(service.rss_kib());
+    }
+    let end = *rounds.last().expect("rounds");
     println!(
-        "soak: {} requests in {:.1?}; RSS at start {at_start} KiB, after {first} {after_first_half} KiB, after {} {after_second_half} KiB",
-        first + second,
+        "soak: {} requests in {:.1?}; RSS at start {at_start} KiB, after {WARM_UP} (warm-up) {baseline} KiB, after each round of {} {rounds:?} KiB",
+        WARM_UP + measured,
         started.elapsed(),
-        first + second,
+        measured / ROUNDS,
     );
-    assert_eq!(first + second, REQUESTS);
-    assert!(after_first_half > 0, "no VmRSS for the service");
-    let growth = after_second_half.saturating_sub(after_first_half);
+    let growth = end.saturating_sub(baseline);
+    let limit = NOISE_KIB + measured as u64 * GROWTH_LIMIT_BYTES_PER_REQUEST / 1024;
     assert!(
-        growth < GROWTH_LIMIT_KIB,
-        "RSS grew by {growth} KiB over the second half million requests ({after_first_half} → {after_second_half} KiB)"
+        growth < limit,
+        "RSS grew by {growth} KiB over {measured} requests after the warm-up ({baseline} → {end} KiB; limit {limit} KiB)"
     );
 }
