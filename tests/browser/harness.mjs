@@ -37,10 +37,11 @@ export async function api(path, waitMs) {
 
 /**
  * Serve a host page (`html()` at `/`, a 404 elsewhere) on loopback `port`
- * (0: a free one): an origin other than the service's. Resolves to the server.
+ * (0: a free one): an origin other than the service's. Resolves to the server;
+ * rejects with the listen error (`code` EADDRINUSE when the port is taken).
  */
 export function serveHostPage(html, port = 0) {
-  return new Promise((resolve) => {
+  return new Promise((resolve, reject) => {
     const server = createServer((req, res) => {
       if (req.url === '/' || req.url.startsWith('/?')) {
         res.writeHead(200, { 'content-type': 'text/html; charset=utf-8' });
@@ -49,6 +50,7 @@ export function serveHostPage(html, port = 0) {
         res.writeHead(404).end();
       }
     });
+    server.once('error', reject);
     server.listen(port, '127.0.0.1', () => resolve(server));
   });
 }

@@ -1,11 +1,12 @@
 // Headless-Chromium test of the service mounted under a path prefix: a proxy
 // (scripts/proxy_test.sh's nginx) maps `/spring/` to the service's `/`.
 //
-//     BASE_URL=http://127.0.0.1:PROXY HOST_PORT=PORT node tests/browser/prefix.mjs
+//     BASE_URL=http://127.0.0.1:PROXY HOST_PORT=PORT[,PORT...] node tests/browser/prefix.mjs
 //
 // The teaching page at `/spring/`, and `<swinging-spring>` on a page of
-// another origin (served here on HOST_PORT, an origin the service's
-// `--cors-origins` allows) loading `/spring/embed/swinging-spring.js` without
+// another origin (served here on the first port of HOST_PORT that is free,
+// each an origin the service's `--cors-origins` allows; any free port
+// without HOST_PORT) loading `/spring/embed/swinging-spring.js` without
 // `api-base`: every request they make to the proxy stays under `/spring/`,
 // and the element shows the API's precession; the API documentation at
 // `/spring/docs/` reads the document at `/spring/openapi.json`.
@@ -14,7 +15,7 @@ import { BASE_URL, Failure, Run, api, assert, serveHostPage } from './harness.mj
 
 const WAIT_MS = 30_000;
 const PREFIX = '/spring/';
-const HOST_PORT = Number(process.env.HOST_PORT || 0);
+const HOST_PORTS = (process.env.HOST_PORT || '0').split(',').map(Number);
 const INVARIANTS = 'n="0.1" j="0.03" h="0.0016"';
 
 const run = new Run('prefix', WAIT_MS);
@@ -105,9 +106,25 @@ run.step('d. no console errors, no request to any other host', async () => {
   assert(run.foreign.length === 0, `requests to other hosts: ${run.foreign.join(', ')}`);
 }, { independent: true });
 
-const host = await serveHostPage(() => `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>Prefix</title>
+const hostPage = () => `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>Prefix</title>
 <script type="module" src="${BASE_URL}${PREFIX}embed/swinging-spring.js"></script></head>
-<body><swinging-spring id="s" ${INVARIANTS}></swinging-spring></body></html>`, HOST_PORT);
+<body><swinging-spring id="s" ${INVARIANTS}></swinging-spring></body></html>`;
+// The ports were chosen before this process could bind them: one may have
+// been taken since.
+let host;
+for (const port of HOST_PORTS) {
+  try {
+    host = await serveHostPage(hostPage, port);
+    break;
+  } catch (e) {
+    if (e.code !== 'EADDRINUSE') throw e;
+    console.log(`prefix: the host page's port ${port} is taken; trying the next one of HOST_PORT`);
+  }
+}
+if (!host) {
+  console.log(`FAIL - the host page: every port of HOST_PORT (${HOST_PORTS.join(', ')}) is taken`);
+  process.exit(1);
+}
 hostOrigin = `http://127.0.0.1:${host.address().port}`;
 await run.start({
   origins: [proxyOrigin, hostOrigin],
