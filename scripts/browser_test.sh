@@ -8,7 +8,8 @@
 #
 # Installs Chromium with apt-get when /usr/bin/chromium is absent (needs root), the npm
 # packages from tests/browser/package-lock.json, builds `cargo build --release`, starts the
-# service on a free loopback port and always stops it on exit.
+# service on loopback port 0 (scripts/start_service.sh: it reports the port it got) and
+# always stops it on exit; on a failure, prints the last lines of its log.
 # Env: SCREENSHOT, EMBED_SCREENSHOT (where the full-page PNGs go), CHROMIUM (the browser binary),
 # SPRING_BIN (a binary to test instead of building target/release: scripts/service_binary.sh).
 set -euo pipefail
@@ -55,39 +56,13 @@ say "npm ci (tests/browser)"
 
 # ---- the service
 source scripts/service_binary.sh
-
-port="$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')"
-export BASE_URL="http://127.0.0.1:${port}"
+# shellcheck source=scripts/start_service.sh
+source scripts/start_service.sh
 log="$(mktemp -t swinging-spring-browser.XXXXXX.log)"
-"$bin" --bind "127.0.0.1:${port}" >"$log" 2>&1 &
-service_pid=$!
-stop_service() {
-  if kill -0 "$service_pid" 2>/dev/null; then
-    kill "$service_pid" 2>/dev/null || true
-    wait "$service_pid" 2>/dev/null || true
-  fi
-}
-trap stop_service EXIT
-
-say "waiting for ${BASE_URL}/healthz"
-up=0
-for _ in $(seq 1 60); do
-  if ! kill -0 "$service_pid" 2>/dev/null; then
-    echo "the service exited before it was up; its log:" >&2
-    cat "$log" >&2
-    exit 1
-  fi
-  if curl -fsS --max-time 2 "${BASE_URL}/healthz" >/dev/null 2>&1; then
-    up=1
-    break
-  fi
-  sleep 0.5
-done
-if [ "$up" != 1 ]; then
-  echo "the service did not answer ${BASE_URL}/healthz within 30 s; its log:" >&2
-  tail -n 50 "$log" >&2
-  exit 1
-fi
+trap service_on_exit EXIT
+start_service "$log"
+export BASE_URL="$service_base"
+say "the service listens on ${BASE_URL} (log: ${log})"
 
 # ---- the tests (both run; the script fails if either does)
 export SCREENSHOT="${SCREENSHOT:-$(mktemp -d)/screenshot.png}"
@@ -102,7 +77,6 @@ say "README examples against ${BASE_URL}"
 python3 scripts/readme_examples.py --base "$BASE_URL" || status=1
 
 if [ "$status" != 0 ]; then
-  echo "browser test failed; last lines of the service log ($log):" >&2
-  tail -n 30 "$log" >&2
+  echo "browser test failed" >&2
 fi
 exit "$status"

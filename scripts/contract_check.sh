@@ -28,6 +28,8 @@
 # openapi-spec-validator < 0.9, pinned at 0.9.0 in the other),
 # tests/clients/typescript/node_modules from its package-lock.json (npm ci), and
 # the Rust client's crates from its Cargo.lock (built in target/contract/rust-client).
+# The service binds port 0 (scripts/start_service.sh), its log in
+# target/contract/service.log (its last lines printed on a failure).
 # Env: SPRING_BIN (a binary to test instead of building target/release:
 # scripts/service_binary.sh).
 set -euo pipefail
@@ -55,13 +57,13 @@ fi
 mkdir -p "$work"
 
 source scripts/service_binary.sh
-port="$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')"
-base="http://127.0.0.1:${port}"
+# shellcheck source=scripts/start_service.sh
+source scripts/start_service.sh
 log="$work/service.log"
-"$bin" --bind "127.0.0.1:${port}" --log warn >"$log" 2>&1 &
-pid=$!
-trap 'kill "$pid" 2>/dev/null || true' EXIT
-for _ in $(seq 1 60); do curl -fsS "$base/healthz" >/dev/null 2>&1 && break; sleep 0.5; done
+trap service_on_exit EXIT
+# Warnings and errors only, and the service's own start-up lines (the port).
+start_service "$log" --log warn,swinging_spring=info
+base="$service_base"
 curl -fsS "$base/openapi.json" -o "$work/openapi.json"
 
 step "openapi-spec-validator on the served document"

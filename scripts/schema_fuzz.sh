@@ -13,7 +13,8 @@
 #     bash scripts/schema_fuzz.sh      # about 6 minutes (300 s of fuzzing)
 #
 # Makes a venv under target/schemathesis-venv (schemathesis from PyPI); the hooks
-# are in scripts/schemathesis_hooks.py.
+# are in scripts/schemathesis_hooks.py. The service binds port 0
+# (scripts/start_service.sh); its log's last lines are printed on a failure.
 # Env: SPRING_BIN (a binary to test instead of building target/release:
 # scripts/service_binary.sh).
 set -euo pipefail
@@ -24,15 +25,15 @@ if [ ! -x "$venv/bin/schemathesis" ]; then
   "$venv/bin/pip" install -q "schemathesis==4.32.5"
 fi
 source scripts/service_binary.sh
-port="$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')"
+# shellcheck source=scripts/start_service.sh
+source scripts/start_service.sh
 log="$(mktemp -t swinging-spring-fuzz.XXXXXX.log)"
-"$bin" --bind "127.0.0.1:${port}" --log warn >"$log" 2>&1 &
-pid=$!
-trap 'kill "$pid" 2>/dev/null || true' EXIT
-for _ in $(seq 1 60); do curl -fsS "http://127.0.0.1:${port}/healthz" >/dev/null 2>&1 && break; sleep 0.5; done
+trap service_on_exit EXIT
+# Warnings and errors only, and the service's own start-up lines (the port).
+start_service "$log" --log warn,swinging_spring=info
 # A query parameter drawn as an object is not generated: see the hook's docstring.
 SCHEMATHESIS_HOOKS=schemathesis_hooks PYTHONPATH="$PWD/scripts" \
-  "$venv/bin/schemathesis" run "http://127.0.0.1:${port}/openapi.json" \
+  "$venv/bin/schemathesis" run "${service_base}/openapi.json" \
   -c "${CHECKS:-not_a_server_error,response_schema_conformance,negative_data_rejection}" \
   -n 100 --max-time 300 --seed 20261213
 if grep -q "ERROR" "$log"; then
