@@ -10,6 +10,9 @@
 #
 #     bash scripts/allocator_bench.sh          # builds the three binaries, ~6 min
 #     SKIP_BUILD=1 bash scripts/allocator_bench.sh   # reuse target/alloc/*
+#
+# Each service binds port 0 (scripts/start_service.sh); the last lines of its log
+# are printed on a failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DURATION=${DURATION:-5}
@@ -21,17 +24,16 @@ if [ -z "${SKIP_BUILD:-}" ]; then
   cargo build --release --locked -q && cp target/release/swinging-spring "$out/jemalloc"
 fi
 command -v wrk >/dev/null || DEBIAN_FRONTEND=noninteractive apt-get install -y -qq wrk >/dev/null
+# shellcheck source=scripts/start_service.sh
+source scripts/start_service.sh
 work=$(mktemp -d)
-pid=
-trap 'kill "$pid" 2>/dev/null || true; rm -rf "$work"' EXIT
+trap 'service_on_exit; rm -rf "$work"' EXIT
 printf '%s' '{"state": {"invariants": {"n": 1, "j": 0.3, "h": 0.05}}, "periods": 20, "samples": 20000}' >"$work/flood.json"
 cat >"$work/trajectory.lua" <<'LUA'
 wrk.method = "POST"
 wrk.headers["Content-Type"] = "application/json"
 wrk.body = '{"state": {"invariants": {"n": 1, "j": 0.3, "h": 0.05}}, "periods": 2, "samples": 200}'
 LUA
-port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')
-base="http://127.0.0.1:$port"
 kib() { awk -v k="$1:" '$1 == k {print $2}' "/proc/$pid/status"; }
 mib() { awk -v x="$1" 'BEGIN {printf "%.1f", x / 1024}'; }
 wrk_line() {
@@ -44,10 +46,12 @@ for variant in glibc glibc-arena2 mimalloc jemalloc; do
   bin="$out/${variant%-arena2}"
   env=()
   [ "$variant" = glibc-arena2 ] && env=(MALLOC_ARENA_MAX=2)
-  env "${env[@]}" "$bin" --bind "127.0.0.1:$port" --log warn \
-    --max-concurrent-solves 2 --max-queued-solves 8 >/dev/null 2>&1 &
-  pid=$!
-  until curl -fs "$base/healthz" >/dev/null; do sleep 0.1; done
+  service_wrapper=(env ${env[@]+"${env[@]}"})
+  # Warnings only, and the service's own start-up lines (the port it reports).
+  start_service "$work/service-$variant.log" --log warn,swinging_spring=info \
+    --max-concurrent-solves 2 --max-queued-solves 8
+  pid=$service_pid
+  base=$service_base
   curl -fs "$base/healthz" >/dev/null
   baseline=$(kib VmRSS)
   after=()
@@ -65,5 +69,5 @@ for variant in glibc glibc-arena2 mimalloc jemalloc; do
   trajectory=$(wrk_line -s "$work/trajectory.lua" "$base/trajectory")
   printf '| %s | %s MiB | %s MiB | %s MiB | %s | %s | %s |\n' "$variant" "$(mib "$baseline")" \
     "$(IFS=/; echo "${after[*]}" | sed 's|/|, |g')" "$(mib "$peak")" "$envelope" "$trajectory" "$answers"
-  kill -TERM "$pid"; wait "$pid" || true; pid=
+  stop_service
 done

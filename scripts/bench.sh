@@ -8,7 +8,9 @@
 #
 # Needs: the Rust toolchain, python3 (a venv with benches/peer/requirements.txt is
 # made under target/bench-venv), wrk (installed with apt-get when missing, as root).
-# Loopback only. Not part of CI (no timed tests); CI compiles the benches only.
+# Loopback only; the service binds port 0 (scripts/start_service.sh), its logs in
+# the results (the last lines printed on a failure). Not part of CI (no timed
+# tests); CI compiles the benches only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DURATION="${DURATION:-5}"
@@ -58,12 +60,14 @@ ivp_peer_ms=$(peer_ms "$results/ivp_peer.json")
 # ---- the service under load
 say "cargo build --release"
 cargo build -q --release
-port="$(free_port)"
-base="http://127.0.0.1:${port}"
-target/release/swinging-spring --bind "127.0.0.1:${port}" >"$results/service.log" 2>&1 &
-pid=$!
-trap 'kill "$pid" 2>/dev/null || true' EXIT
-for _ in $(seq 1 60); do curl -fsS "$base/healthz" >/dev/null 2>&1 && break; sleep 0.5; done
+bin="$PWD/target/release/swinging-spring"
+# shellcheck source=scripts/start_service.sh
+source scripts/start_service.sh
+trap service_on_exit EXIT
+start_service "$results/service.log"
+pid=$service_pid
+base=$service_base
+curl -fsS "$base/healthz" >/dev/null
 rss_kb() { awk '/VmRSS/ {print $2}' "/proc/$pid/status"; }
 baseline_rss_kb=$(rss_kb)
 
@@ -90,11 +94,11 @@ end_rss_kb=$(rss_kb)
 say "POST /envelopes (100 000 states, Arrow and JSON) and GET /map in Arrow vs the peers"
 (cd benches/peer && "../../$venv/bin/python" batch_peer.py --url "$base" --json) >"$results/batch_peer.json"
 say "POST /envelopes, Arrow, 1e3 .. 1e6 states (the limit); peak RSS of a service that only serves these"
-kill "$pid" 2>/dev/null || true
-wait "$pid" 2>/dev/null || true
-target/release/swinging-spring --bind "127.0.0.1:${port}" >"$results/service-batch.log" 2>&1 &
-pid=$!
-for _ in $(seq 1 60); do curl -fsS "$base/healthz" >/dev/null 2>&1 && break; sleep 0.5; done
+stop_service
+start_service "$results/service-batch.log"
+pid=$service_pid
+base=$service_base
+curl -fsS "$base/healthz" >/dev/null
 batch_baseline_kb=$(rss_kb)
 (cd benches/peer && "../../$venv/bin/python" batch_peer.py --url "$base" --sizes --json) >"$results/batch_sizes.json"
 batch_peak_kb=$(awk '/VmHWM/ {print $2}' "/proc/$pid/status")
@@ -197,8 +201,7 @@ print(f"POST /envelopes (Arrow in and out, 2 cores), by states: {icpt:.0f} us + 
 PY
 # ---- cost by batch size, for each kernel path, encoding and number of cores
 say "scripts/scaling.sh (each kernel path x Arrow, JSON x one, two cores)"
-kill "$pid" 2>/dev/null || true
-wait "$pid" 2>/dev/null || true
+stop_service
 echo
 RESULTS="$results/scaling" bash scripts/scaling.sh
 say "raw outputs in $results"

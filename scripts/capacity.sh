@@ -9,7 +9,9 @@
 #     SECONDS_PER_CASE=20 bash scripts/capacity.sh
 #
 # Needs wrk (installed with apt-get when missing, as root). Not part of CI (a
-# measurement). Uses $SPRING_BIN when set (scripts/service_binary.sh).
+# measurement). Uses $SPRING_BIN when set (scripts/service_binary.sh); each
+# service binds port 0 (scripts/start_service.sh), and the last lines of its
+# log are printed on a failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_PER_CASE="${SECONDS_PER_CASE:-8}"
@@ -20,6 +22,9 @@ source scripts/load_tools.sh
 ensure_wrk
 # shellcheck source=scripts/service_binary.sh
 source scripts/service_binary.sh
+# shellcheck source=scripts/start_service.sh
+source scripts/start_service.sh
+trap service_on_exit EXIT
 ticks=$(getconf CLK_TCK)
 
 python3 - "$results" <<'PY'
@@ -71,18 +76,17 @@ cases=(
 printf '%s\n' "| request | connections | requests/s (wrk on the same 2 cores) | CPU per request | peak RSS above baseline |" "|---|---|---|---|---|"
 for case in "${cases[@]}"; do
   IFS='|' read -r name conns path script <<<"$case"
-  port=$(free_port)
-  "$SPRING_BIN" --bind "127.0.0.1:${port}" >"$results/service.log" 2>&1 &
-  pid=$!
-  for _ in $(seq 1 60); do curl -fsS "http://127.0.0.1:${port}/healthz" >/dev/null 2>&1 && break; sleep 0.2; done
+  start_service "$results/service.log"
+  pid=$service_pid
+  curl -fsS "${service_base}/healthz" >/dev/null
   base_kb=$(awk '/VmRSS/ {print $2}' "/proc/$pid/status")
   cpu0=$(awk '{print $14 + $15}' "/proc/$pid/stat")
   args=(-t1 -c"$conns" -d"${SECONDS_PER_CASE}s" --timeout 30s)
   if [ "$script" != "-" ]; then args+=(-s "$results/$script.lua"); fi
-  wrk "${args[@]}" "http://127.0.0.1:${port}${path}" >"$results/wrk.txt" 2>&1
+  wrk "${args[@]}" "${service_base}${path}" >"$results/wrk.txt" 2>&1
   cpu1=$(awk '{print $14 + $15}' "/proc/$pid/stat")
   hwm_kb=$(awk '/VmHWM/ {print $2}' "/proc/$pid/status")
-  kill "$pid"; wait "$pid" 2>/dev/null || true
+  stop_service
   python3 - "$results/wrk.txt" "$name" "$conns" "$cpu0" "$cpu1" "$ticks" "$base_kb" "$hwm_kb" <<'PY'
 import re, sys
 text = open(sys.argv[1]).read()

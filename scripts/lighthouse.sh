@@ -9,7 +9,9 @@
 #
 # Not part of CI (a run takes about a minute and its numbers depend on the machine).
 # Installs lighthouse 12.2.3 with npm into target/lighthouse (outside the tests' own
-# node_modules), starts the release binary on a free loopback port and stops it on exit.
+# node_modules), starts the release binary on loopback port 0 (scripts/start_service.sh:
+# it reports its port; the last lines of its log are printed on a failure) and stops it
+# on exit.
 # Env: BIN (the binary; skips the build), RUNS, CHROME_PATH (default /usr/bin/chromium),
 # OUT (where the JSON reports go; a temporary directory by default).
 set -euo pipefail
@@ -40,15 +42,12 @@ if [ -z "${BIN:-}" ]; then
   BIN="$target/release/swinging-spring"
 fi
 
-port="$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()')"
-base="http://127.0.0.1:${port}"
-"$BIN" --bind "127.0.0.1:${port}" >"$OUT/service.log" 2>&1 &
-service_pid=$!
-trap 'kill "$service_pid" 2>/dev/null || true; wait "$service_pid" 2>/dev/null || true' EXIT
-for _ in $(seq 1 60); do
-  curl -fsS --max-time 2 "$base/healthz" >/dev/null 2>&1 && break
-  sleep 0.5
-done
+bin="$BIN"
+# shellcheck source=scripts/start_service.sh
+source scripts/start_service.sh
+trap service_on_exit EXIT
+start_service "$OUT/service.log"
+base=$service_base
 
 say "$("$CHROME_PATH" --version 2>/dev/null || echo "$CHROME_PATH"), lighthouse $LIGHTHOUSE_VERSION, $RUNS runs of $base/"
 for k in $(seq 1 "$RUNS"); do

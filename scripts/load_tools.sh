@@ -1,5 +1,6 @@
 # Sourced by the measurement scripts that load the service (bench.sh,
-# soak.sh, capacity.sh): wrk on the machine, and a free loopback port.
+# soak.sh, capacity.sh): wrk on the machine. (They start the service with
+# scripts/start_service.sh, on port 0.)
 
 # Installs wrk with apt-get when it is missing (as root).
 ensure_wrk() {
@@ -9,7 +10,3 @@ ensure_wrk() {
   fi
 }
 
-# A TCP port on 127.0.0.1 that nothing listens on now.
-free_port() {
-  python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()'
-}

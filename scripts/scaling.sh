@@ -12,14 +12,14 @@
 # --response-budget-bytes 256 MiB so that a million states fit as JSON too
 # (a body of about 47 MB, an answer predicted at 155 MB: with the defaults a
 # million states pass as Arrow only, and as JSON get 422 with the reason). Needs what scripts/bench.sh needs (its venv), and
-# taskset (util-linux). Loopback only; not part of CI.
+# taskset (util-linux). Loopback only, each service on port 0
+# (scripts/start_service.sh; the last lines of its log printed on a failure);
+# not part of CI.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 results="${RESULTS:-$(mktemp -d -t swinging-spring-scaling.XXXXXX)}"
 mkdir -p "$results"
 say() { printf -- '-- %s\n' "$*" >&2; }
-# shellcheck source=scripts/load_tools.sh
-source scripts/load_tools.sh
 venv=target/bench-venv
 if [ ! -x "$venv/bin/python" ]; then
   say "python venv for the peers ($venv)"
@@ -31,9 +31,9 @@ cargo build --release -q
 bin=target/release/swinging-spring
 python="$PWD/$venv/bin/python"
 
-pid=
-stop() { [ -n "$pid" ] && kill "$pid" 2>/dev/null && wait "$pid" 2>/dev/null; pid=; }
-trap stop EXIT
+# shellcheck source=scripts/start_service.sh
+source scripts/start_service.sh
+trap service_on_exit EXIT
 for path in scalar avx2 avx2-pairs avx512; do
   if ! "$bin" --kernel "$path" openapi >/dev/null 2>&1; then
     say "$path: this CPU does not run it"
@@ -44,18 +44,16 @@ for path in scalar avx2 avx2-pairs avx512; do
     for encoding in arrow json; do
       # A service per sweep, so that its log holds that sweep's requests only.
       name="$path-$cores-$encoding"
-      port=$(free_port)
-      base="http://127.0.0.1:${port}"
-      taskset -c "$service_cpus" "$bin" --bind "127.0.0.1:${port}" --kernel "$path" \
-        --batch-body-limit 134217728 --response-budget-bytes 268435456 >"$results/service-$name.log" 2>&1 &
-      pid=$!
-      for _ in $(seq 1 60); do curl -fsS "$base/healthz" >/dev/null 2>&1 && break; sleep 0.5; done
+      service_wrapper=(taskset -c "$service_cpus")
+      start_service "$results/service-$name.log" --kernel "$path" \
+        --batch-body-limit 134217728 --response-budget-bytes 268435456
+      base=$service_base
       say "$path, $cores core(s), $encoding"
       (cd benches/peer && taskset -c "$client_cpus" "$python" batch_peer.py --url "$base" \
         --sizes --floor --encoding "$encoding" --json) >"$results/sizes-$name.json"
       grep -q "kernel=\"$path\"" "$results/service-$name.log" \
         || { echo "scaling.sh: the service did not run $path" >&2; exit 1; }
-      stop
+      stop_service
     done
   done
 done

@@ -11,7 +11,9 @@
 # One wrk per endpoint, so that each has its own latency distribution; the
 # connections add up to 64. Needs wrk (installed with apt-get when missing,
 # as root). Loopback only; not part of CI (it is a measurement). Uses
-# $SPRING_BIN when set (scripts/service_binary.sh), else builds target/release.
+# $SPRING_BIN when set (scripts/service_binary.sh), else builds target/release;
+# the service binds port 0 (scripts/start_service.sh), its log in the results
+# (its last lines printed on a failure).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 MINUTES="${MINUTES:-30}"
@@ -23,12 +25,12 @@ source scripts/load_tools.sh
 ensure_wrk
 # shellcheck source=scripts/service_binary.sh
 source scripts/service_binary.sh
-port=$(free_port)
-base="http://127.0.0.1:${port}"
-"$SPRING_BIN" --bind "127.0.0.1:${port}" >"$results/service.log" 2>&1 &
-pid=$!
-trap 'kill "$pid" 2>/dev/null || true' EXIT
-for _ in $(seq 1 60); do curl -fsS "$base/healthz" >/dev/null 2>&1 && break; sleep 0.5; done
+# shellcheck source=scripts/start_service.sh
+source scripts/start_service.sh
+trap service_on_exit EXIT
+start_service "$results/service.log"
+pid=$service_pid
+base=$service_base
 
 # ---- the traffic: each script varies its state so that no two requests in a row are alike
 cat >"$results/page_envelope.lua" <<'LUA'
@@ -95,7 +97,7 @@ rss_log="$results/rss.csv"
 echo "seconds,rss_kb,hwm_kb" >"$rss_log"
 (
   start=$(date +%s)
-  while kill -0 "$pid" 2>/dev/null; do
+  while ! service_exited "$pid"; do
     awk -v t="$(( $(date +%s) - start ))" '/VmRSS/ {r=$2} /VmHWM/ {h=$2} END {print t "," r "," h}' "/proc/$pid/status" >>"$rss_log" 2>/dev/null || true
     sleep 10
   done
