@@ -14,6 +14,8 @@ mod helpers;
 mod hostile;
 mod inverse;
 mod layout;
+#[path = "../support/listening.rs"]
+mod listening;
 mod map;
 mod metrics;
 mod no_garbage;

@@ -128,20 +128,28 @@ async fn a_flood_gets_200_or_a_fast_503_and_health_answers_throughout() {
     );
 }
 
-/// The service binary on a free port, with extra flags.
+/// The service binary on port 0, with extra flags; returns once it has
+/// logged the port it listens on (`tests/support/listening.rs`: no port
+/// chosen beforehand that another process could take), with its stderr on a
+/// pipe nobody reads after that line. Panics with its stderr when it exits
+/// first or does not listen within 20 s.
 fn spawn_binary(extra: &[&str]) -> (Child, String) {
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .and_then(|l| l.local_addr())
-        .expect("free port")
-        .port();
-    let child = Command::new(env!("CARGO_BIN_EXE_swinging-spring"))
-        .args(["--bind", &format!("127.0.0.1:{port}"), "--log", "warn"])
+    let mut command = Command::new(env!("CARGO_BIN_EXE_swinging-spring"));
+    // Warnings only, and the service's own few lines at info: the
+    // `listening` line (target `swinging_spring`) is how the port is learnt.
+    command
+        .args([
+            "--bind",
+            "127.0.0.1:0",
+            "--log",
+            "warn,swinging_spring=info",
+        ])
         .args(extra)
+        .env_remove("RUST_LOG")
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("start the service");
-    (child, format!("http://127.0.0.1:{port}"))
+        .stderr(Stdio::piped());
+    let started = crate::listening::spawn_until_listening(&mut command);
+    (started.child, format!("http://{}", started.addr))
 }
 
 async fn wait_until_up(client: &reqwest::Client, base: &str) {

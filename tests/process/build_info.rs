@@ -2,7 +2,6 @@
 //! `build_info` gauge name the same version, commit and tree.
 
 use crate::support::{binary, Service};
-use std::io::{BufRead, BufReader};
 use std::process::Command;
 
 /// `--version`'s `0.1.0 (commit <40 hex>, clean|dirty)`: the commit and the
@@ -34,14 +33,9 @@ fn version_output() -> (String, String) {
 #[tokio::test]
 async fn version_first_log_line_and_build_info_agree() {
     let (commit, tree) = version_output();
-    let mut service = Service::start(&["--log-format", "json"]);
-    let stderr = service.stderr.take().expect("stderr");
-    let first = BufReader::new(stderr)
-        .lines()
-        .next()
-        .expect("a log line")
-        .expect("read");
-    let line: serde_json::Value = serde_json::from_str(&first).expect("a JSON log line");
+    let service = Service::start(&["--log-format", "json"]);
+    let first = service.startup_lines.first().expect("a log line");
+    let line: serde_json::Value = serde_json::from_str(first).expect("a JSON log line");
     assert_eq!(line["message"], "starting swinging-spring", "{first}");
     assert_eq!(line["version"], env!("CARGO_PKG_VERSION"), "{first}");
     assert_eq!(line["commit"], commit.as_str(), "{first}");

@@ -7,6 +7,8 @@ mod build_info;
 mod draining;
 mod hostile_bodies;
 mod lifecycle;
+#[path = "../support/listening.rs"]
+mod listening;
 mod log_stall;
 mod memory;
 mod open_files;

@@ -3,10 +3,8 @@
 //! `--max-connections` needs, it says so in its log and in `/metrics`.
 
 use crate::support::Service;
-use std::io::BufRead;
 use std::os::unix::process::CommandExt;
 use std::process::Command;
-use std::time::Duration;
 
 const SOFT: u64 = 200;
 const HARD: u64 = 512;
@@ -47,39 +45,15 @@ fn open_files_limits(pid: u32) -> (String, String) {
     (fields[3].to_owned(), fields[4].to_owned())
 }
 
-/// The lines of the service's stderr, read on a thread of their own.
-fn log_lines(service: &mut Service) -> std::sync::mpsc::Receiver<String> {
-    let stderr = service.stderr.take().expect("stderr");
-    let (lines, received) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        for line in std::io::BufReader::new(stderr).lines() {
-            let Ok(line) = line else { break };
-            if lines.send(line).is_err() {
-                break;
-            }
-        }
-    });
-    received
-}
-
-/// The log line containing `text` among the first ones, if any comes
-/// before `listening` is logged.
-fn line_before_listening(
-    lines: &std::sync::mpsc::Receiver<String>,
-    text: &str,
-) -> Result<String, Vec<String>> {
-    let mut seen = Vec::new();
-    while let Ok(line) = lines.recv_timeout(Duration::from_secs(10)) {
-        if line.contains(text) {
-            return Ok(line);
-        }
-        let listening = line.contains("listening");
-        seen.push(line);
-        if listening {
-            break;
-        }
-    }
-    Err(seen)
+/// The start-up line (the log up to `listening`) containing `text`, or all
+/// of them.
+fn startup_line<'a>(service: &'a Service, text: &str) -> Result<&'a str, &'a [String]> {
+    service
+        .startup_lines
+        .iter()
+        .find(|line| line.contains(text))
+        .map(String::as_str)
+        .ok_or(&service.startup_lines)
 }
 
 async fn metrics(service: &Service) -> String {
@@ -92,14 +66,13 @@ async fn metrics(service: &Service) -> String {
 
 #[tokio::test]
 async fn the_soft_limit_is_raised_and_a_limit_too_low_for_the_connections_is_reported() {
-    let mut service = start_with_lowered_limit(&["--max-connections", "1000"]);
-    let lines = log_lines(&mut service);
+    let service = start_with_lowered_limit(&["--max-connections", "1000"]);
     assert_eq!(
         open_files_limits(service.pid()),
         (HARD.to_string(), HARD.to_string()),
         "the soft limit was not raised to the hard one"
     );
-    let warning = line_before_listening(&lines, WARNING)
+    let warning = startup_line(&service, WARNING)
         .unwrap_or_else(|seen| panic!("no warning before listening: {seen:#?}"));
     assert!(warning.contains("WARN"), "{warning}");
     assert!(warning.contains(&format!("limit={HARD}")), "{warning}");
@@ -117,17 +90,16 @@ async fn the_soft_limit_is_raised_and_a_limit_too_low_for_the_connections_is_rep
 
 #[tokio::test]
 async fn a_limit_that_fits_the_connections_is_raised_without_a_warning() {
-    let mut service = start_with_lowered_limit(&["--max-connections", "100"]);
-    let lines = log_lines(&mut service);
+    let service = start_with_lowered_limit(&["--max-connections", "100"]);
     assert_eq!(
         open_files_limits(service.pid()),
         (HARD.to_string(), HARD.to_string())
     );
-    let raised = line_before_listening(&lines, "raised the open-file limit")
+    let raised = startup_line(&service, "raised the open-file limit")
         .unwrap_or_else(|seen| panic!("the raise is not logged: {seen:#?}"));
     assert!(raised.contains(&format!("from={SOFT}")), "{raised}");
     assert!(raised.contains(&format!("to={HARD}")), "{raised}");
-    if let Ok(warning) = line_before_listening(&lines, WARNING) {
+    if let Ok(warning) = startup_line(&service, WARNING) {
         panic!("warned although the limit fits: {warning}");
     }
     let metrics = metrics(&service).await;

@@ -1,6 +1,9 @@
 //! Starting the service binary and watching it from outside.
 #![allow(dead_code)] // each test binary module uses a part of it
 
+use crate::listening::{
+    args_keeping_listening_line, keeping_listening_line, spawn_until_listening,
+};
 use std::process::{Child, ChildStderr, ChildStdout, Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
 
@@ -14,10 +17,14 @@ pub struct Service {
     pub child: Child,
     /// `http://127.0.0.1:PORT`.
     pub base: String,
-    /// `127.0.0.1:PORT`.
+    /// `127.0.0.1:PORT`, as the service reported it.
     pub addr: std::net::SocketAddr,
+    /// Its log up to and including the `listening` line (the first line
+    /// says what the binary is).
+    pub startup_lines: Vec<String>,
     /// Kept open and never read after start-up (a stalled log collector),
-    /// unless a test takes them.
+    /// unless a test takes them; stderr is read up to the end of the
+    /// `listening` line, not beyond.
     pub stdout: Option<ChildStdout>,
     pub stderr: Option<ChildStderr>,
     /// One service at a time: the tests measure latency, memory and
@@ -28,10 +35,12 @@ pub struct Service {
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 impl Service {
-    /// Start the binary on a free port of 127.0.0.1 with `args` (after
-    /// `--bind`), its stdout and stderr on pipes that nothing reads (a stalled
-    /// log collector) unless a test takes them; returns once it accepts TCP
-    /// connections.
+    /// Start the binary on port 0 of 127.0.0.1 with `args` (after
+    /// `--bind`), its stdout and stderr on pipes that nothing reads after its
+    /// `listening` line (a stalled log collector) unless a test takes them;
+    /// returns once it has logged that line, with the port it reports (no
+    /// port chosen beforehand that another process could take). Panics with
+    /// its stderr when it exits first or does not listen within 20 s.
     pub fn start(args: &[&str]) -> Service {
         Service::start_with_env(args, &[])
     }
@@ -54,37 +63,41 @@ impl Service {
         let turn = ONE_AT_A_TIME
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner);
-        let addr = std::net::TcpListener::bind("127.0.0.1:0")
-            .and_then(|l| l.local_addr())
-            .expect("free port");
+        // The port is learnt from the `listening` line (info, target
+        // `swinging_spring`): a test's `--log warn` (or `SPRING_LOG=warn`,
+        // also from the environment of the tests) would hide it, so the
+        // filter keeps that target at info; per-request lines stay out.
+        let args = args_keeping_listening_line(args);
+        let env: Vec<(&str, String)> = env
+            .iter()
+            .map(|&(key, value)| match key {
+                "SPRING_LOG" => (key, keeping_listening_line(value)),
+                _ => (key, value.to_owned()),
+            })
+            .collect();
         let mut command = Command::new(binary());
         command
-            .args(["--bind", &addr.to_string()])
-            .args(args)
-            .env_remove("RUST_LOG")
-            .envs(env.iter().copied())
+            .args(["--bind", "127.0.0.1:0"])
+            .args(&args)
+            .env_remove("RUST_LOG");
+        if let Ok(filter) = std::env::var("SPRING_LOG") {
+            command.env("SPRING_LOG", keeping_listening_line(&filter));
+        }
+        command
+            .envs(env.iter().map(|(key, value)| (*key, value.as_str())))
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped());
         configure(&mut command);
-        let mut child = command.spawn().expect("start the service");
+        let started = spawn_until_listening(&mut command);
+        let mut child = started.child;
         let stdout = child.stdout.take();
         let stderr = child.stderr.take();
-        let started = Instant::now();
-        while std::net::TcpStream::connect(addr).is_err() {
-            if let Some(status) = child.try_wait().expect("wait") {
-                panic!("the service exited before listening: {status:?}");
-            }
-            assert!(
-                started.elapsed() < Duration::from_secs(20),
-                "the service did not listen within 20 s"
-            );
-            std::thread::sleep(Duration::from_millis(20));
-        }
         Service {
             child,
-            base: format!("http://{addr}"),
-            addr,
+            base: format!("http://{}", started.addr),
+            addr: started.addr,
+            startup_lines: started.startup_lines,
             stdout,
             stderr,
             _turn: turn,
