@@ -4,7 +4,7 @@
 # mimalloc (`--no-default-features --features mimalloc`), jemalloc (the default).
 #
 # For each: RSS at rest (baseline), RSS 300 ms after each of four floods (the
-# flood of tests/api/robustness.rs: 256 concurrent POST /trajectory of 20 000
+# flood of tests/process/memory.rs: 256 concurrent POST /trajectory of 20 000
 # samples against --max-concurrent-solves 2 --max-queued-solves 8), peak RSS
 # (VmHWM), then wrk throughput (GET /envelope, a 200-sample POST /trajectory).
 #

@@ -14,8 +14,6 @@ mod helpers;
 mod hostile;
 mod inverse;
 mod layout;
-#[path = "../support/listening.rs"]
-mod listening;
 mod map;
 mod metrics;
 mod no_garbage;

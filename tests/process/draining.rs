@@ -88,3 +88,35 @@ async fn sigterm_turns_readiness_off_serves_for_the_delay_then_drains() {
     let exit = service.wait_exit(Duration::from_secs(10));
     assert!(exit.success(), "exit status {exit:?}");
 }
+
+/// SIGTERM during a slow request (the fault route `/_fault/sleep`): the
+/// request finishes, then the process exits 0 within the grace period.
+#[tokio::test]
+async fn sigterm_lets_a_slow_request_finish_and_exits_zero() {
+    let mut service = Service::start(&["--enable-fault-routes", "--shutdown-grace-ms", "10000"]);
+    let slow = {
+        let base = service.base.clone();
+        tokio::spawn(async move {
+            let reply = reqwest::get(format!("{base}/_fault/sleep?ms=1500"))
+                .await
+                .expect("reply");
+            (
+                reply.status().as_u16(),
+                reply.text().await.unwrap_or_default(),
+            )
+        })
+    };
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    let started = Instant::now();
+    service.terminate();
+    let (status, text) = slow.await.expect("slow request");
+    assert_eq!(status, 200, "the in-flight request was cut: {text}");
+    assert_eq!(text.trim(), "slept 1500 ms");
+    // Every task of this runtime has finished: waiting here blocks nothing.
+    let exit = service.wait_exit(Duration::from_secs(10));
+    assert!(exit.success(), "exit status {exit:?}");
+    assert!(
+        started.elapsed() >= Duration::from_millis(1_000),
+        "exited before the request finished"
+    );
+}

@@ -1,6 +1,6 @@
 //! Memory under legitimate load: large trajectories for clients that read
 //! slowly stay within the response budget. Every answer is a whole 200 or a
-//! 503 `overloaded`.
+//! 503 `overloaded`. Floods of heavy requests leave memory at one level.
 
 use crate::support::Service;
 use std::sync::Arc;
@@ -109,5 +109,51 @@ async fn slow_readers_of_large_trajectories_stay_within_the_budget() {
     assert!(
         peak <= baseline + budget_kib + slack_kib,
         "peak RSS {peak} KiB over baseline {baseline} + budget {budget_kib} + slack {slack_kib} KiB"
+    );
+}
+
+/// Memory after floods: bounded above the baseline by what the allocator keeps
+/// of the floods' peaks (jemalloc returns dirty pages over seconds, not within
+/// the 300 ms waited here), and no growth beyond that from flood to flood
+/// (nothing leaks).
+#[tokio::test(flavor = "multi_thread", worker_threads = 4)]
+async fn memory_returns_to_its_level_after_each_flood() {
+    let service = Service::start(&["--max-concurrent-solves", "2", "--max-queued-solves", "8"]);
+    let client = reqwest::Client::new();
+    let baseline = service.rss_kib();
+    let mut after = Vec::new();
+    for _ in 0..4 {
+        let mut tasks = tokio::task::JoinSet::new();
+        for _ in 0..256 {
+            let (client, base) = (client.clone(), service.base.clone());
+            tasks.spawn(async move {
+                client
+                    .post(format!("{base}/trajectory"))
+                    .header("content-type", "application/json")
+                    .body(r#"{"state": {"invariants": {"n": 1, "j": 0.3, "h": 0.05}}, "periods": 20, "samples": 20000}"#)
+                    .send()
+                    .await
+                    .map(|r| r.status().as_u16())
+                    .unwrap_or(0)
+            });
+        }
+        while let Some(status) = tasks.join_next().await {
+            let status = status.expect("task");
+            assert!(status == 200 || status == 503, "status {status}");
+        }
+        tokio::time::sleep(Duration::from_millis(300)).await;
+        after.push(service.rss_kib());
+    }
+    println!("RSS: baseline {baseline} KiB, after each flood {after:?} KiB");
+    assert!(baseline > 0);
+    assert!(
+        after.iter().all(|&a| a <= baseline + 96 * 1024),
+        "RSS {after:?} KiB after floods, baseline {baseline} KiB"
+    );
+    // No leak: four floods leave no more than the first one's level plus one
+    // flood's worth of arena slack (each flood moves ~1 GB of bodies).
+    assert!(
+        after.iter().all(|&a| a <= after[0] + 48 * 1024),
+        "RSS grows flood after flood: {after:?} KiB"
     );
 }
