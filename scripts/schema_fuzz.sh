@@ -10,7 +10,8 @@
 #
 #     CHECKS=positive_data_acceptance bash scripts/schema_fuzz.sh
 #
-#     bash scripts/schema_fuzz.sh      # about 6 minutes (300 s of fuzzing)
+#     bash scripts/schema_fuzz.sh      # about 5 minutes (300 s of fuzzing, 2 workers:
+#                                      # SCHEMATHESIS_WORKERS; 17 100 cases on the 2-core VM)
 #
 # Makes a venv under target/schemathesis-venv (schemathesis from PyPI); the hooks
 # are in scripts/schemathesis_hooks.py. The service binds port 0
@@ -35,7 +36,7 @@ start_service "$log" --log warn,swinging_spring=info
 SCHEMATHESIS_HOOKS=schemathesis_hooks PYTHONPATH="$PWD/scripts" \
   "$venv/bin/schemathesis" run "${service_base}/openapi.json" \
   -c "${CHECKS:-not_a_server_error,response_schema_conformance,negative_data_rejection}" \
-  -n 100 --max-time 300 --seed 20261213
+  -n 100 --max-time 300 --seed 20261213 --workers "${SCHEMATHESIS_WORKERS:-2}"
 if grep -q "ERROR" "$log"; then
   echo "the service logged errors during fuzzing:" >&2
   grep "ERROR" "$log" | head -20 >&2
