@@ -11,10 +11,13 @@
 #
 # `--since COMMIT` (.ci/run passes the commit in .ci/last-passed, the last one
 # whose CI passed) runs:
-#   - whole, every group whose files (its mutated files, the test files that
-#     kill its mutants, .cargo/mutants.toml) differ between COMMIT and the
-#     working tree, or whose definition below differs from COMMIT's: a group
-#     none of whose inputs changed keeps the outcome of the last passing run;
+#   - whole, every group whose inputs differ between COMMIT and the working
+#     tree, or whose definition below differs from COMMIT's: a group none of
+#     whose inputs changed keeps the outcome of the last passing run. Its
+#     inputs are its mutated files, .cargo/mutants.toml, and what its tests
+#     are built from (watched_files below: the files holding a test its
+#     filters select, as `cargo test -- --list` names them, the test
+#     target's files that hold no test, the files these include);
 #   - `cargo mutants --in-diff` of the other Rust lines under src/ that
 #     changed (but src/main.rs, which only the process tests reach, on the
 #     release binary), against the unit, API (but its robustness tests),
@@ -36,13 +39,12 @@ source scripts/cargo_tools.sh
 ensure_cargo_tool cargo-mutants
 
 # name; files (-f globs); mutant-name filter (-F regex, or empty); test
-# targets (built and run for each mutant); test-name filters; the test files
-# whose change reruns the group (besides its own files).
+# targets (--test=NAME: built and run for each mutant); test-name filters.
 groups=(
-  "admission; src/http/runtime/solver_pool.rs src/http/runtime/budget.rs; ; --test=api; budget admission; tests/api/budget.rs tests/api/admission.rs"
-  "errors; src/http/error/mod.rs src/http/error/from_solver.rs; ; --test=api; error; tests/api/error_mapping.rs tests/api/errors.rs"
-  "regime; src/solver/regime.rs; ; --test=solver; regime; tests/solver/regime.rs"
-  "sampling; src/solver/trajectory/times.rs src/solver/trajectory/limits.rs; ; --test=solver; trajectory; tests/solver/trajectory.rs tests/solver/trajectory_limits.rs"
+  "admission; src/http/runtime/solver_pool.rs src/http/runtime/budget.rs; ; --test=api; budget admission"
+  "errors; src/http/error/mod.rs src/http/error/from_solver.rs; ; --test=api; error"
+  "regime; src/solver/regime.rs; ; --test=solver; regime"
+  "sampling; src/solver/trajectory/times.rs src/solver/trajectory/limits.rs; ; --test=solver; trajectory"
 )
 # The tests an in-diff mutant is run against: the robustness tests (floods,
 # memory, SIGTERM of a spawned binary) take minutes and time their answers,
@@ -68,12 +70,59 @@ changed() {
   [ -n "$(git diff -w --ignore-blank-lines -I'^\s*(#|//)' "$since" -- "$@")" ]
 }
 
-# definition NAME [REV]: the first five fields of group NAME's line in this
+# definition NAME [REV]: the five fields of group NAME's line in this
 # script (at REV when given): what decides its mutants and their tests.
 definition() {
   local text
   if [ $# -gt 1 ]; then text="$(git show "$2:scripts/mutants.sh" 2>/dev/null || true)"; else text="$(cat scripts/mutants.sh)"; fi
   grep -E "^  \"$1;" <<<"$text" | cut -d';' -f1-5 | tr -d '"' | sed 's/ *$//' || true
+}
+
+# watched_files TARGETS FILTERS: the files the group's tests are built from,
+# one a line. For each --test=NAME: the files of tests/NAME/ that hold a test
+# the filters select (libtest's substring match, so a filter can select tests
+# in files named otherwise: `cargo test -- --list` says which), those that
+# hold no test (helpers, the crate root), every file a watched file includes
+# (`#[path]`, `include_str!`, `include_bytes!`), and any file of tests/NAME/
+# deleted since $since.
+watched_files() {
+  local targets="$1" filters="$2" t dir name prefix file listed
+  local -a names
+  read -r -a names <<<"$filters"
+  for t in $targets; do
+    case "$t" in
+      --test=*) t=${t#--test=} ;;
+      *) echo "mutants.sh: a group's targets are --test=NAME, not $t" >&2; exit 2 ;;
+    esac
+    dir=tests/$t
+    if ! listed="$(cargo test -q --test "$t" -- --list "${names[@]}" 2>&1)"; then
+      printf '%s\nmutants.sh: cannot list the tests of --test=%s\n' "$listed" "$t" >&2
+      return 1
+    fi
+    {
+      grep -rL --include='*.rs' -E '#\[(tokio::)?test' "$dir" || true
+      sed -n 's/: test$//p' <<<"$listed" |
+        while read -r name; do
+          # a::b::test is in tests/NAME/a/b.rs, a/b/mod.rs, or (inline
+          # modules) the nearest of a.rs, a/mod.rs, main.rs that exists.
+          prefix=${name%::*}
+          [ "$prefix" = "$name" ] && prefix=""
+          while :; do
+            for file in "$dir/${prefix//:://}.rs" "$dir/${prefix//:://}/mod.rs"; do
+              if [ -n "$prefix" ] && [ -f "$file" ]; then echo "$file"; continue 3; fi
+            done
+            if [ -z "$prefix" ]; then echo "$dir/main.rs"; break; fi
+            case "$prefix" in *::*) prefix=${prefix%::*} ;; *) prefix="" ;; esac
+          done
+        done
+      git diff --name-only --diff-filter=D "$since" -- "$dir"
+    } | sort -u | while read -r file; do
+      echo "$file"
+      [ -f "$file" ] || continue
+      { grep -oE '(#\[path = |include_str!\(|include_bytes!\()"[^"]+"' "$file" || true; } | sed -E 's/.*"([^"]+)"/\1/' |
+        while read -r included; do realpath -m --relative-to=. "$(dirname "$file")/$included"; done
+    done | sort -u
+  done
 }
 
 run_in_diff=0
@@ -83,12 +132,15 @@ if [ -n "$since" ]; then
     since=""
   else
     run_in_diff=1
+    mkdir -p target/mutants
     for group in "${groups[@]}"; do
-      IFS=';' read -r name files _ _ _ watched <<<"$group"
+      IFS=';' read -r name files _ targets tests <<<"$group"
       name=${name// /}
-      read -r -a paths <<<"$files $watched"
-      if changed "${paths[@]}" .cargo/mutants.toml; then
-        why="its files or .cargo/mutants.toml changed"
+      read -r -a paths <<<"$files"
+      watched_files "$targets" "$tests" >"target/mutants/$name.watched" || exit 2
+      mapfile -t watched <"target/mutants/$name.watched"
+      if changed "${paths[@]}" "${watched[@]}" .cargo/mutants.toml; then
+        why="its files, its tests' files or .cargo/mutants.toml changed"
       elif [ "$(definition "$name")" != "$(definition "$name" "$since")" ]; then
         why="its definition here changed"
       else
