@@ -24,7 +24,12 @@ pub fn app(state: AppState) -> Router {
     let (router, batch_router, api) = crate::http::router::routes_and_document();
     let api = crate::http::openapi::with_settings(api, &state.settings);
     // Both renderings state the running limits.
-    let router = router.route("/openapi-3.0.json", crate::http::openapi::v3_0::route(&api));
+    let router = router
+        .route("/openapi-3.0.json", crate::http::openapi::v3_0::route(&api))
+        .route(
+            "/openapi.json",
+            crate::http::openapi::served(api.to_json().expect("the document serialises")),
+        );
     let request_id = HeaderName::from_static("x-request-id");
     let layers = ServiceBuilder::new()
         .layer(SetRequestIdLayer::new(request_id.clone(), MakeRequestUuid))
@@ -82,7 +87,6 @@ pub fn app(state: AppState) -> Router {
         .merge(crate::http::routes::page::routes())
         .merge(
             SwaggerUi::new("/docs")
-                .url("/openapi.json", api)
                 // Fetched relative to `/docs/`, so that it is found under a
                 // path prefix too (`/spring/docs/` → `/spring/openapi.json`).
                 .config(utoipa_swagger_ui::Config::new(["../openapi.json"])),

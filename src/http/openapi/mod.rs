@@ -68,6 +68,26 @@ fn set_limit(schema: &mut utoipa::openapi::RefOr<Schema>, limit: u64) -> bool {
     }
 }
 
+/// A document rendered once, served as its bytes (each request shares them:
+/// no request allocates a copy of the document).
+pub(crate) fn served<S: Clone + Send + Sync + 'static>(
+    json: String,
+) -> axum::routing::MethodRouter<S> {
+    let body = bytes::Bytes::from(json);
+    axum::routing::get(move || {
+        let body = body.clone();
+        async move {
+            (
+                [(
+                    axum::http::header::CONTENT_TYPE,
+                    axum::http::HeaderValue::from_static("application/json"),
+                )],
+                body,
+            )
+        }
+    })
+}
+
 /// The document as an app built from `settings` serves it: the limits its
 /// schemas state are the running ones (`--max-samples 5` documents
 /// `maximum: 5`), not the defaults the schemas are written with.

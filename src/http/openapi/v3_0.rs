@@ -160,19 +160,7 @@ fn json_of(api: &utoipa::openapi::OpenApi) -> String {
 pub(crate) fn route<S: Clone + Send + Sync + 'static>(
     api: &utoipa::openapi::OpenApi,
 ) -> axum::routing::MethodRouter<S> {
-    let body = bytes::Bytes::from(json_of(api));
-    axum::routing::get(move || {
-        let body = body.clone();
-        async move {
-            (
-                [(
-                    axum::http::header::CONTENT_TYPE,
-                    axum::http::HeaderValue::from_static("application/json"),
-                )],
-                body,
-            )
-        }
-    })
+    super::served(json_of(api))
 }
 
 /// An operation: its parameters, one request media type, its responses.
