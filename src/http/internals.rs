@@ -6,7 +6,10 @@
 //! Each name is here because something outside `src/http/` uses it:
 //! - the decoders of request bytes, which the fuzz targets and
 //!   `tests/decoders/` drive without HTTP: `decode_states`, `Encoding`, the
-//!   query structs with `parse_query`;
+//!   query structs with `parse_query`, and `decoding_bytes`, the bound their
+//!   peak allocation is checked against;
+//! - the working-memory model that `tests/memory/` checks: `ResponseBudget`
+//!   (its peak reservation) and `UNRESERVED_REQUEST_BYTES`;
 //! - the admission, budget and error tests: `SolverPool`, `ResponseBudget`,
 //!   `ApiError`, `Field`, `json_error_bodies`;
 //! - the size bound of the trajectory answer: `SeriesOut`, `JSON_NUMBER_MAX`;
@@ -19,13 +22,13 @@ pub use crate::http::encode::size::JSON_NUMBER_MAX;
 pub use crate::http::error::{json_error_bodies, ApiError, Field};
 pub use crate::http::extract::parse_query;
 pub use crate::http::middleware::metrics::report_dropped_log_lines;
-pub use crate::http::routes::envelopes::{decode_states, EnvelopesQuery};
+pub use crate::http::routes::envelopes::{decode_states, decoding_bytes, EnvelopesQuery};
 pub use crate::http::routes::inverse::InverseQuery;
 pub use crate::http::routes::map::MapQuery;
 pub use crate::http::routes::page::{versioned_path, web_version, EMBED_MODULES};
 pub use crate::http::routes::plot::{PlotMapQuery, PlotStateQuery};
 pub use crate::http::routes::trajectory::query::TrajectoryQuery;
 pub use crate::http::routes::trajectory::SeriesOut;
-pub use crate::http::runtime::budget::ResponseBudget;
+pub use crate::http::runtime::budget::{ResponseBudget, UNRESERVED_REQUEST_BYTES};
 pub use crate::http::runtime::solver_pool::SolverPool;
 pub use crate::http::wire::state::StateQuery;

@@ -225,6 +225,24 @@ pub fn envelopes_on(
     quantities: &[Quantity],
     alpha: Alpha,
 ) -> Batch {
+    envelopes_admitting(path, states, quantities, alpha, &|_| true, &|_, _| {})
+        .unwrap_or_else(|| unreachable!("every chunk is admitted"))
+}
+
+/// [`envelopes_on`], asking `admit` before each chunk of rows with its
+/// number of rows (each row that fails holds its message until the answer is
+/// written, and any row may fail), and telling `settle` after it how many of
+/// those failed: the batch stops, `None`, at the first chunk `admit`
+/// refuses. A caller's memory budget covers the failures this way, for the
+/// chunks being computed and those done.
+pub fn envelopes_admitting(
+    path: KernelPath,
+    states: StateColumns<'_>,
+    quantities: &[Quantity],
+    alpha: Alpha,
+    admit: &(dyn Fn(usize) -> bool + Sync),
+    settle: &(dyn Fn(usize, usize) + Sync),
+) -> Option<Batch> {
     let path = if path.is_available() {
         path
     } else {
@@ -235,9 +253,15 @@ pub fn envelopes_on(
         .into_par_iter()
         .map(|c| {
             let range = c * CHUNK_ROWS..rows.min((c + 1) * CHUNK_ROWS);
-            chunk(path, &states, range, quantities, alpha)
+            if !admit(range.len()) {
+                return None;
+            }
+            let rows = range.len();
+            let part = chunk(path, &states, range, quantities, alpha);
+            settle(rows, part.failures.len());
+            Some(part)
         })
-        .collect();
+        .collect::<Option<_>>()?;
     let mut batch = Batch {
         rows,
         columns: quantities
@@ -252,7 +276,7 @@ pub fn envelopes_on(
         }
         batch.failures.extend(part.failures);
     }
-    batch
+    Some(batch)
 }
 
 /// The rows `range` of a batch.

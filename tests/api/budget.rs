@@ -30,7 +30,7 @@ fn a_reservation_of_the_whole_budget_fits_and_one_byte_more_never_does() {
     assert_eq!(e.code, ErrorCode::OutOfRange);
     assert_eq!(e.field.as_deref(), Some("nj"));
     assert!(
-        e.message.contains("budget for responses in flight (2 MB)"),
+        e.message.contains("budget for requests in flight (2 MB)"),
         "{}",
         e.message
     );
@@ -139,10 +139,10 @@ async fn a_trajectory_is_admitted_by_its_predicted_size() {
     }
 }
 
-/// Through the service: a map reserves, before any work, 500 bytes per grid
-/// point (ten arrays, each value's JSON text twice); with a budget of 1 MiB
-/// the largest grid that fits has 1966 points (2 × 983) and is served, and
-/// one of 1967 points (7 × 281) is a 422 naming `nj`.
+/// Through the service: a map reserves, before any work, 520 bytes per grid
+/// point (ten arrays, each value's JSON text and comma twice); with a budget
+/// of 1 MiB the largest grid that fits has 1890 points (2 × 945) and is
+/// served, and one of 1891 points (31 × 61) is a 422 naming `nj`.
 #[tokio::test]
 async fn a_map_is_admitted_by_its_predicted_size() {
     use crate::helpers::send_with;
@@ -155,9 +155,9 @@ async fn a_map_is_admitted_by_its_predicted_size() {
         response_budget_bytes: MIB,
         ..Settings::default()
     };
-    let per_point = 2 * 10 * MAX_JSON_NUMBER_BYTES;
-    assert_eq!((MIB - OVERHEAD) / per_point, 1966);
-    for (nj, nh, fits) in [(2, 983, true), (7, 281, false)] {
+    let per_point = 2 * 10 * (MAX_JSON_NUMBER_BYTES + 1);
+    assert_eq!((MIB - OVERHEAD) / per_point, 1890);
+    for (nj, nh, fits) in [(2, 945, true), (31, 61, false)] {
         let request = Request::get(format!("/map?nj={nj}&nh={nh}"))
             .body(Body::empty())
             .expect("request");
@@ -182,7 +182,7 @@ fn assert_over_the_budget(reply: &crate::helpers::Reply, field: &str) {
     assert!(
         reply.json["error"]["message"]
             .as_str()
-            .is_some_and(|m| m.contains("budget for responses in flight")),
+            .is_some_and(|m| m.contains("budget for requests in flight")),
         "{}",
         reply.json
     );

@@ -2,8 +2,10 @@
 //! valid Arrow IPC streams and JSON batch bodies with bytes flipped, length
 //! fields set to huge or negative values, truncated, with messages repeated
 //! and reordered. Each case must end in `Ok` or a typed 4xx error, never a
-//! panic, and its peak allocation must stay within 4 × the input plus a
-//! constant, measured by the counting global allocator of this test binary.
+//! panic, and its peak allocation must stay within `decoding_bytes` (what the
+//! handler reserves in the memory budget before it decodes: for JSON one
+//! `f64` a comma, for Arrow twice the body, plus a constant), measured by the
+//! counting global allocator of this test binary.
 //!
 //! This is CI's stable-Rust counterpart of the coverage-guided `cargo fuzz`
 //! targets in `fuzz/` (TESTING.md); it runs in its own binary because the
@@ -18,9 +20,9 @@ use mutate::{Mutator, Rng};
 use seeds::{arrow_seeds, json_seeds, valid_stream, INVARIANTS};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
-use swinging_spring::http::internals::decode_states;
 use swinging_spring::http::internals::ApiError;
 use swinging_spring::http::internals::Encoding;
+use swinging_spring::http::internals::{decode_states, decoding_bytes};
 
 #[global_allocator]
 static ALLOCATOR: counting::Counting = counting::Counting;
@@ -28,11 +30,6 @@ static ALLOCATOR: counting::Counting = counting::Counting;
 /// Cases of each decoder (the floor is 20 000 in all).
 const ARROW_CASES: usize = 40_000;
 const JSON_CASES: usize = 20_000;
-
-/// The allowed peak allocation above the input: 4 bytes a byte of input,
-/// plus this constant (the reader's schema, hash maps, error messages).
-const ALLOWANCE_PER_BYTE: usize = 4;
-const ALLOWANCE_FIXED: usize = 64 * 1024;
 
 /// The allocator's counts are process-wide: one case at a time.
 static SERIAL: Mutex<()> = Mutex::new(());
@@ -64,7 +61,7 @@ fn decode(encoding: Encoding, body: &[u8]) -> (usize, Decoded) {
 /// Whether the case decoded (after its bound and status are checked).
 fn check_case(encoding: Encoding, body: &[u8], case: usize, worst: &mut f64) -> bool {
     let (peak, result) = decode(encoding, body);
-    let allowed = ALLOWANCE_PER_BYTE * body.len() + ALLOWANCE_FIXED;
+    let allowed = decoding_bytes(encoding, body) as usize;
     if peak > allowed {
         if let Ok(dir) = std::env::var("SPRING_DECODERS_DUMP") {
             let _ = std::fs::write(format!("{dir}/case-{case}.bin"), body);
@@ -176,7 +173,7 @@ fn the_reported_tiny_bodies_are_refused_without_allocating_what_they_declare() {
         assert_eq!(error.status.as_u16(), 400, "{body:02x?}");
         assert_eq!(error.code.as_str(), "malformed_arrow");
         assert!(
-            peak <= ALLOWANCE_PER_BYTE * body.len() + ALLOWANCE_FIXED,
+            peak <= decoding_bytes(Encoding::Arrow, &body) as usize,
             "{peak} bytes for a body of {}",
             body.len()
         );

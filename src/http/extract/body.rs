@@ -1,4 +1,4 @@
-//! A request body read under the batch body limit and held in the response
+//! A request body read under the batch body limit and held in the memory
 //! budget while it is read and parsed (`POST /envelopes`).
 
 use crate::http::error::code::ErrorCode;
@@ -8,18 +8,27 @@ use crate::http::state::AppState;
 use axum::extract::{FromRequest, Request};
 use axum::http::{header, StatusCode};
 use bytes::Bytes;
+use http_body_util::BodyExt;
 
-/// The body's bytes and the reservation that covers them: its declared
-/// `Content-Length` (or, without one, the whole limit) is reserved before a
-/// byte is read. Over the limit, declared or read: 413. Budget exhausted:
-/// 503 naming `body`. The body cut short: 400 `bad_request`.
+/// The body's bytes and the reservation that covers them, grown as the bytes
+/// arrive (never from the declared `Content-Length`, which only refuses a
+/// body over the limit before it is read): each frame as it comes, plus
+/// [`READ_BUFFER_BYTES`] for the connection's read buffer that the frames
+/// share; then, for a body of several frames, twice its length while the
+/// frames are joined into one buffer. Over the limit, declared or read: 413.
+/// Budget exhausted: 503 naming `body`. The body cut short: 400 `bad_request`.
 #[derive(Debug)]
 pub struct BudgetedBody {
     /// The bytes received.
     pub bytes: Bytes,
-    /// Their share of the response budget, until the caller drops it.
+    /// Their share of the memory budget, until the caller drops it.
     pub reservation: Reservation,
 }
+
+/// The most a body's frames pin besides their own bytes: the rest of the
+/// connection's read buffer they were cut from (hyper's is at most
+/// 8 KiB + 400 KiB).
+pub const READ_BUFFER_BYTES: u64 = 512 * 1024;
 
 impl FromRequest<AppState> for BudgetedBody {
     type Rejection = ApiError;
@@ -34,22 +43,49 @@ impl FromRequest<AppState> for BudgetedBody {
         if declared.is_some_and(|length| length > limit as u64) {
             return Err(ApiError::from_status(StatusCode::PAYLOAD_TOO_LARGE));
         }
-        let reservation = state
-            .responses
-            .reserve(declared.unwrap_or(limit as u64), "body")?;
-        let bytes = axum::body::to_bytes(request.into_body(), limit)
-            .await
-            .map_err(|e| {
-                if over_the_limit(&e) {
-                    ApiError::from_status(StatusCode::PAYLOAD_TOO_LARGE)
-                } else {
-                    ApiError::new(
-                        ErrorCode::BadRequest,
-                        format!("the body could not be read: {e}"),
-                    )
+        let mut reservation = state.responses.reserve(READ_BUFFER_BYTES, "body")?;
+        let mut body = request.into_body();
+        let mut frames: Vec<Bytes> = Vec::new();
+        let mut received = 0usize;
+        while let Some(frame) = body.frame().await {
+            let Ok(data) = frame.map_err(read_failed)?.into_data() else {
+                continue; // trailers carry no body bytes
+            };
+            received += data.len();
+            if received > limit {
+                return Err(ApiError::from_status(StatusCode::PAYLOAD_TOO_LARGE));
+            }
+            reservation.resize_to(received as u64 + READ_BUFFER_BYTES, "body")?;
+            frames.push(data);
+        }
+        let bytes = match frames.len() {
+            0 => Bytes::new(),
+            1 => frames.swap_remove(0),
+            _ => {
+                reservation.resize_to(2 * received as u64 + READ_BUFFER_BYTES, "body")?;
+                let mut joined = Vec::with_capacity(received);
+                for frame in frames.drain(..) {
+                    joined.extend_from_slice(&frame);
                 }
-            })?;
+                Bytes::from(joined)
+            }
+        };
+        drop(frames);
+        reservation.resize_to(received as u64, "body")?;
         Ok(BudgetedBody { bytes, reservation })
+    }
+}
+
+/// A body that could not be read: past a length limit (the route's
+/// body-limit layer), 413; cut short or malformed, 400.
+fn read_failed(e: axum::Error) -> ApiError {
+    if over_the_limit(&e) {
+        ApiError::from_status(StatusCode::PAYLOAD_TOO_LARGE)
+    } else {
+        ApiError::new(
+            ErrorCode::BadRequest,
+            format!("the body could not be read: {e}"),
+        )
     }
 }
 

@@ -554,6 +554,38 @@ pub fn decode_states(encoding: Encoding, body: &[u8]) -> Result<(bool, Vec<Vec<f
     Ok((parsed.amplitudes, parsed.columns))
 }
 
+/// Bytes that decoding `body` in `encoding` may allocate at its peak, on top
+/// of the body itself, known before a byte is decoded: JSON, the state
+/// columns, one `f64` for each value the commas allow (a column's vector is
+/// sized from its commas, [`json_column`]), and at most [`STATE_COLUMNS_MAX`]
+/// columns; Arrow, the state columns (sized from the rows the framing guard
+/// has counted in the bytes present) and the reader's copy of one message at
+/// a time, each at most the body's length. Plus [`DECODING_FIXED_BYTES`] for
+/// the schema, the options and an error's message. `tests/decoders/` checks
+/// every decoded body's peak against it; the handler reserves it.
+pub fn decoding_bytes(encoding: Encoding, body: &[u8]) -> u64 {
+    let variable = match encoding {
+        Encoding::Json => {
+            let commas = body.iter().filter(|&&b| b == b',').count() as u64;
+            (commas + STATE_COLUMNS_MAX) * size::F64 as u64
+        }
+        Encoding::Arrow => 2 * body.len() as u64,
+    };
+    variable + DECODING_FIXED_BYTES
+}
+
+/// Bytes a failed row of a batch holds until the answer is written, beyond
+/// its share of the columns: its error and message as the solver gives them,
+/// their copies in the table, and their text in the answer (measured,
+/// `tests/memory/`: about 270 a row).
+const FAILED_ROW_BYTES: u64 = 320;
+
+/// The most state columns of a body (the amplitude form's six).
+const STATE_COLUMNS_MAX: u64 = AMPLITUDE_COLUMNS.len() as u64;
+
+/// What decoding allocates besides the columns ([`decoding_bytes`]).
+const DECODING_FIXED_BYTES: u64 = 64 * 1024;
+
 /// Read the body as JSON or Arrow into its state columns and options.
 fn parse(
     encoding: Encoding,
@@ -772,22 +804,61 @@ pub async fn envelopes_post(
         reservation: body_reservation,
     } = body;
     let max_states = state.settings.max_batch_states;
-    let budget = state.responses.clone();
     let kernel = state.settings.kernel;
     let (answer, reservation) = state
         .solver
         .run(move || {
+            // The body's reservation grows by what decoding it takes, then
+            // becomes the answer's once the rows are known.
+            let mut reservation: Reservation = body_reservation;
+            let decoding = decoding_bytes(encoding, &bytes);
+            reservation.resize_to(bytes.len() as u64 + decoding, "body")?;
             let parsed = parse(encoding, &bytes, &query, max_states)?;
             drop(bytes);
-            drop(body_reservation);
             let rows = parsed.columns.first().map_or(0, Vec::len);
-            // Reserved here, once the rows are known.
-            let mut reservation: Reservation = budget.reserve(
+            reservation.resize_to(
                 predicted_bytes(rows, &parsed.fields, parsed.columns.len(), answer_encoding),
                 "fields",
             )?;
             let quantities: Vec<Quantity> = parsed.fields.iter().map(|f| f.quantity()).collect();
-            let batch = batch::envelopes_on(kernel, parsed.states(), &quantities, parsed.alpha);
+            // Each failed row holds its message until the answer is
+            // written: every row of a chunk is reserved as one that may fail
+            // before the chunk is computed, and what did not fail given back.
+            let growing = std::sync::Mutex::new((reservation, None));
+            let lock = || {
+                growing
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner)
+            };
+            let admit = |rows: usize| {
+                let (reservation, refused) = &mut *lock();
+                match reservation.grow_by(rows as u64 * FAILED_ROW_BYTES, "body") {
+                    Ok(()) => true,
+                    Err(e) => {
+                        refused.get_or_insert(e);
+                        false
+                    }
+                }
+            };
+            let settle = |rows: usize, failed: usize| {
+                lock()
+                    .0
+                    .shrink_by(((rows - failed) as u64 * FAILED_ROW_BYTES) as usize);
+            };
+            let batch = batch::envelopes_admitting(
+                kernel,
+                parsed.states(),
+                &quantities,
+                parsed.alpha,
+                &admit,
+                &settle,
+            );
+            let (mut reservation, refused) = growing
+                .into_inner()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            let Some(batch) = batch else {
+                return Err(refused.unwrap_or_else(|| ApiError::internal("a chunk was refused")));
+            };
             let fields = parsed.fields;
             drop(parsed.columns);
             let table = table(batch, &fields);

@@ -1,34 +1,49 @@
-//! A byte budget for large responses in flight: a request that will build a
-//! large body (a trajectory, a map) reserves its predicted size before any
-//! work, and holds what its body actually takes until the body has been sent
-//! (or the client has gone). The solver semaphore bounds computations; this
-//! bounds the bodies waiting for slow readers, so memory stays inside the
-//! container's limit under ordinary traffic.
+//! A byte budget for the working memory of large requests in flight: a
+//! request that will decode a large body or build a large answer (a batch, a
+//! trajectory, a map, a picture) reserves its predicted working memory before
+//! the work, resizes the reservation as the work moves on (the body decoded,
+//! the answer built), and holds what its answer's bytes take until they have
+//! been sent (or the client has gone). The solver semaphore bounds
+//! computations; this bounds their memory, so that the process stays inside
+//! the container's limit. The predictions are measured: `tests/memory/`
+//! runs each endpoint at typical and maximum sizes under a counting
+//! allocator and checks that the peak reserved covers the peak allocated.
 
 use crate::http::error::code::ErrorCode;
 use crate::http::error::ApiError;
 use axum::body::Body;
 use bytes::Bytes;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 use tokio::sync::{OwnedSemaphorePermit, Semaphore};
 
 /// The budget is counted in units of this many bytes.
 const UNIT: u64 = 1024;
 
-/// Bytes of fixed overhead per response (keys, envelope, headers).
+/// Bytes of fixed overhead per reservation (keys, envelope, headers).
 const OVERHEAD_BYTES: u64 = 64 * 1024;
 
-/// Shared byte budget of the responses in flight.
+/// The most a request that reserves nothing allocates while it is served,
+/// besides its body (at most `--body-limit`): a single state's envelope,
+/// precession or inverse, the probes, the documents. Such requests are
+/// bounded by the connection cap instead (`crate::memory`), and
+/// `tests/memory/` checks every one of them against this and its body.
+pub const UNRESERVED_REQUEST_BYTES: u64 = 64 * 1024;
+
+/// Shared byte budget of the requests in flight.
 #[derive(Debug, Clone)]
 pub struct ResponseBudget {
     units: Arc<Semaphore>,
     total_units: u64,
+    /// The most units reserved at once since the budget was made.
+    peak_units: Arc<AtomicU64>,
 }
 
-/// Part of the budget, held by one response.
+/// Part of the budget, held by one request.
 #[derive(Debug)]
 pub struct Reservation {
     permit: OwnedSemaphorePermit,
+    budget: ResponseBudget,
 }
 
 impl ResponseBudget {
@@ -38,6 +53,7 @@ impl ResponseBudget {
         ResponseBudget {
             units: Arc::new(Semaphore::new(total_units as usize)),
             total_units,
+            peak_units: Arc::new(AtomicU64::new(0)),
         }
     }
 
@@ -51,17 +67,40 @@ impl ResponseBudget {
         self.units.available_permits() as u64 * UNIT
     }
 
+    /// The most bytes reserved at once since the budget was made.
+    pub fn peak_reserved_bytes(&self) -> u64 {
+        self.peak_units.load(Ordering::Relaxed) * UNIT
+    }
+
     /// Reserve `bytes` (a prediction, plus the fixed overhead) at once, or
-    /// refuse: 503 `overloaded` with `Retry-After` while other responses hold
+    /// refuse: 503 `overloaded` with `Retry-After` while other requests hold
     /// the budget; 422 naming `field` if the request alone could never fit.
     pub fn reserve(&self, bytes: u64, field: &str) -> Result<Reservation, ApiError> {
-        let units = bytes.saturating_add(OVERHEAD_BYTES).div_ceil(UNIT);
-        if units > self.total_units {
+        let whole = bytes.saturating_add(OVERHEAD_BYTES);
+        let permit = self.acquire(whole, whole, bytes, field)?;
+        Ok(Reservation {
+            permit,
+            budget: self.clone(),
+        })
+    }
+
+    /// Permits for `bytes` more, toward a reservation of `whole` bytes in
+    /// all (`predicted` is what a refusal reports), refused as
+    /// [`ResponseBudget::reserve`] says.
+    fn acquire(
+        &self,
+        bytes: u64,
+        whole: u64,
+        predicted: u64,
+        field: &str,
+    ) -> Result<OwnedSemaphorePermit, ApiError> {
+        let units = bytes.div_ceil(UNIT);
+        if whole.div_ceil(UNIT) > self.total_units {
             return Err(ApiError::new(
                 ErrorCode::OutOfRange,
                 format!(
-                    "the response would take about {} MB, more than this server's budget for responses in flight ({} MB): ask for fewer samples, points, states or fields, or for Arrow instead of JSON",
-                    bytes.div_ceil(1_000_000),
+                    "the request would take about {} MB of working memory, more than this server's budget for requests in flight ({} MB): ask for fewer samples, points, states or fields, or for Arrow instead of JSON",
+                    predicted.div_ceil(1_000_000),
                     self.total_bytes() / 1_000_000
                 ),
             )
@@ -69,14 +108,20 @@ impl ResponseBudget {
         }
         // `units ≤ total_units ≤ Semaphore::MAX_PERMITS < u32::MAX`.
         let count = u32::try_from(units).map_err(ApiError::internal)?;
-        match self.units.clone().try_acquire_many_owned(count) {
-            Ok(permit) => Ok(Reservation { permit }),
-            Err(_) => Err(ApiError::new(
-                ErrorCode::Overloaded,
-                "the service is at its budget for large responses in flight; retry shortly",
-            )
-            .with_retry_after(1)),
-        }
+        let permit = self
+            .units
+            .clone()
+            .try_acquire_many_owned(count)
+            .map_err(|_| {
+                ApiError::new(
+                    ErrorCode::Overloaded,
+                    "the service is at its memory budget for requests in flight; retry shortly",
+                )
+                .with_retry_after(1)
+            })?;
+        let reserved = self.total_units - self.units.available_permits() as u64;
+        self.peak_units.fetch_max(reserved, Ordering::Relaxed);
+        Ok(permit)
     }
 }
 
@@ -89,6 +134,43 @@ impl Reservation {
         if keep < self.permit.num_permits() {
             drop(self.permit.split(self.permit.num_permits() - keep));
         }
+    }
+
+    /// Hold `bytes` (plus the fixed overhead) from now on: the next step of a
+    /// request needs that much (a decoded body, an answer being built).
+    /// Growing is refused as [`ResponseBudget::reserve`] refuses, and then
+    /// the reservation keeps what it held; shrinking always succeeds.
+    pub fn resize_to(&mut self, bytes: u64, field: &str) -> Result<(), ApiError> {
+        let wanted = bytes.saturating_add(OVERHEAD_BYTES);
+        let held = self.permit.num_permits() as u64 * UNIT;
+        if wanted > held {
+            let more = self.budget.acquire(wanted - held, wanted, bytes, field)?;
+            self.permit.merge(more);
+        } else {
+            self.shrink_to(wanted as usize);
+        }
+        Ok(())
+    }
+
+    /// Give back `bytes` of what is held (in whole units; at least one unit
+    /// stays).
+    pub fn shrink_by(&mut self, bytes: usize) {
+        let give = bytes as u64 / UNIT;
+        let held = self.permit.num_permits() as u64;
+        let give = give.min(held.saturating_sub(1)) as usize;
+        if give > 0 {
+            drop(self.permit.split(give));
+        }
+    }
+
+    /// Hold `bytes` more from now on (the rows of a batch that may fail), refused as [`ResponseBudget::reserve`] refuses (the
+    /// reservation then keeps what it held).
+    pub fn grow_by(&mut self, bytes: u64, field: &str) -> Result<(), ApiError> {
+        let held = self.permit.num_permits() as u64 * UNIT;
+        let whole = held.saturating_add(bytes);
+        let more = self.budget.acquire(bytes, whole, whole, field)?;
+        self.permit.merge(more);
+        Ok(())
     }
 
     /// `body` as a response body whose bytes hold, until the last of them has
@@ -153,6 +235,30 @@ mod tests {
         drop(bytes);
         assert_eq!(budget.available_bytes(), 10 * 1024 * 1024);
     }
+
+    #[test]
+    fn a_reservation_grows_within_the_budget_and_shrinks() {
+        let budget = ResponseBudget::new(10 * 1024 * 1024);
+        let mut held = budget.reserve(MIB, "body").expect("fits");
+        let overhead = OVERHEAD_BYTES;
+        assert_eq!(budget.available_bytes(), 10 * MIB - MIB - overhead);
+        held.resize_to(4 * MIB, "body").expect("grows");
+        assert_eq!(budget.available_bytes(), 10 * MIB - 4 * MIB - overhead);
+        assert_eq!(budget.peak_reserved_bytes(), 4 * MIB + overhead);
+        let other = budget.reserve(5 * MIB, "samples").expect("the rest");
+        let refused = held.resize_to(6 * MIB, "fields").expect_err("no room");
+        assert_eq!(refused.code, ErrorCode::Overloaded);
+        assert_eq!(budget.available_bytes(), 10 * MIB - 9 * MIB - 2 * overhead);
+        let never = held.resize_to(11 * MIB, "fields").expect_err("never fits");
+        assert_eq!(never.code, ErrorCode::OutOfRange);
+        held.resize_to(2 * MIB, "fields").expect("shrinks");
+        assert_eq!(budget.available_bytes(), 10 * MIB - 7 * MIB - 2 * overhead);
+        drop((held, other));
+        assert_eq!(budget.available_bytes(), 10 * MIB);
+        assert_eq!(budget.peak_reserved_bytes(), 9 * MIB + 2 * overhead);
+    }
+
+    const MIB: u64 = 1024 * 1024;
 
     /// The bytes of a one-frame body, the body dropped.
     fn take_bytes(body: Body) -> Bytes {
