@@ -40,12 +40,17 @@ unsafe impl GlobalAlloc for Counting {
         shrank(layout.size());
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        // Counted as the allocator may do it: the new block is live before
-        // the old one is freed.
+        // Counted as the allocators do it: a block grows into a new one,
+        // live before the old one is freed; a block shrinks in place (glibc
+        // splits the chunk or remaps it, jemalloc splits the extent).
         let p = unsafe { System.realloc(ptr, layout, new_size) };
         if !p.is_null() {
-            grew(new_size);
-            shrank(layout.size());
+            if new_size > layout.size() {
+                grew(new_size);
+                shrank(layout.size());
+            } else {
+                shrank(layout.size() - new_size);
+            }
         }
         p
     }

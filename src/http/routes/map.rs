@@ -320,15 +320,47 @@ fn empty_array() -> Box<RawValue> {
 }
 
 /// One `[nj][nh]` array of the map, rendered as JSON.
+/// One array `[nj][nh]` as JSON text, written straight from the grid (no
+/// copy of the values) into a buffer sized for its longest numbers, so that
+/// it never grows; serde_json then checks the text by scanning it.
 fn grid<T: Serialize>(m: &Map, f: impl Fn(&MapPoint) -> T) -> Box<RawValue> {
-    let rows: Vec<Vec<T>> = m
-        .points
-        .iter()
-        .map(|row| row.iter().map(&f).collect())
-        .collect();
+    let points: usize = m.points.iter().map(Vec::len).sum();
+    let mut text = Vec::with_capacity(points * JSON_VALUE_BYTES + 2 * m.points.len() + 2);
     // Serializing floats and `None` cannot fail (serde_json writes a
     // non-finite float as `null`); the fallback keeps the handler panic-free.
-    serde_json::value::to_raw_value(&rows).unwrap_or_else(|_| empty_array())
+    if serde_json::to_writer(&mut text, &Rows(m, &f)).is_err() {
+        return empty_array();
+    }
+    String::from_utf8(text)
+        .ok()
+        .and_then(|text| RawValue::from_string(text).ok())
+        .unwrap_or_else(empty_array)
+}
+
+/// The text of one JSON number and its comma, at most.
+const JSON_VALUE_BYTES: usize = size::JSON_NUMBER_MAX + 1;
+
+/// The grid's rows as JSON arrays of `f` of each point.
+struct Rows<'a, F>(&'a Map, &'a F);
+
+impl<T: Serialize, F: Fn(&MapPoint) -> T> Serialize for Rows<'_, F> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeSeq;
+        let mut rows = serializer.serialize_seq(Some(self.0.points.len()))?;
+        for row in &self.0.points {
+            rows.serialize_element(&Row(row, self.1))?;
+        }
+        rows.end()
+    }
+}
+
+/// One row of the grid as a JSON array.
+struct Row<'a, F>(&'a [MapPoint], &'a F);
+
+impl<T: Serialize, F: Fn(&MapPoint) -> T> Serialize for Row<'_, F> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq(self.0.iter().map(self.1))
+    }
 }
 
 fn worst(w: Worst) -> WorstOut {
@@ -340,6 +372,25 @@ fn worst(w: Worst) -> WorstOut {
 }
 
 impl MapResponse {
+    /// The bytes of the arrays' JSON text.
+    fn arrays_bytes(&self) -> usize {
+        [
+            &self.precession_rad,
+            &self.p,
+            &self.p_approx,
+            &self.period,
+            &self.error_deg_dgc,
+            &self.error_deg_alternative,
+            &self.error_deg_optimal,
+            &self.error_deg_elliptic_parabolic,
+            &self.error_deg_appendix_c,
+            &self.error_p_approx,
+        ]
+        .iter()
+        .filter_map(|array| array.as_ref().map(|a| a.get().len()))
+        .sum()
+    }
+
     /// The answer with the arrays `fields` (rendered side by side: they are
     /// most of the work of a large response).
     pub fn new(m: &Map, fields: &[MapField]) -> MapResponse {
@@ -481,7 +532,10 @@ pub async fn map_get(
             Encoding::Json => {
                 let response = MapResponse::new(&grid, &fields);
                 drop(grid);
-                serde_json::to_vec(&response).map_err(ApiError::internal)?
+                // Sized from the arrays' text: the answer is copied once.
+                let mut bytes = Vec::with_capacity(response.arrays_bytes() + 64 * 1024);
+                serde_json::to_writer(&mut bytes, &response).map_err(ApiError::internal)?;
+                bytes
             }
             Encoding::Arrow => {
                 // The summary (if any) is what the metadata carries.
@@ -502,12 +556,16 @@ pub async fn map_get(
     Ok(response)
 }
 
-/// Memory a map may take until its body is sent: per point, each array's
-/// JSON text twice (the arrays are rendered, then copied into the body; the
-/// solver's points, about fifteen doubles, are dropped before the copy). The
-/// Arrow answer (8 bytes a value, and the three coordinates) takes less.
+/// Memory a map may take until its body is sent, per point (measured,
+/// `tests/memory/`): while the arrays are rendered, the solver's point and
+/// each array's text at its longest; then each array's text twice (the
+/// arrays, and the answer they are copied into; the points are dropped
+/// first). The Arrow answer (8 bytes a value, and the three coordinates)
+/// takes less.
 fn predicted_bytes(points: u64, arrays: u64) -> u64 {
-    points * 2 * arrays.max(3) * size::JSON_NUMBER_MAX as u64
+    let point = std::mem::size_of::<MapPoint>() as u64;
+    let text = arrays.max(3) * JSON_VALUE_BYTES as u64;
+    points * (point + text).max(2 * text)
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@ use crate::http::error::code::ErrorCode;
 use crate::http::error::{ApiError, ErrorBody};
 use crate::http::extract::ApiQuery;
 use crate::http::openapi::refusals::{QueryRejections, Unavailable};
+use crate::http::runtime::large_response::{render, Caching, Rendered};
 use crate::http::state::AppState;
 use crate::http::wire::{parse_alpha, parse_scale};
 use crate::plot::{bloom::bloom_svg, map::map_svg, trajectory::trajectory_svg};
@@ -12,8 +13,8 @@ use crate::solver::inverse::{inverse_exact, Target};
 use crate::solver::map::{map_of, Wanted};
 use crate::solver::{Alpha, InvalidInput, InvalidKind, Invariants};
 use axum::extract::State;
-use axum::http::header;
-use axum::response::{IntoResponse, Response};
+use axum::http::HeaderValue;
+use axum::response::Response;
 use serde::Deserialize;
 use utoipa::{IntoParams, ToSchema};
 
@@ -122,16 +123,39 @@ type MapQuantity = (
     fn(&crate::solver::map::MapPoint) -> Option<f64>,
 );
 
-/// The shape every picture shares: draw on the blocking pool, answer SVG.
-async fn picture<F>(state: &AppState, draw: F) -> Result<Response, ApiError>
+/// The shape every picture shares: its working memory (`predicted` bytes,
+/// refused naming `parameter`) reserved in the budget, drawn on the blocking
+/// pool, answered as SVG held in the budget until sent.
+async fn picture<F>(
+    state: &AppState,
+    predicted: u64,
+    parameter: &'static str,
+    draw: F,
+) -> Result<Response, ApiError>
 where
     F: FnOnce() -> Result<String, ApiError> + Send + 'static,
 {
-    Ok(svg(state.solver.run(draw).await?))
+    render(state, predicted, parameter, Caching::Tagged, move || {
+        Ok(Rendered {
+            bytes: draw()?.into_bytes(),
+            content_type: HeaderValue::from_static("image/svg+xml"),
+        })
+    })
+    .await
 }
 
-fn svg(body: String) -> Response {
-    ([(header::CONTENT_TYPE, "image/svg+xml")], body).into_response()
+/// Working memory of a picture at its peak, measured (`tests/memory/`): per
+/// point of a map, its solver point, its value and its share of the SVG
+/// text while the text grows; per sample of a bloom or time plot, the
+/// samples and their share of the text; and a fixed part (the frame, the
+/// axes, the colour bar, the regimes diagram).
+mod working_memory {
+    /// Bytes of a map picture per grid point (388 measured).
+    pub const MAP_POINT: u64 = 400;
+    /// Bytes of a bloom or time plot per sample (150 measured).
+    pub const SAMPLE: u64 = 200;
+    /// Bytes of any picture besides its points or samples.
+    pub const FIXED: u64 = 512 * 1024;
 }
 
 fn plot_failed(e: crate::plot::PlotError) -> ApiError {
@@ -156,7 +180,9 @@ pub async fn bloom_get(
     ApiQuery(q): ApiQuery<PlotStateQuery>,
 ) -> Result<Response, ApiError> {
     let inv = q.invariants()?;
-    picture(&state, move || {
+    let predicted =
+        working_memory::FIXED + working_memory::SAMPLE * figures::BLOOM_SAMPLES.1 as u64;
+    picture(&state, predicted, "periods", move || {
         let figure = figures::bloom(&inv, q.periods)?;
         let a_major = figure.samples.semi_major();
         let env = &figure.envelope;
@@ -190,7 +216,9 @@ pub async fn trajectory_get(
 ) -> Result<Response, ApiError> {
     let inv = q.invariants()?;
     let periods = q.periods.unwrap_or(figures::DEFAULT_TIME_PLOT_PERIODS);
-    picture(&state, move || {
+    let predicted =
+        working_memory::FIXED + working_memory::SAMPLE * figures::TIME_PLOT_SAMPLES as u64;
+    picture(&state, predicted, "periods", move || {
         let figure = figures::time_plot(&inv, periods)?;
         let (env, samples) = (&figure.envelope, &figure.samples);
         let title = format!(
@@ -245,9 +273,10 @@ pub async fn map_get(
     let n = parse_scale(q.n)?;
     // Every parameter is checked, even those the regimes diagram does not use.
     let Some((title, unit, pick)) = map_quantity(q.quantity) else {
-        return Ok(svg(
-            crate::plot::regimes::regimes_svg().map_err(plot_failed)?
-        ));
+        return picture(&state, working_memory::FIXED, "quantity", || {
+            crate::plot::regimes::regimes_svg().map_err(plot_failed)
+        })
+        .await;
     };
     let wanted = match q.quantity {
         PictureQuantity::Precession | PictureQuantity::Pulsation => Wanted::EXACT,
@@ -261,7 +290,8 @@ pub async fn map_get(
         },
     };
     let kernel = state.settings.kernel;
-    picture(&state, move || {
+    let predicted = working_memory::FIXED + working_memory::MAP_POINT * nj * nh;
+    picture(&state, predicted, "nj", move || {
         // Only what the picture shows is computed.
         let m = map_of(kernel, n, nj, nh, alpha, wanted)?;
         let values: Vec<Vec<Option<f64>>> = m
