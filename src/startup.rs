@@ -3,7 +3,7 @@
 mod accept;
 pub mod open_files;
 
-pub use accept::{ConnectionLimits, REFUSAL_SLOTS};
+pub use accept::{ConnectionLimits, PROBE_SLOTS, REFUSAL_SLOTS};
 
 use crate::http::{app, AppState, Settings};
 use std::net::{IpAddr, Ipv4Addr, SocketAddr};

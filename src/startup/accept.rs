@@ -27,13 +27,20 @@
 //! Across all three, a write that the client's socket refuses (it is full:
 //! the client reads nothing) starts the write timeout; any byte written
 //! stops it. A client reading slowly but steadily is never cut.
+//!
+//! At the cap, a new connection first takes the place of the connection that
+//! has been idle longest (closed as at its idle timeout: no request is in
+//! flight or begun on it), so that idle keep-alive connections cannot starve
+//! new clients and the kubelet's probes; with none idle, it is served on one
+//! of [`PROBE_SLOTS`] places that answer only `/healthz` and `/readyz` (a
+//! `503` for anything else), and past those refused with a fast `503`.
 
 use crate::http::error::{ErrorBody, ErrorCode, ErrorDetail};
 use axum::Router;
 use bytes::Bytes;
 use hyper::body::Incoming;
 use hyper_util::rt::TokioIo;
-use hyper_util::server::graceful::GracefulShutdown;
+use hyper_util::server::graceful::{GracefulShutdown, Watcher};
 use std::future::Future;
 use std::io;
 use std::pin::Pin;
@@ -43,7 +50,7 @@ use std::task::{Context, Poll};
 use std::time::Duration;
 use tokio::io::{AsyncRead, AsyncReadExt, AsyncWrite, AsyncWriteExt, ReadBuf};
 use tokio::net::{TcpListener, TcpStream};
-use tokio::sync::{Notify, Semaphore};
+use tokio::sync::{Notify, OwnedSemaphorePermit, Semaphore};
 use tokio::time::Instant;
 
 /// Limits on connections.
@@ -71,10 +78,23 @@ impl ConnectionLimits {
     };
 }
 
-/// Connections past the cap that are being answered the 503 at once (each
-/// for at most [`REFUSAL_TIME`]); past these, new connections are closed
-/// without a word. Counted in the descriptor budget of `--max-connections`.
+/// Connections past the cap being placed (waiting at most [`EVICTION_WAIT`]
+/// for the place of an idle one) or answered the 503 (for at most
+/// [`REFUSAL_TIME`]); past these, new connections are closed without a word.
+/// Counted in the descriptor budget of `--max-connections`.
 pub const REFUSAL_SLOTS: usize = 64;
+
+/// Connections past the cap, when none is idle, served for the probes only
+/// (`/healthz`, `/readyz`; one request each). Counted in the descriptor
+/// budget of `--max-connections`.
+pub const PROBE_SLOTS: usize = 4;
+
+/// The paths a probe place serves.
+const PROBE_PATHS: [&str; 2] = ["/healthz", "/readyz"];
+
+/// How long a connection that arrived at the cap waits for the place of the
+/// idle connection it has closed.
+const EVICTION_WAIT: Duration = Duration::from_millis(200);
 
 /// Longest time spent on one refused connection.
 const REFUSAL_TIME: Duration = Duration::from_millis(500);
@@ -102,12 +122,19 @@ where
 {
     let slots = Arc::new(Semaphore::new(limits.max_connections));
     let refusals = Arc::new(Semaphore::new(REFUSAL_SLOTS));
-    let refusal = refusal_response();
-    let head_timeout = head_timeout_response();
+    let probe_slots = Arc::new(Semaphore::new(PROBE_SLOTS));
     let graceful = GracefulShutdown::new();
     let mut builder = hyper::server::conn::http1::Builder::new();
     // Timeouts are the watchdog's (see the module comment), not hyper's.
     builder.keep_alive(true).header_read_timeout(None);
+    let server = Arc::new(Server {
+        router,
+        builder,
+        limits,
+        refusal: refusal_response(),
+        head_timeout: head_timeout_response(),
+        open: OpenConnections::default(),
+    });
     let mut last_warning: Option<Instant> = None;
     tokio::pin!(stop);
     loop {
@@ -127,41 +154,17 @@ where
                 continue;
             }
         };
-        let Ok(permit) = slots.clone().try_acquire_owned() else {
-            refuse(stream, &refusals, &refusal);
-            continue;
-        };
-        let activity = Arc::new(Activity::new());
-        let socket = Arc::new(std::sync::Mutex::new(Some(stream)));
-        let io = TokioIo::new(Watched {
-            inner: socket.clone(),
-            activity: activity.clone(),
-        });
-        let service = {
-            let activity = activity.clone();
-            let router = router.clone();
-            hyper::service::service_fn(move |request: hyper::Request<Incoming>| {
-                let guard = activity.request_started();
-                let router = router.clone();
-                async move {
-                    let response = tower::ServiceExt::oneshot(router, request).await;
-                    response.map(|r| {
-                        r.map(|body| Tracked {
-                            body,
-                            _guard: guard,
-                        })
-                    })
-                }
-            })
-        };
-        let connection = graceful.watch(builder.serve_connection(io, service));
-        let answer = head_timeout.clone();
-        tokio::spawn(async move {
-            if supervise(connection, &activity, limits).await == Ended::HeadTimedOut {
-                answer_head_timeout(&socket, &answer).await;
-            }
-            drop(permit);
-        });
+        match slots.clone().try_acquire_owned() {
+            Ok(permit) => server.serve(stream, permit, Lane::Full, graceful.watcher()),
+            Err(_) => at_the_cap(
+                stream,
+                &server,
+                &slots,
+                &probe_slots,
+                &refusals,
+                graceful.watcher(),
+            ),
+        }
     }
     drop(listener);
     tracing::info!("stopped accepting connections; finishing in-flight requests");
@@ -172,6 +175,185 @@ where
         tracing::warn!(?grace, "grace period over: dropping remaining connections");
     }
     Ok(())
+}
+
+/// What every connection is served with.
+struct Server {
+    router: Router,
+    builder: hyper::server::conn::http1::Builder,
+    limits: ConnectionLimits,
+    refusal: Bytes,
+    head_timeout: Bytes,
+    open: OpenConnections,
+}
+
+/// What a connection's place lets it ask for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Lane {
+    /// Every route, keep-alive.
+    Full,
+    /// One request, answered only on the probes' paths ([`PROBE_SLOTS`]).
+    ProbesOnly,
+}
+
+impl Server {
+    /// Serve `stream` on a task of its own, holding `permit` (its place)
+    /// until it ends.
+    fn serve(
+        self: &Arc<Self>,
+        stream: TcpStream,
+        permit: OwnedSemaphorePermit,
+        lane: Lane,
+        watcher: Watcher,
+    ) {
+        let activity = Arc::new(Activity::new());
+        let socket = Arc::new(std::sync::Mutex::new(Some(stream)));
+        let io = TokioIo::new(Watched {
+            inner: socket.clone(),
+            activity: activity.clone(),
+        });
+        let service = {
+            let activity = activity.clone();
+            let router = self.router.clone();
+            hyper::service::service_fn(move |request: hyper::Request<Incoming>| {
+                let guard = activity.request_started();
+                let router = router.clone();
+                async move {
+                    let response = if lane == Lane::ProbesOnly
+                        && !PROBE_PATHS.contains(&request.uri().path())
+                    {
+                        Ok(probes_only_refusal())
+                    } else {
+                        tower::ServiceExt::oneshot(router, request).await
+                    };
+                    response.map(|r| {
+                        r.map(|body| Tracked {
+                            body,
+                            _guard: guard,
+                        })
+                    })
+                }
+            })
+        };
+        let mut builder = self.builder.clone();
+        if lane == Lane::ProbesOnly {
+            builder.keep_alive(false);
+        }
+        let server = self.clone();
+        tokio::spawn(async move {
+            let registration = server.open.register(&activity);
+            let connection = watcher.watch(builder.serve_connection(io, service));
+            if supervise(connection, &activity, server.limits).await == Ended::HeadTimedOut {
+                answer_head_timeout(&socket, &server.head_timeout).await;
+            }
+            drop(registration);
+            drop(permit);
+        });
+    }
+}
+
+/// A connection that arrived with every place taken: on a task of its own
+/// (while one of [`REFUSAL_SLOTS`] is free; else closed at once), it closes
+/// the connection idle longest and takes its place, or else a probe place,
+/// or else is answered the fast `503`.
+fn at_the_cap(
+    stream: TcpStream,
+    server: &Arc<Server>,
+    slots: &Arc<Semaphore>,
+    probe_slots: &Arc<Semaphore>,
+    refusals: &Arc<Semaphore>,
+    watcher: Watcher,
+) {
+    let Ok(waiting) = refusals.clone().try_acquire_owned() else {
+        metrics::counter!("http_connections_refused_total").increment(1);
+        return;
+    };
+    let (server, slots, probe_slots) = (server.clone(), slots.clone(), probe_slots.clone());
+    tokio::spawn(async move {
+        if server.open.close_oldest_idle() {
+            metrics::counter!("http_connections_evicted_total").increment(1);
+            if let Ok(Ok(permit)) = tokio::time::timeout(EVICTION_WAIT, slots.acquire_owned()).await
+            {
+                drop(waiting);
+                server.serve(stream, permit, Lane::Full, watcher);
+                return;
+            }
+        }
+        if let Ok(permit) = probe_slots.try_acquire_owned() {
+            drop(waiting);
+            server.serve(stream, permit, Lane::ProbesOnly, watcher);
+            return;
+        }
+        metrics::counter!("http_connections_refused_total").increment(1);
+        refuse(stream, &server.refusal).await;
+        drop(waiting);
+    });
+}
+
+/// The answer on a probe place to anything but a probe: `503 overloaded`
+/// with the JSON error body, the connection closed after it.
+fn probes_only_refusal() -> axum::response::Response {
+    use axum::response::IntoResponse;
+    let mut response = crate::http::error::ApiError::new(
+        ErrorCode::Overloaded,
+        "too many open connections; this one serves only /healthz and /readyz: retry later",
+    )
+    .with_retry_after(1)
+    .into_response();
+    response.headers_mut().insert(
+        axum::http::header::CONNECTION,
+        axum::http::HeaderValue::from_static("close"),
+    );
+    response
+}
+
+/// The open connections, for closing the one idle longest at the cap.
+#[derive(Debug, Default)]
+struct OpenConnections {
+    next: AtomicU64,
+    by_id: std::sync::Mutex<std::collections::HashMap<u64, Arc<Activity>>>,
+}
+
+/// A connection's entry in [`OpenConnections`], removed when dropped.
+struct Registration<'a> {
+    open: &'a OpenConnections,
+    id: u64,
+}
+
+impl Drop for Registration<'_> {
+    fn drop(&mut self) {
+        self.open.lock().remove(&self.id);
+    }
+}
+
+impl OpenConnections {
+    fn lock(&self) -> std::sync::MutexGuard<'_, std::collections::HashMap<u64, Arc<Activity>>> {
+        self.by_id
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+
+    fn register(&self, activity: &Arc<Activity>) -> Registration<'_> {
+        let id = self.next.fetch_add(1, Ordering::Relaxed);
+        self.lock().insert(id, activity.clone());
+        Registration { open: self, id }
+    }
+
+    /// Tell the connection idle longest to close; whether there was one.
+    fn close_oldest_idle(&self) -> bool {
+        let open = self.lock();
+        let oldest = open
+            .values()
+            .filter_map(|a| a.idle_since().map(|at| (at, a)))
+            .min_by_key(|(at, _)| *at);
+        match oldest {
+            Some((_, activity)) => {
+                activity.close_if_idle();
+                true
+            }
+            None => false,
+        }
+    }
 }
 
 /// Accept errors about one connection only (it was reset before the accept):
@@ -246,30 +428,20 @@ async fn answer_head_timeout(socket: &Socket, answer: &Bytes) {
     .await;
 }
 
-/// Answer a connection past the cap with the 503 on a task of its own (so
-/// the accept loop never waits on a client), or, when [`REFUSAL_SLOTS`] are
-/// all busy, close it at once.
-fn refuse(stream: TcpStream, refusals: &Arc<Semaphore>, answer: &Bytes) {
-    metrics::counter!("http_connections_refused_total").increment(1);
-    let Ok(permit) = refusals.clone().try_acquire_owned() else {
-        return;
-    };
-    let answer = answer.clone();
-    tokio::spawn(async move {
-        let _permit = permit;
-        let mut stream = stream;
-        let _ = tokio::time::timeout(REFUSAL_TIME, async {
-            stream.write_all(&answer).await?;
-            stream.shutdown().await?;
-            // Read what the client sent until it closes: closing with
-            // unread data would reset the connection, and the client might
-            // lose the 503.
-            let mut sink = [0u8; 1024];
-            while stream.read(&mut sink).await? > 0 {}
-            Ok::<(), io::Error>(())
-        })
-        .await;
-    });
+/// Answer a connection refused at the cap with the 503 and close it, within
+/// [`REFUSAL_TIME`].
+async fn refuse(mut stream: TcpStream, answer: &Bytes) {
+    let _ = tokio::time::timeout(REFUSAL_TIME, async {
+        stream.write_all(answer).await?;
+        stream.shutdown().await?;
+        // Read what the client sent until it closes: closing with unread
+        // data would reset the connection, and the client might lose the
+        // 503.
+        let mut sink = [0u8; 1024];
+        while stream.read(&mut sink).await? > 0 {}
+        Ok::<(), io::Error>(())
+    })
+    .await;
 }
 
 /// How [`supervise`] let a connection go.
@@ -351,6 +523,8 @@ struct Activity {
     /// 1 + the time a write was first refused (the socket full); 0 while
     /// writes go through.
     write_blocked_since: AtomicU64,
+    /// Told to close at once if it is idle (its place is wanted).
+    evicted: AtomicBool,
     /// Woken on every change of phase (the deadline moves).
     changed: Notify,
 }
@@ -365,8 +539,30 @@ impl Activity {
             head_bytes: AtomicBool::new(false),
             idle_since: AtomicU64::new(0),
             write_blocked_since: AtomicU64::new(0),
+            evicted: AtomicBool::new(false),
             changed: Notify::new(),
         }
+    }
+
+    /// Whether no request is in flight or begun and no write is refused.
+    fn idle(&self) -> bool {
+        self.in_flight.load(Ordering::Acquire) == 0
+            && self.head_since.load(Ordering::Acquire) == 0
+            && self.write_blocked_since.load(Ordering::Acquire) == 0
+    }
+
+    /// Since when the connection has been idle, if it is (and not already
+    /// told to close).
+    fn idle_since(&self) -> Option<Instant> {
+        (self.idle() && !self.evicted.load(Ordering::Acquire))
+            .then(|| self.epoch + Duration::from_millis(self.idle_since.load(Ordering::Acquire)))
+    }
+
+    /// Close now if still idle when the supervisor looks (a request that
+    /// began meanwhile keeps the connection).
+    fn close_if_idle(&self) {
+        self.evicted.store(true, Ordering::Release);
+        self.changed.notify_one();
     }
 
     fn now_ms(&self) -> u64 {
@@ -435,6 +631,9 @@ impl Activity {
         }
         if self.in_flight.load(Ordering::Acquire) > 0 {
             return None;
+        }
+        if self.evicted.load(Ordering::Acquire) && self.idle() {
+            return Some((self.epoch, "evicted"));
         }
         match self.head_since.load(Ordering::Acquire) {
             0 => Some((

@@ -5,16 +5,17 @@
 //! The soft limit is often 1 024 where the hard one is far higher (systemd,
 //! most container runtimes), so raising it is usually enough.
 
-use super::REFUSAL_SLOTS;
+use super::{PROBE_SLOTS, REFUSAL_SLOTS};
 
 /// Descriptors the process holds besides connections: the listener, stdio,
 /// the runtime's epoll and event descriptors, and files it may open.
 pub const OWN_FILES: u64 = 64;
 
 /// Descriptors needed with `max_connections` connections open: those, the
-/// refusals being answered past them ([`REFUSAL_SLOTS`]) and [`OWN_FILES`].
+/// connections being placed or refused past them ([`REFUSAL_SLOTS`]), the
+/// probe places ([`PROBE_SLOTS`]) and [`OWN_FILES`].
 pub fn needed(max_connections: usize) -> u64 {
-    max_connections as u64 + REFUSAL_SLOTS as u64 + OWN_FILES
+    max_connections as u64 + REFUSAL_SLOTS as u64 + PROBE_SLOTS as u64 + OWN_FILES
 }
 
 /// Whether `limit` (`None`: unlimited) leaves fewer descriptors than `needed`.
@@ -123,8 +124,11 @@ mod tests {
     }
 
     #[test]
-    fn connections_refusals_and_own_files_all_count() {
-        assert_eq!(needed(1000), 1000 + REFUSAL_SLOTS as u64 + OWN_FILES);
+    fn connections_refusals_probe_places_and_own_files_all_count() {
+        assert_eq!(
+            needed(1000),
+            1000 + REFUSAL_SLOTS as u64 + PROBE_SLOTS as u64 + OWN_FILES
+        );
         assert!(too_low(Some(needed(1000) - 1), needed(1000)));
         assert!(!too_low(Some(needed(1000)), needed(1000)));
         assert!(!too_low(None, u64::MAX));

@@ -2,7 +2,8 @@
 //! trickle their request head is closed at the header read timeout while
 //! `/healthz` stays fast; a head that stops halfway gets a `408` before the
 //! close, a connection that sends nothing gets none; past the connection cap
-//! new connections are refused at once and the others keep working; a
+//! a new connection takes the place of the one idle longest, or a probe
+//! place, or is refused at once; a
 //! kept-alive connection with no request is closed at the idle timeout, not
 //! before.
 //!
@@ -202,12 +203,14 @@ async fn trickling_heads_are_closed_at_the_header_timeout_and_health_stays_fast(
     );
 }
 
-/// With `--max-connections 50`: 10 kept-alive good connections, then 200
-/// more that send nothing. At most 40 of those are held; the rest are
-/// refused within 500 ms (closed, or a 503 `overloaded` with `Retry-After`).
-/// The good connections still answer, and so do fresh ones after the flood.
+/// With `--max-connections 50`: 10 kept-alive connections idle after one
+/// request each, then 200 more that send nothing. Each of the first 10 past
+/// the cap takes the place of an idle one (closed, oldest first), 4 more
+/// get the probe places, and the rest are refused within 500 ms (closed, or
+/// a 503 `overloaded` with `Retry-After`): 54 flood connections held, the
+/// idle ones closed. A fresh probe is answered once the flood is gone.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn past_the_connection_cap_new_connections_are_refused_at_once() {
+async fn past_the_connection_cap_idle_connections_make_room_then_new_ones_are_refused() {
     raise_fd_limit(600);
     let service = Service::start_with_env(
         &[],
@@ -217,9 +220,9 @@ async fn past_the_connection_cap_new_connections_are_refused_at_once() {
         ],
     );
     let addr = service.addr;
-    let mut good = Vec::new();
+    let mut idle = Vec::new();
     for _ in 0..10 {
-        good.push(good_connection(addr).await);
+        idle.push(good_connection(addr).await);
     }
 
     // Connect all 200 first, then see what each gets within 500 ms.
@@ -260,23 +263,22 @@ async fn past_the_connection_cap_new_connections_are_refused_at_once() {
         flood.push(stream);
     }
     eprintln!(
-        "cap 50, 10 good + 200 flood: {held} held, {} refused, slowest refusal {slowest_refusal:?}",
+        "cap 50, 10 idle + 200 flood: {held} held, {} refused, slowest refusal {slowest_refusal:?}",
         200 - held
     );
-    assert!(held <= 40, "{held} flood connections held past a cap of 50");
-    assert!(
-        held >= 30,
-        "only {held} flood connections held: cap too strict?"
+    assert_eq!(
+        held,
+        40 + 10 + 4,
+        "the 40 free places, the 10 idle ones' and the 4 probe places"
     );
-
-    for (i, stream) in good.iter_mut().enumerate() {
+    for (i, stream) in idle.iter_mut().enumerate() {
         assert!(
-            healthz_again(stream).await,
-            "good connection {i} during the flood"
+            !healthz_again(stream).await,
+            "idle connection {i} kept its place past the cap"
         );
     }
     drop(flood);
-    // The service notices the closed flood connections and frees their slots.
+    // The service notices the closed flood connections and frees their places.
     let started = Instant::now();
     loop {
         let (status, _) = probe_healthz(addr);
@@ -289,9 +291,54 @@ async fn past_the_connection_cap_new_connections_are_refused_at_once() {
         );
         tokio::time::sleep(Duration::from_millis(50)).await;
     }
-    for (i, stream) in good.iter_mut().enumerate() {
-        assert!(healthz_again(stream).await, "good connection {i} after");
+}
+
+/// With `--max-connections 20` all taken by connections that send nothing
+/// (none idle): a probe on a new connection is answered on a probe place,
+/// `/healthz` 200 and `/readyz` 200, while any other request there is a 503
+/// `overloaded` with `Connection: close`.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_full_house_still_answers_the_probes() {
+    let service = Service::start_with_env(
+        &[],
+        &[
+            ("SPRING_MAX_CONNECTIONS", "20"),
+            ("SPRING_HEADER_READ_TIMEOUT_MS", "30000"),
+        ],
+    );
+    let addr = service.addr;
+    let mut silent = Vec::new();
+    for _ in 0..20 {
+        silent.push(TcpStream::connect(addr).await.expect("connect"));
     }
+    // Let the accept loop take them all.
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    for path in ["/healthz", "/readyz"] {
+        let reply = get_once(addr, path).await;
+        assert!(reply.starts_with("HTTP/1.1 200"), "{path}: {reply}");
+    }
+    let reply = get_once(addr, "/envelope?n=1&j=0.3&h=0.05").await;
+    assert!(reply.starts_with("HTTP/1.1 503"), "{reply}");
+    assert!(
+        reply.to_lowercase().contains("\r\nconnection: close\r\n"),
+        "{reply}"
+    );
+    assert!(reply.contains(r#""code":"overloaded""#), "{reply}");
+    drop(silent);
+}
+
+/// `GET path` on a new connection: the whole answer as text.
+async fn get_once(addr: SocketAddr, path: &str) -> String {
+    let mut stream = TcpStream::connect(addr).await.expect("connect");
+    stream
+        .write_all(
+            format!("GET {path} HTTP/1.1\r\nHost: probe\r\nConnection: close\r\n\r\n").as_bytes(),
+        )
+        .await
+        .expect("send");
+    let mut reply = Vec::new();
+    let _ = tokio::time::timeout(Duration::from_secs(5), stream.read_to_end(&mut reply)).await;
+    String::from_utf8_lossy(&reply).into_owned()
 }
 
 /// A kept-alive connection that had one request answered and then says
