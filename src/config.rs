@@ -4,7 +4,7 @@
 //! [`SettingsFlags`] in `http/settings.rs`); the flags become those layers'
 //! plain settings values here.
 
-use crate::http::settings::{Settings, SettingsFlags};
+use crate::http::settings::{BudgetFlag, Settings, SettingsFlags};
 use crate::startup::{ConnectionLimits, ServeSettings};
 pub use crate::telemetry::LogFormat;
 use clap::{Parser, Subcommand};
@@ -96,9 +96,18 @@ fn millis(d: Duration) -> u64 {
 }
 
 impl Config {
-    /// The HTTP layer's settings.
-    pub fn http_settings(&self) -> Settings {
-        self.http.settings()
+    /// The HTTP layer's settings under a memory limit of `limit` bytes (the
+    /// process's: `crate::memory::cgroup_limit`), its memory budget derived
+    /// from the limit unless the flag gives it; `Err` when the limit leaves
+    /// too little.
+    pub fn http_settings(&self, limit: Option<u64>) -> Result<Settings, String> {
+        let budget = match self.http.response_budget_bytes {
+            BudgetFlag::Bytes(bytes) => bytes,
+            BudgetFlag::Auto => {
+                crate::memory::budget(limit, self.max_connections as usize, self.http.body_limit)?
+            }
+        };
+        Ok(self.http.settings(budget))
     }
 
     /// Where and how the process serves.
@@ -132,7 +141,7 @@ mod tests {
         let config = Cli::try_parse_from(["swinging-spring"])
             .expect("no arguments")
             .config;
-        assert_eq!(config.http_settings(), Settings::default());
+        assert_eq!(config.http_settings(None), Ok(Settings::default()));
         assert_eq!(config.serve_settings(), ServeSettings::DEFAULT);
     }
 

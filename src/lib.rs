@@ -14,6 +14,7 @@ pub mod config;
 pub mod elliptic;
 pub mod healthcheck;
 pub mod http;
+pub mod memory;
 pub mod plot;
 pub mod solver;
 pub mod startup;

@@ -83,7 +83,15 @@ fn run(config: swinging_spring::config::Config) -> std::process::ExitCode {
         }
     };
     let result = runtime.block_on(async move {
-        let settings = config.http_settings();
+        let memory_limit = swinging_spring::memory::cgroup_limit();
+        let settings = config
+            .http_settings(memory_limit)
+            .map_err(std::io::Error::other)?;
+        tracing::info!(
+            memory_limit,
+            budget = settings.response_budget_bytes,
+            "memory budget of the requests in flight"
+        );
         let kernel = settings.kernel.name();
         let app = Application::bind(config.serve_settings(), settings).await?;
         tracing::info!(addr = %app.local_addr()?, kernel, "listening");

@@ -12,10 +12,12 @@ data:
   SPRING_MAX_CONCURRENT_SOLVES: "4"
   SPRING_MAX_QUEUED_SOLVES: "32"
   SPRING_REQUEST_TIMEOUT_MS: "10000"
-  # Large bodies in flight (trajectories, maps, waiting for slow readers): half
-  # the container's 256Mi memory limit; the rest is the baseline (~10 MB), the
-  # allocator's slack and the small requests. Past it, 503 overloaded at once.
-  SPRING_RESPONSE_BUDGET_BYTES: "134217728"
+  # The working memory of the requests in flight: "auto" derives it from the
+  # container's memory limit (resources.limits.memory of the Deployment, read
+  # from the cgroup at start): the limit less the memory at rest, the
+  # connections' share and the allocator's: 120 MiB of the 256Mi with 512
+  # connections (SECURITY.md, "Memory"). Past it, 503 overloaded at once.
+  SPRING_RESPONSE_BUDGET_BYTES: "auto"
   # POST /envelopes: a million states a request, bodies up to 48 MiB (a million
   # states as Arrow take 24 MB), the body held in the response budget while it
   # is read. A request at these limits peaked at about 120 MB RSS (BENCHMARKS.md),
@@ -36,6 +38,8 @@ data:
   # A client that reads none of a response for 30 s is cut, so stalled readers
   # cannot hold the response budget.
   SPRING_WRITE_TIMEOUT_MS: "30000"
-  # Open connections; past it a fast 503 overloaded. Below the container's
-  # open-file limit (often 1024) with room for the process's own descriptors.
-  SPRING_MAX_CONNECTIONS: "768"
+  # Open connections; at the cap a new one takes the place of the one idle
+  # longest, else a probe place (/healthz, /readyz), else a fast 503
+  # overloaded. Each holds up to 128 KiB of the memory limit (a request that
+  # reserves nothing, and its body), which the budget sets aside.
+  SPRING_MAX_CONNECTIONS: "512"

@@ -25,8 +25,8 @@ pub const DEFAULT_BATCH_BODY_LIMIT: usize = 48 * 1024 * 1024;
 pub const DEFAULT_REQUEST_TIMEOUT_MS: u64 = 10_000;
 /// Default of [`Settings::cors_origins`]: any origin.
 pub const DEFAULT_CORS_ORIGINS: &str = "*";
-/// Default of [`Settings::response_budget_bytes`]: the Deployment's 256 Mi
-/// memory limit minus the baseline and the allocator's slack.
+/// Default of [`Settings::response_budget_bytes`] in tests and the library
+/// (the binary derives its own from its memory limit, `crate::memory`).
 pub const DEFAULT_RESPONSE_BUDGET_BYTES: u64 = 128 * 1024 * 1024;
 /// Default of [`Settings::cache_max_age`], in seconds: one day.
 pub const DEFAULT_CACHE_MAX_AGE_S: u64 = 86_400;
@@ -57,7 +57,7 @@ pub struct Settings {
     pub max_pulsation_periods: f64,
     /// Longest cubic or full-model trajectory, in pendular periods.
     pub max_pendular_periods: f64,
-    /// Bytes of large response bodies in flight.
+    /// Bytes of working memory of the requests in flight.
     pub response_budget_bytes: u64,
     /// How long browsers and CDNs may keep a GET answer
     /// (`Cache-Control: public, max-age`).
@@ -138,13 +138,15 @@ pub struct SettingsFlags {
         hide = true
     )]
     pub enable_fault_routes: bool,
-    /// Budget, in bytes, of the large response bodies in flight (trajectories,
-    /// maps): each reserves its predicted size before any work and holds its
-    /// body's size until the body is sent; past it, 503 `overloaded` with
-    /// `Retry-After`. Size it to the memory limit minus the baseline and the
-    /// allocator's slack.
-    #[arg(long, env = "SPRING_RESPONSE_BUDGET_BYTES", default_value_t = DEFAULT_RESPONSE_BUDGET_BYTES, value_parser = clap::value_parser!(u64).range(1024..))]
-    pub response_budget_bytes: u64,
+    /// Budget, in bytes, of the working memory of the requests in flight
+    /// (decoded bodies, computations, answers until sent): each large request
+    /// reserves its predicted working memory before any work and holds its
+    /// answer's size until it is sent; past it, 503 `overloaded` with
+    /// `Retry-After`. `auto`: from the memory limit of the process's cgroup
+    /// (the limit less its memory at rest, the connections' share and the
+    /// allocator's; SECURITY.md, "Memory"), or 128 MiB without a limit.
+    #[arg(long, env = "SPRING_RESPONSE_BUDGET_BYTES", default_value = "auto", value_parser = parse_budget)]
+    pub response_budget_bytes: BudgetFlag,
     /// How long browsers and CDNs may keep a GET answer, in seconds
     /// (`Cache-Control: public, max-age`, with a strong `ETag` for
     /// revalidation); every GET answer is a pure function of its URL.
@@ -156,6 +158,27 @@ pub struct SettingsFlags {
     /// start.
     #[arg(long, env = "SPRING_KERNEL", default_value = "auto", value_parser = parse_kernel)]
     pub kernel: KernelPath,
+}
+
+/// `--response-budget-bytes`: derived from the memory limit, or given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BudgetFlag {
+    /// From the process's memory limit (`crate::memory::budget`).
+    Auto,
+    /// This many bytes.
+    Bytes(u64),
+}
+
+/// `--response-budget-bytes`: `auto`, or at least 1 KiB.
+fn parse_budget(value: &str) -> Result<BudgetFlag, String> {
+    if value == "auto" {
+        return Ok(BudgetFlag::Auto);
+    }
+    match value.parse::<u64>() {
+        Ok(bytes) if bytes >= 1024 => Ok(BudgetFlag::Bytes(bytes)),
+        Ok(_) => Err("at least 1024 bytes, or auto".to_string()),
+        Err(_) => Err(format!("`{value}` is neither a number of bytes nor auto")),
+    }
 }
 
 /// `--kernel`: `auto` or a path's name, which this CPU must run.
@@ -184,8 +207,9 @@ fn parse_kernel(name: &str) -> Result<KernelPath, String> {
 }
 
 impl SettingsFlags {
-    /// The settings the flags say.
-    pub fn settings(&self) -> Settings {
+    /// The settings the flags say, with a budget of `response_budget_bytes`
+    /// (the flag's, or the process's own when it says `auto`).
+    pub fn settings(&self, response_budget_bytes: u64) -> Settings {
         Settings {
             solver_slots: self.max_concurrent_solves as usize,
             solver_queue: self.max_queued_solves as usize,
@@ -198,7 +222,7 @@ impl SettingsFlags {
             max_samples: self.max_samples,
             max_pulsation_periods: self.max_pulsation_periods,
             max_pendular_periods: self.max_pendular_periods,
-            response_budget_bytes: self.response_budget_bytes,
+            response_budget_bytes,
             cache_max_age: Duration::from_secs(self.cache_max_age_s),
             fault_routes: self.enable_fault_routes,
             kernel: self.kernel,
