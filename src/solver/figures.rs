@@ -88,30 +88,59 @@ pub fn time_plot(inv: &Invariants, periods: f64) -> Result<Figure, SolverError> 
 /// 200 samples per pulsation within [200, 40 000]. The homoclinic orbit has
 /// no pulsation to draw (an error naming `j`).
 pub fn bloom(inv: &Invariants, periods: Option<f64>) -> Result<Figure, SolverError> {
-    let requested = periods
-        .map(|p| periods_within(p, MAX_BLOOM_PERIODS))
-        .transpose()?;
-    let envelope = Envelope::new(inv, Alpha::default())?;
-    let Some(period) = envelope.period else {
-        return Err(InvalidInput::new(
-            "j",
-            InvalidKind::OutOfRange,
-            "the homoclinic orbit has no pulsation to draw".to_string(),
-        )
-        .into());
-    };
-    let turn = envelope.precession_rad.abs();
-    let periods = requested.unwrap_or(if turn > 0.0 {
-        (PI / turn).ceil().min(MAX_BLOOM_PERIODS)
-    } else {
-        2.0
-    });
-    let count =
-        ((periods * BLOOM_SAMPLES_PER_PERIOD) as usize).clamp(BLOOM_SAMPLES.0, BLOOM_SAMPLES.1);
-    let samples = amplitude_samples(inv, periods * period, count)?;
+    bloom_of(inv, BloomPlan::new(inv, periods)?)
+}
+
+/// What a bloom draws, decided before any sample is computed (so that its
+/// memory can be known first): the envelope, the pulsations and the number
+/// of samples.
+#[derive(Debug, Clone)]
+pub struct BloomPlan {
+    envelope: Envelope,
+    period: f64,
+    periods: f64,
+    /// The samples the bloom will compute.
+    pub samples: usize,
+}
+
+impl BloomPlan {
+    /// The plan of [`bloom`] for `inv` and the `periods` asked (if any).
+    pub fn new(inv: &Invariants, periods: Option<f64>) -> Result<Self, SolverError> {
+        let requested = periods
+            .map(|p| periods_within(p, MAX_BLOOM_PERIODS))
+            .transpose()?;
+        let envelope = Envelope::new(inv, Alpha::default())?;
+        let Some(period) = envelope.period else {
+            return Err(InvalidInput::new(
+                "j",
+                InvalidKind::OutOfRange,
+                "the homoclinic orbit has no pulsation to draw".to_string(),
+            )
+            .into());
+        };
+        let turn = envelope.precession_rad.abs();
+        let periods = requested.unwrap_or(if turn > 0.0 {
+            (PI / turn).ceil().min(MAX_BLOOM_PERIODS)
+        } else {
+            2.0
+        });
+        let samples =
+            ((periods * BLOOM_SAMPLES_PER_PERIOD) as usize).clamp(BLOOM_SAMPLES.0, BLOOM_SAMPLES.1);
+        Ok(BloomPlan {
+            envelope,
+            period,
+            periods,
+            samples,
+        })
+    }
+}
+
+/// The bloom of `inv` as `plan` (made for `inv`) says.
+pub fn bloom_of(inv: &Invariants, plan: BloomPlan) -> Result<Figure, SolverError> {
+    let samples = amplitude_samples(inv, plan.periods * plan.period, plan.samples)?;
     Ok(Figure {
-        envelope,
-        periods,
+        envelope: plan.envelope,
+        periods: plan.periods,
         samples,
     })
 }

@@ -180,10 +180,11 @@ pub async fn bloom_get(
     ApiQuery(q): ApiQuery<PlotStateQuery>,
 ) -> Result<Response, ApiError> {
     let inv = q.invariants()?;
-    let predicted =
-        working_memory::FIXED + working_memory::SAMPLE * figures::BLOOM_SAMPLES.1 as u64;
+    // One envelope, here: it says how many samples the picture takes.
+    let plan = figures::BloomPlan::new(&inv, q.periods)?;
+    let predicted = working_memory::FIXED + working_memory::SAMPLE * plan.samples as u64;
     picture(&state, predicted, "periods", move || {
-        let figure = figures::bloom(&inv, q.periods)?;
+        let figure = figures::bloom_of(&inv, plan)?;
         let a_major = figure.samples.semi_major();
         let env = &figure.envelope;
         let title = format!(
