@@ -16,6 +16,16 @@ static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 #[global_allocator]
 static GLOBAL: tikv_jemallocator::Jemalloc = tikv_jemallocator::Jemalloc;
 
+/// jemalloc's options, read at its start (its `malloc_conf`; the
+/// `_RJEM_MALLOC_CONF` environment variable still overrides them): freed
+/// pages go back to the kernel at once, so that the resident memory follows
+/// the memory budget's reservations. With jemalloc's default decay (10 s) the
+/// attacks of `tests/process/memory_limit.rs` under the Deployment's 256 MiB
+/// peaked at 238 MiB, with these at 126 MiB (SECURITY.md, "Memory").
+#[cfg(all(feature = "jemalloc", not(feature = "mimalloc")))]
+#[unsafe(export_name = "_rjem_malloc_conf")]
+static MALLOC_CONF: &[u8; 34] = b"dirty_decay_ms:0,muzzy_decay_ms:0\0";
+
 fn main() -> std::process::ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
