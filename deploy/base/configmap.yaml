@@ -7,10 +7,12 @@ data:
   SPRING_BIND: "0.0.0.0:8080"
   SPRING_LOG_FORMAT: "json"
   SPRING_LOG: "info"
-  # One pod has up to 2 CPUs (limits below): a few solves at once, a short queue,
-  # then 503 overloaded with Retry-After so the load balancer and the autoscaler react.
+  # One pod has up to 2 CPUs (limits below): a few solves at once, and a queue
+  # deep enough that ordinary traffic on 64 connections is not shed (0 % 503 in
+  # tests/process/memory_limit.rs; 32 shed 12 %); past it 503 overloaded with
+  # Retry-After so the load balancer and the autoscaler react.
   SPRING_MAX_CONCURRENT_SOLVES: "4"
-  SPRING_MAX_QUEUED_SOLVES: "32"
+  SPRING_MAX_QUEUED_SOLVES: "256"
   SPRING_REQUEST_TIMEOUT_MS: "10000"
   # The working memory of the requests in flight: "auto" derives it from the
   # container's memory limit (resources.limits.memory of the Deployment, read

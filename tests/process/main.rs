@@ -11,6 +11,7 @@ mod lifecycle;
 mod listening;
 mod log_stall;
 mod memory;
+mod memory_limit;
 mod open_files;
 mod slow_clients;
 mod slow_readers;
