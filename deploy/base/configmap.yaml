@@ -21,9 +21,8 @@ data:
   # connections (SECURITY.md, "Memory"). Past it, 503 overloaded at once.
   SPRING_RESPONSE_BUDGET_BYTES: "auto"
   # POST /envelopes: a million states a request, bodies up to 48 MiB (a million
-  # states as Arrow take 24 MB), the body held in the response budget while it
-  # is read. A request at these limits peaked at about 120 MB RSS (BENCHMARKS.md),
-  # inside the 256Mi limit.
+  # states as Arrow take 24 MB), the body reserved in the memory budget as it
+  # arrives, then its decoding and its answer (SECURITY.md, "Memory").
   SPRING_MAX_BATCH_STATES: "1000000"
   SPRING_BATCH_BODY_LIMIT: "50331648"
   # After SIGTERM: /readyz answers 503 draining while the pod serves on for the

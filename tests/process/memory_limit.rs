@@ -183,16 +183,22 @@ impl MemoryCgroup {
         })
     }
 
+    /// The kernel's count of OOM kills in the cgroup: the `oom_kill` line
+    /// (not `oom_kill_disable`, not `oom_group_kill`).
     fn oom_kills(&self) -> u64 {
-        let (file, key) = if self.v2 {
-            ("memory.events", "oom_kill")
+        let file = if self.v2 {
+            "memory.events"
         } else {
-            ("memory.oom_control", "oom_kill")
+            "memory.oom_control"
         };
-        self.read(file)
-            .lines()
-            .find_map(|l| l.strip_prefix(key).map(|v| v.trim().parse().unwrap_or(0)))
-            .unwrap_or(0)
+        let text = self.read(file);
+        let count = text.lines().find_map(|l| {
+            let mut words = l.split_whitespace();
+            (words.next() == Some("oom_kill")).then(|| words.next().and_then(|v| v.parse().ok()))
+        });
+        count
+            .flatten()
+            .unwrap_or_else(|| panic!("no oom_kill count in {file}: {text:?}"))
     }
 
     fn peak_bytes(&self) -> u64 {
