@@ -19,9 +19,10 @@
 #     filters select, as `cargo test -- --list` names them, the test
 #     target's files that hold no test, the files these include);
 #   - `cargo mutants --in-diff` of the other Rust lines under src/ that
-#     changed (but src/main.rs, which only the process tests reach, on the
-#     release binary), against the unit, API (but its robustness tests),
-#     solver and elliptic tests (about 30 s a mutant); at most
+#     changed (but src/main.rs and src/startup/accept.rs, which only the
+#     process tests reach, on the release binary), against the unit, API (but
+#     its robustness tests), solver, elliptic, memory and decoder tests
+#     (about 30 s a mutant); at most
 #     IN_DIFF_MAX mutants (default 20), spread over the diff (`--shard 0/N`);
 #     `bash scripts/mutants.sh --since COMMIT --whole-diff` tests them all.
 # A COMMIT that is not an ancestor of HEAD (or is missing) runs every group
@@ -50,7 +51,7 @@ groups=(
 # memory, SIGTERM of a spawned binary) take minutes and time their answers,
 # which an unoptimised mutant build cannot meet; the process tests run the
 # release binary.
-in_diff_targets=(--lib --test=api --test=solver --test=elliptic)
+in_diff_targets=(--lib --test=api --test=solver --test=elliptic --test=memory --test=decoders)
 in_diff_test_args=(--skip robustness)
 
 since="" whole_diff=0 selected=()
@@ -202,7 +203,7 @@ if [ "$run_in_diff" = 1 ]; then
   rm -rf target/mutants/in-diff && mkdir -p target/mutants/in-diff
   diff=target/mutants/in-diff/changes.diff
   # The groups' files are mutated whole above when they changed.
-  excluded=(":(exclude)src/main.rs")
+  excluded=(":(exclude)src/main.rs" ":(exclude)src/startup/accept.rs")
   for f in "${group_files[@]}"; do excluded+=(":(exclude)$f"); done
   git diff "$since" -- 'src/**.rs' "${excluded[@]}" >"$diff"
   args=(--in-place --no-shuffle --in-diff "$diff" -o target/mutants/in-diff)

@@ -12,7 +12,13 @@
 //! `--body-limit`) and the allocator's pages between requests are set aside. SECURITY.md ("Memory")
 //! has the measurements these constants come from.
 
-use crate::http::runtime::budget::UNRESERVED_REQUEST_BYTES;
+/// The most a request that reserves nothing in the memory budget allocates
+/// while it is served, besides its body (at most `--body-limit`): a single
+/// state's envelope, precession or inverse, the probes, the documents. Such
+/// requests are bounded by the connection cap instead: each connection's
+/// share is this and the body limit. `tests/memory/` checks every one of
+/// them against it.
+pub const UNRESERVED_REQUEST_BYTES: u64 = 64 * 1024;
 
 /// Resident memory of the process at rest (binary, runtime, thread stacks
 /// touched, the allocator's metadata), with room.

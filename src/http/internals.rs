@@ -9,7 +9,7 @@
 //!   query structs with `parse_query`, and `decoding_bytes`, the bound their
 //!   peak allocation is checked against;
 //! - the working-memory model that `tests/memory/` checks: `ResponseBudget`
-//!   (its peak reservation) and `UNRESERVED_REQUEST_BYTES`;
+//!   (its peak reservation);
 //! - the admission, budget and error tests: `SolverPool`, `ResponseBudget`,
 //!   `ApiError`, `Field`, `json_error_bodies`;
 //! - the size bound of the trajectory answer: `SeriesOut`, `JSON_NUMBER_MAX`;
@@ -29,6 +29,6 @@ pub use crate::http::routes::page::{versioned_path, web_version, EMBED_MODULES};
 pub use crate::http::routes::plot::{PlotMapQuery, PlotStateQuery};
 pub use crate::http::routes::trajectory::query::TrajectoryQuery;
 pub use crate::http::routes::trajectory::SeriesOut;
-pub use crate::http::runtime::budget::{ResponseBudget, UNRESERVED_REQUEST_BYTES};
+pub use crate::http::runtime::budget::ResponseBudget;
 pub use crate::http::runtime::solver_pool::SolverPool;
 pub use crate::http::wire::state::StateQuery;

@@ -63,6 +63,48 @@ fn a_request_that_fits_but_finds_the_budget_taken_is_shed() {
     assert!(budget.reserve(MIB / 2, "samples").is_ok());
 }
 
+/// A reservation resized as its request moves on: grown while the budget
+/// has room (the peak reserved follows), refused when it has not (503,
+/// keeping what it held) or never could (422 naming the field, with the whole
+/// size), shrunk at will; grown by a part (a batch's rows that may fail) and
+/// given back by whole KiB, at least one staying.
+#[test]
+fn a_reservation_grows_within_the_budget_and_shrinks() {
+    let budget = ResponseBudget::new(10 * MIB);
+    let mut held = budget.reserve(MIB, "body").expect("fits");
+    assert_eq!(budget.available_bytes(), 10 * MIB - MIB - OVERHEAD);
+    assert_eq!(budget.peak_reserved_bytes(), MIB + OVERHEAD);
+    held.resize_to(4 * MIB, "body").expect("grows");
+    assert_eq!(budget.available_bytes(), 10 * MIB - 4 * MIB - OVERHEAD);
+    assert_eq!(budget.peak_reserved_bytes(), 4 * MIB + OVERHEAD);
+    let other = budget.reserve(5 * MIB, "samples").expect("the rest");
+    assert_eq!(budget.peak_reserved_bytes(), 9 * MIB + 2 * OVERHEAD);
+    let refused = held.resize_to(6 * MIB, "fields").expect_err("no room");
+    assert_eq!(refused.code, ErrorCode::Overloaded);
+    assert_eq!(budget.available_bytes(), MIB - 2 * OVERHEAD);
+    let never = held.resize_to(11 * MIB, "fields").expect_err("never fits");
+    assert_eq!(never.code, ErrorCode::OutOfRange);
+    assert_eq!(never.field.as_deref(), Some("fields"));
+    assert!(never.message.contains("about 12 MB"), "{}", never.message);
+    held.resize_to(2 * MIB, "fields").expect("shrinks");
+    assert_eq!(budget.available_bytes(), 3 * MIB - 2 * OVERHEAD);
+
+    held.grow_by(MIB / 2, "body").expect("grows by a part");
+    assert_eq!(budget.available_bytes(), 3 * MIB - MIB / 2 - 2 * OVERHEAD);
+    let refused = held.grow_by(3 * MIB, "body").expect_err("no room");
+    assert_eq!(refused.code, ErrorCode::Overloaded);
+    let never = held.grow_by(9 * MIB, "body").expect_err("never fits");
+    assert_eq!(never.code, ErrorCode::OutOfRange);
+    assert!(never.message.contains("about 13 MB"), "{}", never.message);
+    held.shrink_by((MIB / 2) as usize + 1023);
+    assert_eq!(budget.available_bytes(), 3 * MIB - 2 * OVERHEAD);
+    held.shrink_by(100 * MIB as usize);
+    assert_eq!(budget.available_bytes(), 5 * MIB - OVERHEAD - KIB);
+    drop((held, other));
+    assert_eq!(budget.available_bytes(), 10 * MIB);
+    assert_eq!(budget.peak_reserved_bytes(), 9 * MIB + 2 * OVERHEAD);
+}
+
 #[test]
 fn a_shrunk_reservation_keeps_whole_kib_of_its_body_and_at_least_one() {
     let budget = ResponseBudget::new(MIB);

@@ -28,8 +28,8 @@ use std::convert::Infallible;
 use std::pin::Pin;
 use std::sync::Arc;
 use std::task::{Context, Poll};
-use swinging_spring::http::internals::UNRESERVED_REQUEST_BYTES;
 use swinging_spring::http::{app, AppState, Settings};
+use swinging_spring::memory::UNRESERVED_REQUEST_BYTES;
 use tower::ServiceExt;
 
 #[global_allocator]

@@ -23,13 +23,6 @@ const UNIT: u64 = 1024;
 /// Bytes of fixed overhead per reservation (keys, envelope, headers).
 const OVERHEAD_BYTES: u64 = 64 * 1024;
 
-/// The most a request that reserves nothing allocates while it is served,
-/// besides its body (at most `--body-limit`): a single state's envelope,
-/// precession or inverse, the probes, the documents. Such requests are
-/// bounded by the connection cap instead (`crate::memory`), and
-/// `tests/memory/` checks every one of them against this and its body.
-pub const UNRESERVED_REQUEST_BYTES: u64 = 64 * 1024;
-
 /// Shared byte budget of the requests in flight.
 #[derive(Debug, Clone)]
 pub struct ResponseBudget {
@@ -155,16 +148,14 @@ impl Reservation {
     /// Give back `bytes` of what is held (in whole units; at least one unit
     /// stays).
     pub fn shrink_by(&mut self, bytes: usize) {
-        let give = bytes as u64 / UNIT;
         let held = self.permit.num_permits() as u64;
-        let give = give.min(held.saturating_sub(1)) as usize;
-        if give > 0 {
-            drop(self.permit.split(give));
-        }
+        let give = (bytes as u64 / UNIT).min(held - 1) as usize;
+        drop(self.permit.split(give));
     }
 
-    /// Hold `bytes` more from now on (the rows of a batch that may fail), refused as [`ResponseBudget::reserve`] refuses (the
-    /// reservation then keeps what it held).
+    /// Hold `bytes` more from now on (the rows of a batch that may fail),
+    /// refused as [`ResponseBudget::reserve`] refuses (the reservation then
+    /// keeps what it held).
     pub fn grow_by(&mut self, bytes: u64, field: &str) -> Result<(), ApiError> {
         let held = self.permit.num_permits() as u64 * UNIT;
         let whole = held.saturating_add(bytes);
@@ -235,30 +226,6 @@ mod tests {
         drop(bytes);
         assert_eq!(budget.available_bytes(), 10 * 1024 * 1024);
     }
-
-    #[test]
-    fn a_reservation_grows_within_the_budget_and_shrinks() {
-        let budget = ResponseBudget::new(10 * 1024 * 1024);
-        let mut held = budget.reserve(MIB, "body").expect("fits");
-        let overhead = OVERHEAD_BYTES;
-        assert_eq!(budget.available_bytes(), 10 * MIB - MIB - overhead);
-        held.resize_to(4 * MIB, "body").expect("grows");
-        assert_eq!(budget.available_bytes(), 10 * MIB - 4 * MIB - overhead);
-        assert_eq!(budget.peak_reserved_bytes(), 4 * MIB + overhead);
-        let other = budget.reserve(5 * MIB, "samples").expect("the rest");
-        let refused = held.resize_to(6 * MIB, "fields").expect_err("no room");
-        assert_eq!(refused.code, ErrorCode::Overloaded);
-        assert_eq!(budget.available_bytes(), 10 * MIB - 9 * MIB - 2 * overhead);
-        let never = held.resize_to(11 * MIB, "fields").expect_err("never fits");
-        assert_eq!(never.code, ErrorCode::OutOfRange);
-        held.resize_to(2 * MIB, "fields").expect("shrinks");
-        assert_eq!(budget.available_bytes(), 10 * MIB - 7 * MIB - 2 * overhead);
-        drop((held, other));
-        assert_eq!(budget.available_bytes(), 10 * MIB);
-        assert_eq!(budget.peak_reserved_bytes(), 9 * MIB + 2 * overhead);
-    }
-
-    const MIB: u64 = 1024 * 1024;
 
     /// The bytes of a one-frame body, the body dropped.
     fn take_bytes(body: Body) -> Bytes {
