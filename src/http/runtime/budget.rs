@@ -136,12 +136,10 @@ impl Reservation {
     pub fn resize_to(&mut self, bytes: u64, field: &str) -> Result<(), ApiError> {
         let wanted = bytes.saturating_add(OVERHEAD_BYTES);
         let held = self.permit.num_permits() as u64 * UNIT;
-        if wanted > held {
-            let more = self.budget.acquire(wanted - held, wanted, bytes, field)?;
-            self.permit.merge(more);
-        } else {
-            self.shrink_to(wanted as usize);
-        }
+        // Grown by what is missing (nothing when it holds enough), then
+        // shrunk to what is wanted (nothing when it has just grown).
+        self.grow_by(wanted.saturating_sub(held), field)?;
+        self.shrink_to(wanted as usize);
         Ok(())
     }
 
