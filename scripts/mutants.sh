@@ -53,6 +53,10 @@ groups=(
 # release binary.
 in_diff_targets=(--lib --test=api --test=solver --test=elliptic --test=memory --test=decoders)
 in_diff_test_args=(--skip robustness)
+# Left out of the in-diff mutants: memory::cgroup_limit reads the machine's
+# cgroup, which no unit test can set; the memory-limit step checks what the
+# release binary reads in one (tests/process/memory_limit.rs).
+in_diff_excluded=(--exclude-re 'src/memory\.rs:\d+:\d+: replace cgroup_limit ')
 
 since="" whole_diff=0 selected=()
 while [ $# -gt 0 ]; do
@@ -206,7 +210,7 @@ if [ "$run_in_diff" = 1 ]; then
   excluded=(":(exclude)src/main.rs" ":(exclude)src/startup/accept.rs")
   for f in "${group_files[@]}"; do excluded+=(":(exclude)$f"); done
   git diff "$since" -- 'src/**.rs' "${excluded[@]}" >"$diff"
-  args=(--in-place --no-shuffle --in-diff "$diff" -o target/mutants/in-diff)
+  args=(--in-place --no-shuffle --in-diff "$diff" -o target/mutants/in-diff "${in_diff_excluded[@]}")
   for t in "${in_diff_targets[@]}"; do args+=("-C=$t"); done
   count=0
   if [ -s "$diff" ]; then

@@ -145,6 +145,34 @@ mod tests {
         assert_eq!(config.serve_settings(), ServeSettings::DEFAULT);
     }
 
+    /// The flags reach the settings; the budget is the flag's when given,
+    /// else derived from the memory limit with the connections' share.
+    #[test]
+    fn flags_and_the_memory_limit_make_the_settings() {
+        let config = Cli::try_parse_from([
+            "swinging-spring",
+            "--max-samples",
+            "5",
+            "--max-connections",
+            "512",
+        ])
+        .expect("flags")
+        .config;
+        let settings = config.http_settings(Some(256 << 20)).expect("fits");
+        assert_eq!(settings.max_samples, 5);
+        assert_eq!(settings.response_budget_bytes, 120 << 20);
+        let given = Cli::try_parse_from(["swinging-spring", "--response-budget-bytes", "4096"])
+            .expect("flags")
+            .config;
+        assert_eq!(
+            given
+                .http_settings(Some(256 << 20))
+                .map(|s| s.response_budget_bytes),
+            Ok(4096)
+        );
+        assert!(config.http_settings(Some(64 << 20)).is_err());
+    }
+
     /// The README's configuration table lists every visible flag with its
     /// environment twin and its default, and nothing else.
     #[test]

@@ -49,7 +49,13 @@ pub fn cgroup_limit() -> Option<u64> {
         sysinfo::ProcessRefreshKind::nothing(),
     );
     let limits = system.process(pid)?.cgroup_limits()?;
-    (limits.total_memory < system.total_memory()).then_some(limits.total_memory)
+    limit_below(limits.total_memory, system.total_memory())
+}
+
+/// A cgroup's memory, as sysinfo reports it, is a limit when it is below the
+/// machine's (without one, sysinfo reports the machine's).
+fn limit_below(cgroup_memory: u64, machine_memory: u64) -> Option<u64> {
+    (cgroup_memory < machine_memory).then_some(cgroup_memory)
 }
 
 /// The budget for a process limited to `limit` bytes with `max_connections`
@@ -86,6 +92,31 @@ mod tests {
     use super::*;
 
     const MIB: u64 = 1024 * 1024;
+
+    #[test]
+    fn a_cgroup_below_the_machine_is_a_limit() {
+        assert_eq!(limit_below(256 * MIB, 24 * 1024 * MIB), Some(256 * MIB));
+        assert_eq!(limit_below(24 * 1024 * MIB, 24 * 1024 * MIB), None);
+        assert_eq!(limit_below(u64::MAX, 24 * 1024 * MIB), None);
+    }
+
+    /// The budget's terms one at a time: 128 MiB without a limit (the
+    /// documented default); 32 MiB at rest; 64 KiB and the body limit a
+    /// connection; a quarter for the allocator; at least 16 MiB.
+    #[test]
+    fn each_term_of_the_budget_counts() {
+        assert_eq!(budget(None, 768, 64 * 1024), Ok(128 * MIB));
+        // No connections: (limit − 32 MiB) × 3/4.
+        assert_eq!(budget(Some(64 * MIB), 0, 0), Ok(24 * MIB));
+        // 16 connections of 64 KiB + 0: 1 MiB more set aside.
+        assert_eq!(budget(Some(65 * MIB), 16, 0), Ok(24 * MIB));
+        // 8 connections of 64 KiB + 64 KiB: 1 MiB.
+        assert_eq!(budget(Some(65 * MIB), 8, 64 * 1024), Ok(24 * MIB));
+        // Exactly 16 MiB is enough (22 369 621 bytes left, of which a
+        // quarter, rounded down, is the allocator's); a byte less is not.
+        assert_eq!(budget(Some(32 * MIB + 22_369_621), 0, 0), Ok(16 * MIB));
+        assert!(budget(Some(32 * MIB + 22_369_620), 0, 0).is_err());
+    }
 
     #[test]
     fn the_deployments_limit_leaves_its_budget() {

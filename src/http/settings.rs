@@ -247,6 +247,21 @@ impl Settings {
 mod tests {
     use super::*;
 
+    /// `--response-budget-bytes`: `auto`, or a number of bytes of at least
+    /// 1 KiB; anything else refused.
+    #[test]
+    fn budget_flags_are_auto_or_bytes() {
+        assert_eq!(parse_budget("auto"), Ok(BudgetFlag::Auto));
+        assert_eq!(parse_budget("1024"), Ok(BudgetFlag::Bytes(1024)));
+        assert_eq!(
+            parse_budget("134217728"),
+            Ok(BudgetFlag::Bytes(134_217_728))
+        );
+        assert!(parse_budget("1023").is_err());
+        assert!(parse_budget("Auto").is_err());
+        assert!(parse_budget("-1").is_err());
+    }
+
     /// `--kernel`: `auto` is the fastest path, a name the CPU runs is that
     /// path, and anything else is refused with the paths it does run.
     #[test]

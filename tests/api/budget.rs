@@ -229,3 +229,43 @@ fn assert_over_the_budget(reply: &crate::helpers::Reply, field: &str) {
         reply.json
     );
 }
+
+/// A `POST /envelopes` body of exactly `size` bytes (JSON: one state, then
+/// spaces).
+fn padded_batch(size: usize) -> String {
+    let state = r#"{"n":[1],"j":[0.3],"h":[0.05]"#;
+    format!("{state}{}}}", " ".repeat(size - state.len() - 1))
+}
+
+/// Through the service: while a batch body is read it holds its bytes and
+/// 512 KiB for the connection's read buffer (and the 64 KiB overhead), in one
+/// frame without a copy. Under a budget of 1 MiB a body of 400 000 bytes is
+/// read and answered, one of 470 000 is a 422 naming `body`; a body of
+/// exactly the batch body limit is read.
+#[tokio::test]
+async fn a_batch_body_reserves_its_bytes_and_the_read_buffer_as_it_arrives() {
+    use crate::helpers::send_with;
+    use axum::body::Body;
+    use axum::http::Request;
+    use swinging_spring::http::Settings;
+
+    let settings = Settings {
+        response_budget_bytes: MIB,
+        batch_body_limit: 400_000,
+        ..Settings::default()
+    };
+    let post = |body: String| {
+        Request::post("/envelopes")
+            .header("content-type", "application/json")
+            .body(Body::from(body))
+            .expect("request")
+    };
+    let read = send_with(settings.clone(), post(padded_batch(400_000))).await;
+    assert_eq!(read.status, StatusCode::OK, "{}", read.json);
+    let larger = Settings {
+        batch_body_limit: 1_000_000,
+        ..settings
+    };
+    let refused = send_with(larger, post(padded_batch(470_000))).await;
+    assert_over_the_budget(&refused, "body");
+}

@@ -35,6 +35,13 @@ fn under_the_deployments_memory_limit_no_attack_kills_the_pod() {
     let env = configmap_flags();
     let env: Vec<(&str, &str)> = env.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
     let service = cgroup.start(&env);
+    // The binary read the limit from its cgroup and derived its budget.
+    let said = service
+        .startup_lines
+        .iter()
+        .find(|l| l.contains("memory budget"))
+        .expect("the memory budget's line");
+    assert!(said.contains(&format!("memory_limit={limit}")), "{said}");
     let report = attack(&service, Some(&cgroup));
     eprintln!("{report}");
     let kills = cgroup.oom_kills();
