@@ -167,3 +167,27 @@ fn amplitude_samples(
     }
     Ok(AmplitudeSamples { t, abs, phi })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A bloom's samples span its pulsations exactly: from 0 to `periods`
+    /// times the pulsation period, the last sample at the end.
+    #[test]
+    fn a_bloom_spans_its_pulsations() {
+        let inv = Invariants::new(1.0, 0.3, 0.05).expect("state");
+        for periods in [None, Some(2.0), Some(7.5)] {
+            let figure = bloom(&inv, periods).expect("a bloom");
+            let period = figure.envelope.period.expect("a pulsation");
+            let t = &figure.samples.t;
+            assert_eq!(t[0], 0.0);
+            let end = figure.periods * period;
+            let last = t[t.len() - 1];
+            assert!(
+                (last - end).abs() <= 4.0 * f64::EPSILON * end,
+                "{last} against {end}"
+            );
+        }
+    }
+}
