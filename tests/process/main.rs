@@ -3,6 +3,8 @@
 //! points it at `target/release/swinging-spring`), otherwise the one Cargo
 //! builds for these tests.
 
+#[path = "../support/batches.rs"]
+mod batches;
 mod build_info;
 mod draining;
 mod hostile_bodies;

@@ -14,10 +14,8 @@
 //! printed. Both need root (they make cgroups or compare with that run) and
 //! are run by `scripts/memory_limit_test.sh`, a step of `.ci/run`.
 
+use crate::batches::{arrow_batch, json_batch};
 use crate::support::Service;
-use arrow_array::{ArrayRef, Float64Array, RecordBatch};
-use arrow_ipc::writer::StreamWriter;
-use arrow_schema::{DataType, Field, Schema};
 use std::collections::BTreeMap;
 use std::net::SocketAddr;
 use std::path::PathBuf;
@@ -272,7 +270,7 @@ fn attack(service: &Service, cgroup: Option<&MemoryCgroup>) -> Report {
         .build()
         .expect("runtime");
     let addr = service.addr;
-    let json_batch = Arc::new(json_batch(800_000));
+    let json_batch = Arc::new(json_batch(800_000, "", true));
     let arrow_batch = Arc::new(arrow_batch(1_000_000));
     let zeros = Arc::new(
         format!(
@@ -637,60 +635,4 @@ fn mixed_load() -> Vec<Request> {
             first.then(requests.collect())
         })
         .collect()
-}
-
-/// A JSON batch of `rows` states by their invariants, all digits written.
-fn json_batch(rows: usize) -> Vec<u8> {
-    let (n, j, h) = states(rows);
-    let list = |v: &[f64]| {
-        v.iter()
-            .map(|x| format!("{x:?}"))
-            .collect::<Vec<_>>()
-            .join(",")
-    };
-    format!(
-        r#"{{"n":[{}],"j":[{}],"h":[{}]}}"#,
-        list(&n),
-        list(&j),
-        list(&h)
-    )
-    .into_bytes()
-}
-
-/// An Arrow stream of `rows` states, in batches of 65 536 rows.
-fn arrow_batch(rows: usize) -> Vec<u8> {
-    let (n, j, h) = states(rows);
-    let schema = Arc::new(Schema::new(
-        ["n", "j", "h"]
-            .iter()
-            .map(|name| Field::new(*name, DataType::Float64, false))
-            .collect::<Vec<_>>(),
-    ));
-    let mut writer = StreamWriter::try_new(Vec::new(), &schema).expect("writer");
-    for at in (0..rows).step_by(65_536) {
-        let end = rows.min(at + 65_536);
-        let arrays: Vec<ArrayRef> = [&n, &j, &h]
-            .iter()
-            .map(|c| Arc::new(Float64Array::from(c[at..end].to_vec())) as ArrayRef)
-            .collect();
-        writer
-            .write(&RecordBatch::try_new(schema.clone(), arrays).expect("batch"))
-            .expect("write");
-    }
-    writer.finish().expect("finish");
-    writer.into_inner().expect("bytes")
-}
-
-/// States inside the domain: `n = 1`, `|j| ≤ 0.5`, `0 ≤ h ≤ 0.05`.
-fn states(rows: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let t = |i: usize, k: f64| ((i as f64 + 0.5) * k).fract();
-    (
-        vec![1.0; rows],
-        (0..rows)
-            .map(|i| t(i, 0.618_033_988_749_895) - 0.5)
-            .collect(),
-        (0..rows)
-            .map(|i| 0.05 * t(i, 0.754_877_666_246_693))
-            .collect(),
-    )
 }
