@@ -179,3 +179,26 @@ fn the_reported_tiny_bodies_are_refused_without_allocating_what_they_declare() {
         );
     }
 }
+
+/// The bound is what the handler reserves before it decodes, so a bound far
+/// above the peak refuses batches that would fit in the budget: for large
+/// valid bodies (where the fixed allowance no longer dominates) it stays
+/// within twice the measured peak.
+#[test]
+fn a_large_valid_body_is_bounded_within_twice_its_peak() {
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    for (encoding, body) in [
+        (Encoding::Json, seeds::densest_json(100_000)),
+        (Encoding::Arrow, valid_stream(&INVARIANTS, 4, 25_000, false)),
+    ] {
+        let (peak, result) = decode(encoding, &body);
+        let (_, columns) = result.expect("a valid body decodes");
+        assert_eq!(columns[0].len(), 100_000, "{encoding:?}");
+        let bound = decoding_bytes(encoding, &body) as usize;
+        assert!(
+            peak <= bound && bound <= 2 * peak,
+            "{encoding:?}, {} bytes: peak {peak}, bound {bound}",
+            body.len()
+        );
+    }
+}
