@@ -243,6 +243,13 @@ fn rows() -> Vec<(
             415,
             "",
         ),
+        p(
+            "n of 301 digits",
+            ENV,
+            r#"{"invariants": {"n": 1e300, "j": 0, "h": 0}}"#,
+            422,
+            "invariants.n",
+        ),
         g("GET /trajectory without a state", TRAJ, 400, "n"),
         g("wrong method", "/trajectory.csv", 405, ""),
         g("grid past the limit", "/map?nj=1000&nh=1000", 422, "nj"),
@@ -278,6 +285,24 @@ fn rows() -> Vec<(
     ]
 }
 
+/// Whether every number in `message` has at most 17 significant digits and
+/// at most 22 characters before its exponent (`n = 5e-324`, not a decimal of
+/// 324 places).
+fn numbers_are_short(message: &str) -> bool {
+    message
+        .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .map(|run| run.trim_matches('.'))
+        .filter(|run| !run.is_empty())
+        .all(|mantissa| {
+            let significant = mantissa
+                .trim_start_matches(['0', '.'])
+                .chars()
+                .filter(char::is_ascii_digit)
+                .count();
+            significant <= 17 && mantissa.len() <= 22
+        })
+}
+
 #[tokio::test]
 async fn every_hostile_input_is_a_4xx_with_the_json_envelope() {
     let mut failures = Vec::new();
@@ -291,7 +316,9 @@ async fn every_hostile_input_is_a_4xx_with_the_json_envelope() {
         let ok = reply.status == StatusCode::from_u16(status).expect("status")
             && reply.content_type.starts_with("application/json")
             && error["code"].as_str().is_some_and(|c| !c.is_empty())
-            && error["message"].as_str().is_some_and(|m| !m.is_empty())
+            && error["message"]
+                .as_str()
+                .is_some_and(|m| !m.is_empty() && numbers_are_short(m))
             && (field.is_empty() || error["field"] == field);
         if !ok {
             failures.push(format!("{what}: {} {}", reply.status, reply.json));

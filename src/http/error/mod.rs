@@ -4,6 +4,7 @@
 
 pub mod code;
 pub mod from_solver;
+pub mod numbers;
 
 pub use crate::http::error::code::ErrorCode;
 use axum::http::{header, HeaderValue, StatusCode};
@@ -82,13 +83,14 @@ pub struct ApiError {
 }
 
 impl ApiError {
-    /// A new error, with the status of its code.
+    /// A new error, with the status of its code; the message's numbers at
+    /// most 17 significant digits ([`numbers::shortened`]).
     pub fn new(code: ErrorCode, message: impl Into<String>) -> Self {
         ApiError {
             status: code.status(),
             code,
             field: None,
-            message: message.into(),
+            message: numbers::shortened(message.into()),
             details: None,
             retry_after_s: None,
         }
