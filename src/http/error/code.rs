@@ -66,10 +66,12 @@ error_codes! {
     /// 422: a number is NaN or infinite where a finite one is needed.
     NotFinite = "not_finite", UNPROCESSABLE_ENTITY,
         "a number is NaN or infinite";
-    /// 422: a value is outside its documented range, or a request exceeds a
-    /// limit of work (samples, time span, predicted cost, grid size).
+    /// 422: a value is outside its documented range, a nonzero number is
+    /// written too small to read at full precision (below 2.2250738585072014e-308:
+    /// `1e-400` is not read as 0), or a request exceeds a limit of work
+    /// (samples, time span, predicted cost, grid size).
     OutOfRange = "out_of_range", UNPROCESSABLE_ENTITY,
-        "a value is outside its range, or the request exceeds a limit of work";
+        "a value is outside its range, a nonzero number is too small to read at full precision (below 2.2250738585072014e-308), or the request exceeds a limit of work";
     /// 422: `|h| > h_max(n, j)`: the invariants describe no real motion.
     OutsideAccessibleDomain = "outside_accessible_domain", UNPROCESSABLE_ENTITY,
         "|h| > h_max(n, j): no real motion";

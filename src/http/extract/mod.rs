@@ -2,6 +2,7 @@
 
 pub mod body;
 pub mod negotiate;
+pub mod underflow;
 
 use crate::http::error::code::ErrorCode;
 use crate::http::error::ApiError;
@@ -54,7 +55,8 @@ where
 }
 
 /// A JSON body already read, as `T`: not JSON, 400 `malformed_json`; JSON of
-/// the wrong shape, 422 `invalid_body` naming the field.
+/// the wrong shape, 422 `invalid_body` naming the field; a number too small
+/// to read ([`underflow`]), 422 `out_of_range` naming it.
 pub fn from_json_slice<'a, T: serde::Deserialize<'a>>(bytes: &'a [u8]) -> Result<T, ApiError> {
     let mut de = serde_json::Deserializer::from_slice(bytes);
     let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
@@ -77,6 +79,7 @@ pub fn from_json_slice<'a, T: serde::Deserialize<'a>>(bytes: &'a [u8]) -> Result
         }
     })?;
     de.end().map_err(|e| malformed(&e))?;
+    underflow::json(bytes)?;
     Ok(value)
 }
 
@@ -105,10 +108,11 @@ where
 
 /// A query string (without the `?`) as `T`: the decoder behind [`ApiQuery`],
 /// public for the fuzz targets. Missing, unknown or non-numeric parameters:
-/// 400 `invalid_query` naming the parameter.
+/// 400 `invalid_query` naming the parameter; a number too small to read
+/// ([`underflow`]), 422 `out_of_range` naming it.
 pub fn parse_query<T: DeserializeOwned>(query: &str) -> Result<T, ApiError> {
     let de = serde_urlencoded::Deserializer::new(form_urlencoded::parse(query.as_bytes()));
-    serde_path_to_error::deserialize(de).map_err(|e| {
+    let value = serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
         let message = e.into_inner().to_string();
         let err = ApiError::new(
@@ -119,7 +123,9 @@ pub fn parse_query<T: DeserializeOwned>(query: &str) -> Result<T, ApiError> {
             Some(field) => err.with_field(field),
             None => err,
         }
-    })
+    })?;
+    underflow::query(query)?;
+    Ok(value)
 }
 
 /// The field a deserialisation error is about: the path where it occurred,
