@@ -2,7 +2,7 @@
 //! CORS, Swagger UI and the panic response.
 
 use crate::http::state::AppState;
-use axum::http::{header, HeaderName, HeaderValue, Method, Request, StatusCode};
+use axum::http::{header, HeaderName, HeaderValue, Method, Request};
 use axum::response::{IntoResponse, Response};
 use axum::Router;
 use tower::ServiceBuilder;
@@ -11,7 +11,6 @@ use tower_http::compression::CompressionLayer;
 use tower_http::cors::{AllowOrigin, CorsLayer};
 use tower_http::limit::RequestBodyLimitLayer;
 use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetRequestIdLayer};
-use tower_http::timeout::TimeoutLayer;
 use tower_http::trace::{DefaultOnResponse, TraceLayer};
 use utoipa_swagger_ui::SwaggerUi;
 
@@ -57,9 +56,9 @@ pub fn app(state: AppState) -> Router {
             state.settings.cache_max_age,
             crate::http::middleware::caching::validators,
         ))
-        .layer(TimeoutLayer::with_status_code(
-            StatusCode::SERVICE_UNAVAILABLE,
+        .layer(axum::middleware::from_fn_with_state(
             state.settings.request_timeout,
+            crate::http::middleware::deadline::request_deadline,
         ))
         .layer(axum::middleware::from_fn(
             crate::http::middleware::content_encoding::refuse_encoded_bodies,

@@ -5,6 +5,7 @@ mod admission;
 mod budget;
 mod caching;
 mod contract;
+mod deadline;
 mod envelope;
 mod envelopes;
 mod error_mapping;

@@ -455,3 +455,33 @@ async fn a_connection_that_sends_nothing_is_closed_without_a_408() {
     let reply = read_until_closed(&mut stream).await;
     assert_eq!(reply, "", "an answer to no request");
 }
+
+/// A body that stops arriving: at the request time limit the client gets a
+/// `408` `timeout` (its delay, not the service's) and the connection closes,
+/// as nothing tells where the rest of the body would have begun.
+#[tokio::test]
+async fn a_body_that_stops_arriving_gets_a_408_and_the_connection_closes() {
+    let service = Service::start_with_env(&[], &[("SPRING_REQUEST_TIMEOUT_MS", "1000")]);
+    let mut stream = TcpStream::connect(service.addr).await.expect("connect");
+    let started = Instant::now();
+    stream
+        .write_all(
+            b"POST /envelopes HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\nContent-Length: 4096\r\n\r\n{\"n\": [1,",
+        )
+        .await
+        .expect("send");
+    let reply = read_until_closed(&mut stream).await;
+    let waited = started.elapsed();
+    eprintln!("stalled body: answered and closed after {waited:?}");
+    assert!(
+        reply.starts_with("HTTP/1.1 408 Request Timeout\r\n"),
+        "{reply:?}"
+    );
+    let (head, body) = reply.split_once("\r\n\r\n").expect("a head and a body");
+    assert!(
+        head.to_lowercase().contains("\r\nconnection: close"),
+        "{head}"
+    );
+    assert!(body.contains(r#""code":"timeout""#), "{body}");
+    assert!(waited >= Duration::from_millis(900), "{waited:?}");
+}

@@ -112,9 +112,10 @@ error_codes! {
     Internal = "internal", INTERNAL_SERVER_ERROR,
         "a fault of the service, logged with the request id";
     /// 503: the request did not complete within the time limit (408, the
-    /// connection's last answer, when its head was not received in time).
+    /// connection's last answer, when its head or body was not received in
+    /// time).
     Timeout = "timeout", SERVICE_UNAVAILABLE,
-        "the request did not complete within the time limit (408, closing the connection, when its head was not received in time)";
+        "the request did not complete within the time limit (408, closing the connection, when its head or body was not received in time)";
     /// 503: the service is at its limit of computations, queued requests,
     /// response memory or connections; retry after `Retry-After`.
     Overloaded = "overloaded", SERVICE_UNAVAILABLE,

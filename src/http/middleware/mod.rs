@@ -1,7 +1,8 @@
 //! Layers around the routes: caching headers and conditional GET
 //! ([`caching`]), request metrics ([`metrics`]), request content-codings
-//! refused ([`content_encoding`]).
+//! refused ([`content_encoding`]), the request time limit ([`deadline`]).
 
 pub mod caching;
 pub mod content_encoding;
+pub mod deadline;
 pub mod metrics;

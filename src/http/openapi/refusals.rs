@@ -19,6 +19,10 @@ pub enum JsonBodyRejections {
     /// Body not sent as `application/json` (`unsupported_media_type`).
     #[response(status = 415)]
     NotJson(ErrorBody),
+    /// Body not received in full within the request time limit (`timeout`);
+    /// the connection is closed.
+    #[response(status = 408)]
+    BodyTimeout(ErrorBody),
 }
 
 /// How query parameters can be refused before they are read.

@@ -785,6 +785,7 @@ fn json_answer(table: &Table, fields: &[EnvelopeField]) -> Vec<u8> {
         )),
         (status = 400, description = "Not JSON or not an Arrow IPC stream", body = ErrorBody),
         (status = 406, description = "Accept allows neither JSON nor Arrow", body = ErrorBody),
+        (status = 408, description = "Body not received in full within the request time limit (`timeout`); the connection is closed", body = ErrorBody),
         (status = 413, description = "Body over the batch body limit", body = ErrorBody),
         (status = 415, description = "Body neither JSON nor Arrow", body = ErrorBody),
         (status = 422, description = "Ragged columns, no or both forms, over the state limit, bad options", body = ErrorBody),
