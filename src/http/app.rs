@@ -15,10 +15,10 @@ use tower_http::trace::{DefaultOnResponse, TraceLayer};
 use utoipa_swagger_ui::SwaggerUi;
 
 /// The application: routes, Swagger UI at `/docs/`, `/openapi.json`, and the
-/// tower-http layers (request id, trace, the headers shared caches see, panic →
-/// 500, JSON error bodies, CORS,
-/// conditional GET, gzip, ETag and caching headers, timeout, request
-/// content-codings refused, body limit).
+/// tower-http layers (request id, trace, the headers shared caches see,
+/// `Connection: close` while draining, panic → 500, JSON error bodies, CORS,
+/// conditional GET, gzip, ETag and caching headers, the time limit (408 or
+/// 503), request content-codings refused, body limit).
 pub fn app(state: AppState) -> Router {
     let (router, batch_router, api) = crate::http::router::routes_and_document();
     let api = crate::http::openapi::with_settings(api, &state.settings);
@@ -45,6 +45,10 @@ pub fn app(state: AppState) -> Router {
         )
         .layer(axum::middleware::map_response(crate::http::middleware::caching::for_shared_caches))
         .layer(PropagateRequestIdLayer::new(request_id))
+        .layer(axum::middleware::from_fn_with_state(
+            state.readiness.clone(),
+            crate::http::middleware::draining::close_while_draining,
+        ))
         .layer(CatchPanicLayer::custom(panic_response))
         .layer(axum::middleware::map_response(crate::http::error::json_error_bodies))
         .layer(cors(&state))

@@ -6,6 +6,7 @@ mod budget;
 mod caching;
 mod contract;
 mod deadline;
+mod draining;
 mod envelope;
 mod envelopes;
 mod error_mapping;

@@ -120,3 +120,67 @@ async fn sigterm_lets_a_slow_request_finish_and_exits_zero() {
         "exited before the request finished"
     );
 }
+
+/// One `GET /healthz` on a kept-alive connection: the answer's head
+/// (lower-cased), after its `content-length` body has been read.
+async fn healthz_on(stream: &mut tokio::net::TcpStream) -> String {
+    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+    stream
+        .write_all(b"GET /healthz HTTP/1.1\r\nHost: t\r\n\r\n")
+        .await
+        .expect("send");
+    let mut received = Vec::new();
+    let mut buf = [0u8; 1024];
+    loop {
+        let read = tokio::time::timeout(Duration::from_secs(5), stream.read(&mut buf))
+            .await
+            .expect("an answer within 5 s")
+            .expect("read");
+        assert!(
+            read > 0,
+            "closed before an answer: {:?}",
+            String::from_utf8_lossy(&received)
+        );
+        received.extend_from_slice(&buf[..read]);
+        let text = String::from_utf8_lossy(&received).to_lowercase();
+        if let Some((head, body)) = text.split_once("\r\n\r\n") {
+            let length: usize = head
+                .lines()
+                .find_map(|l| l.strip_prefix("content-length: "))
+                .and_then(|v| v.trim().parse().ok())
+                .expect("a content-length");
+            if body.len() >= length {
+                return head.to_owned();
+            }
+        }
+    }
+}
+
+/// A kept-alive connection: answered without `Connection: close` before
+/// SIGTERM; in the drain delay its next answer says `Connection: close` and
+/// the service closes it, so the client's next request goes on a new
+/// connection (to another pod) instead of racing the close.
+#[tokio::test]
+async fn in_the_drain_delay_a_kept_alive_connection_is_closed_after_its_answer() {
+    use tokio::io::AsyncReadExt;
+    let mut service = Service::start_with_env(&[], &[("SPRING_SHUTDOWN_DELAY_MS", "3000")]);
+    let mut stream = tokio::net::TcpStream::connect(service.addr)
+        .await
+        .expect("connect");
+    let before = healthz_on(&mut stream).await;
+    assert!(before.starts_with("http/1.1 200"), "{before}");
+    assert!(!before.contains("\r\nconnection: close"), "{before}");
+    service.terminate();
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    let during = healthz_on(&mut stream).await;
+    assert!(during.starts_with("http/1.1 200"), "{during}");
+    assert!(during.contains("\r\nconnection: close"), "{during}");
+    let mut rest = Vec::new();
+    let closed = tokio::time::timeout(Duration::from_secs(2), stream.read_to_end(&mut rest)).await;
+    assert!(
+        matches!(closed, Ok(Ok(0))),
+        "not closed after its answer in the drain delay: {closed:?}"
+    );
+    let exit = service.wait_exit(Duration::from_secs(10));
+    assert!(exit.success(), "exit status {exit:?}");
+}
