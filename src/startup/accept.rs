@@ -34,6 +34,11 @@
 //! new clients and the kubelet's probes; with none idle, it is served on one
 //! of [`PROBE_SLOTS`] places that answer only `/healthz` and `/readyz` (a
 //! `503` for anything else), and past those refused with a fast `503`.
+//!
+//! A head hyper cannot parse (malformed, a target or a head over its limits)
+//! hyper answers itself, with no body: that answer is held back from the
+//! socket ([`hyper_parse_error_answer`]) and the loop writes the same status
+//! with the JSON error body every other refusal has.
 
 use crate::http::error::{ErrorBody, ErrorCode, ErrorDetail};
 use axum::Router;
@@ -44,7 +49,7 @@ use hyper_util::server::graceful::{GracefulShutdown, Watcher};
 use std::future::Future;
 use std::io;
 use std::pin::Pin;
-use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU16, AtomicU64, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::task::{Context, Poll};
 use std::time::Duration;
@@ -133,6 +138,7 @@ where
         limits,
         refusal: refusal_response(),
         head_timeout: head_timeout_response(),
+        unparsed_head: unparsed_head_responses(),
         open: OpenConnections::default(),
     });
     let mut last_warning: Option<Instant> = None;
@@ -184,6 +190,7 @@ struct Server {
     limits: ConnectionLimits,
     refusal: Bytes,
     head_timeout: Bytes,
+    unparsed_head: UnparsedHeadResponses,
     open: OpenConnections,
 }
 
@@ -243,8 +250,12 @@ impl Server {
         tokio::spawn(async move {
             let registration = server.open.register(&activity);
             let connection = watcher.watch(builder.serve_connection(io, service));
-            if supervise(connection, &activity, server.limits).await == Ended::HeadTimedOut {
-                answer_head_timeout(&socket, &server.head_timeout).await;
+            let ended = supervise(connection, &activity, server.limits).await;
+            let unparsed = activity.unparsed_head.load(Ordering::Acquire);
+            if ended == Ended::HeadTimedOut {
+                answer_and_close(&socket, &server.head_timeout).await;
+            } else if let Some(answer) = server.unparsed_head.for_status(unparsed) {
+                answer_and_close(&socket, answer).await;
             }
             drop(registration);
             drop(permit);
@@ -367,48 +378,102 @@ fn is_connection_error(e: &io::Error) -> bool {
     )
 }
 
-/// The answer to a connection past the cap: a complete minimal 503 with the
-/// JSON error body, then close.
-fn refusal_response() -> Bytes {
+/// A complete answer written on the socket by the accept loop itself (not
+/// through hyper): the status line, the JSON error body of `code` with
+/// `message`, `Cache-Control: no-store` (as on every error), `extra` header
+/// lines, `Connection: close`.
+fn raw_answer(status: &str, code: ErrorCode, message: &str, extra: &str) -> Bytes {
     let body = ErrorBody {
         error: ErrorDetail {
-            code: ErrorCode::Overloaded,
+            code,
             field: None,
-            message: "too many open connections; retry later".to_string(),
+            message: message.to_string(),
             details: None,
         },
     };
     let body = serde_json::to_string(&body).unwrap_or_else(|_| "{}".to_string());
     Bytes::from(format!(
-        "HTTP/1.1 503 Service Unavailable\r\ncontent-type: application/json\r\nretry-after: 1\r\nconnection: close\r\ncontent-length: {}\r\n\r\n{body}",
+        "HTTP/1.1 {status}\r\ncontent-type: application/json\r\ncache-control: no-store\r\n{extra}connection: close\r\ncontent-length: {}\r\n\r\n{body}",
         body.len()
     ))
+}
+
+/// The answer to a connection past the cap: a complete minimal 503 with the
+/// JSON error body, then close.
+fn refusal_response() -> Bytes {
+    raw_answer(
+        "503 Service Unavailable",
+        ErrorCode::Overloaded,
+        "too many open connections; retry later",
+        "retry-after: 1\r\n",
+    )
 }
 
 /// The answer to a request head not received in full within the header read
 /// timeout: a complete `408` with the JSON error body (`timeout`, no field),
 /// then close.
 fn head_timeout_response() -> Bytes {
-    let body = ErrorBody {
-        error: ErrorDetail {
-            code: ErrorCode::Timeout,
-            field: None,
-            message: "the request head was not received in full within the header read timeout"
-                .to_string(),
-            details: None,
-        },
-    };
-    let body = serde_json::to_string(&body).unwrap_or_else(|_| "{}".to_string());
-    Bytes::from(format!(
-        "HTTP/1.1 408 Request Timeout\r\ncontent-type: application/json\r\nconnection: close\r\ncontent-length: {}\r\n\r\n{body}",
-        body.len()
-    ))
+    raw_answer(
+        "408 Request Timeout",
+        ErrorCode::Timeout,
+        "the request head was not received in full within the header read timeout",
+        "",
+    )
 }
 
-/// Write the `408` on the socket of a connection whose head timed out (hyper's
-/// connection already dropped, so nothing else writes), then close it,
-/// within [`HEAD_TIMEOUT_ANSWER_TIME`].
-async fn answer_head_timeout(socket: &Socket, answer: &Bytes) {
+/// The answers to a request head hyper cannot parse, in place of hyper's own
+/// (the same statuses, with no body): the status hyper chose, the JSON error
+/// body. Hyper's limits: a request target of at most 65 534 bytes, at most
+/// 100 headers, a head of about 400 KiB (hyper refuses a head still
+/// incomplete once its read buffer holds 417 792 bytes; one read may take
+/// more).
+fn unparsed_head_responses() -> UnparsedHeadResponses {
+    UnparsedHeadResponses {
+        malformed: raw_answer(
+            "400 Bad Request",
+            ErrorCode::BadRequest,
+            "the request could not be parsed: its request line or a header is malformed",
+            "",
+        ),
+        uri_too_long: raw_answer(
+            "414 URI Too Long",
+            ErrorCode::UriTooLong,
+            "the request target is longer than 65534 bytes",
+            "",
+        ),
+        head_too_large: raw_answer(
+            "431 Request Header Fields Too Large",
+            ErrorCode::HeadTooLarge,
+            "the request head has more than 100 headers, or more bytes than the server reads (about 400 KiB)",
+            "",
+        ),
+    }
+}
+
+/// See [`unparsed_head_responses`].
+struct UnparsedHeadResponses {
+    malformed: Bytes,
+    uri_too_long: Bytes,
+    head_too_large: Bytes,
+}
+
+impl UnparsedHeadResponses {
+    /// The answer in place of hyper's bodiless one of `status`.
+    fn for_status(&self, status: u16) -> Option<&Bytes> {
+        match status {
+            400 => Some(&self.malformed),
+            414 => Some(&self.uri_too_long),
+            431 => Some(&self.head_too_large),
+            _ => None,
+        }
+    }
+}
+
+/// Write `answer` on the socket of a connection hyper has let go (its
+/// connection dropped or ended, so nothing else writes): the `408` of a head
+/// that timed out, or the answer to a head hyper could not parse. Then close
+/// it, within [`HEAD_TIMEOUT_ANSWER_TIME`].
+async fn answer_and_close(socket: &Socket, answer: &Bytes) {
     let taken = socket
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner)
@@ -420,7 +485,7 @@ async fn answer_head_timeout(socket: &Socket, answer: &Bytes) {
         stream.write_all(answer).await?;
         stream.shutdown().await?;
         // As for a refusal: read until the client closes, so that the rest
-        // of its head does not reset the connection before it reads the 408.
+        // of its head does not reset the connection before it reads the answer.
         let mut sink = [0u8; 1024];
         while stream.read(&mut sink).await? > 0 {}
         Ok::<(), io::Error>(())
@@ -525,6 +590,10 @@ struct Activity {
     write_blocked_since: AtomicU64,
     /// Told to close at once if it is idle (its place is wanted).
     evicted: AtomicBool,
+    /// The status of hyper's bodiless answer to a head it could not parse
+    /// (400, 414, 431), held back from the socket so that the accept loop
+    /// answers with the JSON error body instead; 0 if none.
+    unparsed_head: AtomicU16,
     /// Woken on every change of phase (the deadline moves).
     changed: Notify,
 }
@@ -540,6 +609,7 @@ impl Activity {
             idle_since: AtomicU64::new(0),
             write_blocked_since: AtomicU64::new(0),
             evicted: AtomicBool::new(false),
+            unparsed_head: AtomicU16::new(0),
             changed: Notify::new(),
         }
     }
@@ -740,6 +810,42 @@ impl Watched {
     }
 }
 
+/// The status of hyper's own answer to a head it could not parse, if `head`
+/// is one: written when no request is in flight, a status line of 400, 414 or
+/// 431, `content-length: 0` and the head's end, in one write. (Every answer of
+/// the application is written while its request is in flight and has a
+/// JSON body.)
+fn hyper_parse_error_answer(activity: &Activity, head: &[u8]) -> Option<u16> {
+    if activity.in_flight.load(Ordering::Acquire) != 0 {
+        return None;
+    }
+    let status = head.strip_prefix(b"HTTP/1.1 ")?.get(..3)?;
+    let status = std::str::from_utf8(status).ok()?.parse::<u16>().ok()?;
+    let text = head.to_ascii_lowercase();
+    let bodiless =
+        text.windows(19).any(|w| w == b"\r\ncontent-length: 0") && text.ends_with(b"\r\n\r\n");
+    (matches!(status, 400 | 414 | 431) && bodiless).then_some(status)
+}
+
+impl Watched {
+    /// Hold back `head` if it is hyper's answer to a head it could not parse
+    /// (reported as written: the accept loop answers in its place).
+    fn held_back(&self, head: &[u8]) -> bool {
+        match hyper_parse_error_answer(&self.activity, head) {
+            Some(status) => {
+                self.activity.unparsed_head.store(status, Ordering::Release);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Whether an answer is held back: the socket stays open for it.
+    fn holding(&self) -> bool {
+        self.activity.unparsed_head.load(Ordering::Acquire) != 0
+    }
+}
+
 impl AsyncWrite for Watched {
     fn poll_write(
         self: Pin<&mut Self>,
@@ -747,6 +853,9 @@ impl AsyncWrite for Watched {
         buf: &[u8],
     ) -> Poll<io::Result<usize>> {
         let this = self.get_mut();
+        if this.holding() || this.held_back(buf) {
+            return Poll::Ready(Ok(buf.len()));
+        }
         let result = this.with_stream(|stream| stream.poll_write(cx, buf));
         this.written(result)
     }
@@ -756,8 +865,11 @@ impl AsyncWrite for Watched {
     }
 
     fn poll_shutdown(self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<io::Result<()>> {
-        self.get_mut()
-            .with_stream(|stream| stream.poll_shutdown(cx))
+        let this = self.get_mut();
+        if this.holding() {
+            return Poll::Ready(Ok(())); // the accept loop closes it after its answer
+        }
+        this.with_stream(|stream| stream.poll_shutdown(cx))
     }
 
     fn poll_write_vectored(
@@ -766,6 +878,16 @@ impl AsyncWrite for Watched {
         bufs: &[io::IoSlice<'_>],
     ) -> Poll<io::Result<usize>> {
         let this = self.get_mut();
+        let total = bufs.iter().map(|b| b.len()).sum();
+        let first = bufs
+            .iter()
+            .find(|b| !b.is_empty())
+            .map_or(&[][..], |b| &b[..]);
+        if this.holding()
+            || (bufs.iter().filter(|b| !b.is_empty()).count() == 1 && this.held_back(first))
+        {
+            return Poll::Ready(Ok(total));
+        }
         let result = this.with_stream(|stream| stream.poll_write_vectored(cx, bufs));
         this.written(result)
     }

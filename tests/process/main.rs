@@ -19,3 +19,4 @@ mod slow_clients;
 mod slow_readers;
 mod soak;
 mod support;
+mod unparsed_heads;

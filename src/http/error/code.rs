@@ -105,6 +105,13 @@ error_codes! {
     /// `Content-Encoding` (gzip, …): bodies are taken uncompressed only.
     UnsupportedMediaType = "unsupported_media_type", UNSUPPORTED_MEDIA_TYPE,
         "the body is not application/json (or Arrow, where an operation takes it), or has a Content-Encoding";
+    /// 414: the request target is longer than the server reads.
+    UriTooLong = "uri_too_long", URI_TOO_LONG,
+        "the request target is longer than the server reads (65 534 bytes)";
+    /// 431: the request head has more headers, or more bytes, than the
+    /// server reads.
+    HeadTooLarge = "head_too_large", REQUEST_HEADER_FIELDS_TOO_LARGE,
+        "the request head has more than 100 headers or about 400 KiB";
     /// 406: the operation cannot answer in any media type `Accept` allows.
     NotAcceptable = "not_acceptable", NOT_ACCEPTABLE,
         "no media type that Accept allows can be sent";

@@ -203,7 +203,7 @@ impl utoipa::Modify for ResponseConventions {
             "Seconds to wait before retrying; sent with `overloaded` (load shedding) and `draining` (shutting down), not with `timeout`.",
         );
         let mut default = Response::new(
-            "Any other error: `not_found` (404), `method_not_allowed` (405, with `Allow`), `payload_too_large` (413), `unsupported_media_type` (415), `internal` (500), `timeout` or `overloaded` (503); always the JSON error body.",
+            "Any other error: `not_found` (404), `method_not_allowed` (405, with `Allow`), `payload_too_large` (413), `unsupported_media_type` (415), `uri_too_long` (414) and `head_too_large` (431) or `bad_request` (400) for a head that cannot be parsed, `internal` (500), `timeout` or `overloaded` (503); always the JSON error body.",
         );
         default.content.insert(
             "application/json".to_owned(),
