@@ -58,8 +58,9 @@ impl FromRequest<AppState> for BudgetedBody {
             reservation.resize_to(received as u64 + READ_BUFFER_BYTES, "body")?;
             frames.push(data);
         }
+        // One frame is the body as it is; none or several are joined (none
+        // into an empty body).
         let bytes = match frames.len() {
-            0 => Bytes::new(),
             1 => frames.swap_remove(0),
             _ => {
                 reservation.resize_to(2 * received as u64 + READ_BUFFER_BYTES, "body")?;
