@@ -13,6 +13,8 @@
 //! - the admission, budget and error tests: `SolverPool`, `ResponseBudget`,
 //!   `ApiError`, `Field`, `json_error_bodies`;
 //! - the size bound of the trajectory answer: `SeriesOut`, `JSON_NUMBER_MAX`;
+//! - the window of text a streamed answer reserves on top of what it is
+//!   made from, for the map's admission test: `STREAM_WINDOW_BYTES`;
 //! - the page's versioned modules: `EMBED_MODULES`, `versioned_path`,
 //!   `web_version`;
 //! - the binary's log writer: `report_dropped_log_lines`.
@@ -30,5 +32,6 @@ pub use crate::http::routes::plot::{PlotMapQuery, PlotStateQuery};
 pub use crate::http::routes::trajectory::query::TrajectoryQuery;
 pub use crate::http::routes::trajectory::SeriesOut;
 pub use crate::http::runtime::budget::ResponseBudget;
+pub use crate::http::runtime::large_response::STREAM_WINDOW_BYTES;
 pub use crate::http::runtime::solver_pool::SolverPool;
 pub use crate::http::wire::state::StateQuery;

@@ -453,6 +453,13 @@ fn golden_section(f: impl Fn(f64) -> f64) -> (f64, f64) {
     (best, f(best))
 }
 
+/// Bytes the search for the best `α` ([`best_alpha`]) holds for each grid
+/// point while it runs, beyond the points: its copy of the points (a
+/// [`Candidate`] each), and the candidates exceeding its bar with their
+/// errors, at most as many again (with room for rayon's collection of
+/// them). Only a map that asks for the summary ([`Wanted::summary`]) runs it.
+pub const SUMMARY_BYTES_PER_POINT: u64 = 3 * std::mem::size_of::<Candidate>() as u64;
+
 /// One grid point in the search for the best `α`.
 #[derive(Debug, Clone, Copy)]
 struct Candidate {

@@ -181,31 +181,39 @@ async fn a_trajectory_is_admitted_by_its_predicted_size() {
     }
 }
 
-/// Through the service: a map reserves, before any work, 520 bytes per grid
-/// point (ten arrays, each value's JSON text and comma twice); with a budget
-/// of 1 MiB the largest grid that fits has 1890 points (2 × 945) and is
-/// served, and one of 1891 points (31 × 61) is a 422 naming `nj`.
+/// Through the service: a JSON map reserves, before any work, its points
+/// (with the summary, the best-α search's copies too), its axes and the
+/// window of its streamed text; with a budget of 2 MiB the largest grid of
+/// two rows that fits is served, and one more point per row is a 422
+/// naming `nj`.
 #[tokio::test]
 async fn a_map_is_admitted_by_its_predicted_size() {
     use crate::helpers::send_with;
     use axum::body::Body;
     use axum::http::Request;
-    const MAX_JSON_NUMBER_BYTES: u64 = swinging_spring::http::internals::JSON_NUMBER_MAX as u64;
+    use swinging_spring::http::internals::STREAM_WINDOW_BYTES;
     use swinging_spring::http::Settings;
+    use swinging_spring::solver::map::{MapPoint, SUMMARY_BYTES_PER_POINT};
 
     let settings = Settings {
-        response_budget_bytes: MIB,
+        response_budget_bytes: 2 * MIB,
         ..Settings::default()
     };
-    let per_point = 2 * 10 * (MAX_JSON_NUMBER_BYTES + 1);
-    assert_eq!((MIB - OVERHEAD) / per_point, 1890);
-    for (nj, nh, fits) in [(2, 945, true), (31, 61, false)] {
-        let request = Request::get(format!("/map?nj={nj}&nh={nh}"))
+    let per_point = std::mem::size_of::<MapPoint>() as u64 + SUMMARY_BYTES_PER_POINT;
+    // 2 × nh points, 2 + 2 + nh axis values.
+    let nh_max = (2 * MIB - OVERHEAD - STREAM_WINDOW_BYTES - 4 * 8) / (2 * per_point + 8);
+    assert!((1_000..10_000).contains(&nh_max), "{nh_max}");
+    for (nh, fits) in [(nh_max, true), (nh_max + 1, false)] {
+        let request = Request::get(format!("/map?nj=2&nh={nh}"))
             .body(Body::empty())
             .expect("request");
         let reply = send_with(settings.clone(), request).await;
         if fits {
-            assert_eq!(reply.status, StatusCode::OK, "{nj} × {nh}: {}", reply.json);
+            assert_eq!(reply.status, StatusCode::OK, "2 × {nh}: {}", reply.json);
+            assert_eq!(
+                reply.json["p"][1].as_array().map(Vec::len),
+                Some(nh as usize)
+            );
         } else {
             assert_over_the_budget(&reply, "nj");
         }
@@ -268,4 +276,48 @@ async fn a_batch_body_reserves_its_bytes_and_the_read_buffer_as_it_arrives() {
     };
     let refused = send_with(larger, post(padded_batch(470_000))).await;
     assert_over_the_budget(&refused, "body");
+}
+
+/// Two maximum JSON maps (500 × 500, every array and the summary) at once
+/// fit the default budget: each holds its grid, not its text (about 48 MB),
+/// until its last chunk has been taken; both are served whole.
+#[tokio::test]
+async fn two_maximum_json_maps_at_once_fit_the_default_budget() {
+    use axum::body::Body;
+    use axum::http::Request;
+    use http_body_util::BodyExt;
+    use swinging_spring::http::{app, AppState, Settings};
+    use tower::ServiceExt;
+
+    let state = AppState::new(&Settings::default());
+    let budget = state.responses.clone();
+    let router = app(state);
+    let get = || {
+        let request = Request::get("/map?nj=500&nh=500")
+            .body(Body::empty())
+            .expect("request");
+        router.clone().oneshot(request)
+    };
+    let idle = budget.available_bytes();
+    // Both answers are made and held (their bodies not yet taken) at once.
+    let (first, second) = tokio::join!(get(), get());
+    for response in [first, second] {
+        let response = response.expect("infallible");
+        assert_eq!(response.status(), StatusCode::OK);
+        assert!(response.headers().contains_key("etag"));
+        let mut body = response.into_body();
+        let mut text_bytes = 0;
+        while let Some(frame) = body.frame().await {
+            text_bytes += frame.expect("frame").data_ref().map_or(0, |d| d.len());
+        }
+        assert!(text_bytes > 40_000_000, "{text_bytes}");
+    }
+    let peak = budget.peak_reserved_bytes();
+    assert!(peak > 2 * 40 * MIB, "both held at once: peak {peak}");
+    assert!(
+        peak < budget.total_bytes(),
+        "peak {peak} of {}",
+        budget.total_bytes()
+    );
+    assert_eq!(budget.available_bytes(), idle, "all released");
 }

@@ -112,14 +112,14 @@ async fn measure(case: Case) -> Measured {
     // The router (documents, routes) outlives the request: a clone serves it.
     let response = router.clone().oneshot(request).await.expect("infallible");
     let status = response.status();
-    let answer = response
-        .into_body()
-        .collect()
-        .await
-        .expect("body")
-        .to_bytes();
-    let answer_bytes = answer.len();
-    drop(answer);
+    // Taken frame by frame and each dropped, as hyper writes a body to the
+    // socket (collecting it would count the client's copy too).
+    let mut body = response.into_body();
+    let mut answer_bytes = 0;
+    while let Some(frame) = body.frame().await {
+        answer_bytes += frame.expect("body").data_ref().map_or(0, Bytes::len);
+    }
+    drop(body);
     let allocated = peak_since(&scope) as u64 + body_bytes;
     drop(router);
     Measured {

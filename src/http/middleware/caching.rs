@@ -97,7 +97,12 @@ fn one_vary_line(headers: &mut HeaderMap) {
 
 /// The strong `ETag` of a body: 128 bits of XXH3 of its bytes, in quotes.
 pub fn etag_of(bytes: &[u8]) -> HeaderValue {
-    let hash = xxhash_rust::xxh3::xxh3_128(bytes);
+    etag_from_digest(xxhash_rust::xxh3::xxh3_128(bytes))
+}
+
+/// The strong `ETag` of bytes whose XXH3-128 digest is `hash` (hashed in
+/// parts, as a streamed answer's are: `large_response::tag_of`).
+pub fn etag_from_digest(hash: u128) -> HeaderValue {
     // 32 hex digits and two quotes: always a valid header value.
     HeaderValue::from_str(&format!("\"{hash:032x}\"")).unwrap_or(HeaderValue::from_static("\"\""))
 }

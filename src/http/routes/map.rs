@@ -9,16 +9,18 @@ use crate::http::error::code::ErrorCode;
 use crate::http::error::{ApiError, ErrorBody};
 use crate::http::extract::ApiQuery;
 use crate::http::openapi::refusals::{QueryRejections, Unavailable};
-use crate::http::runtime::large_response::{render, Caching, Rendered};
+use crate::http::runtime::large_response::{
+    render, stream, Caching, ChunkSource, Rendered, CHUNK_BYTES,
+};
 use crate::http::state::AppState;
 use crate::http::wire::{parse_alpha, parse_scale};
 use crate::solver::map::{map_of, Map, MapPoint, Wanted, Worst};
 use axum::extract::State;
 use axum::http::{header, HeaderMap, HeaderValue};
 use axum::response::Response;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::value::RawValue;
+use std::sync::Arc;
 use utoipa::{IntoParams, ToSchema};
 
 /// Query of `GET /map`.
@@ -314,55 +316,6 @@ pub struct MapResponse {
     pub summary: Option<MapSummary>,
 }
 
-/// `[]`, as raw JSON.
-fn empty_array() -> Box<RawValue> {
-    serde_json::value::to_raw_value(&[0u8; 0]).unwrap_or_default()
-}
-
-/// One `[nj][nh]` array of the map, rendered as JSON.
-/// One array `[nj][nh]` as JSON text, written straight from the grid (no
-/// copy of the values) into a buffer sized for its longest numbers, so that
-/// it never grows; serde_json then checks the text by scanning it.
-fn grid<T: Serialize>(m: &Map, f: impl Fn(&MapPoint) -> T) -> Box<RawValue> {
-    let points: usize = m.points.iter().map(Vec::len).sum();
-    let mut text = Vec::with_capacity(points * JSON_VALUE_BYTES + 2 * m.points.len() + 2);
-    // Serializing floats and `None` cannot fail (serde_json writes a
-    // non-finite float as `null`); the fallback keeps the handler panic-free.
-    if serde_json::to_writer(&mut text, &Rows(m, &f)).is_err() {
-        return empty_array();
-    }
-    String::from_utf8(text)
-        .ok()
-        .and_then(|text| RawValue::from_string(text).ok())
-        .unwrap_or_else(empty_array)
-}
-
-/// The text of one JSON number and its comma, at most.
-const JSON_VALUE_BYTES: usize = size::JSON_NUMBER_MAX + 1;
-
-/// The grid's rows as JSON arrays of `f` of each point.
-struct Rows<'a, F>(&'a Map, &'a F);
-
-impl<T: Serialize, F: Fn(&MapPoint) -> T> Serialize for Rows<'_, F> {
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeSeq;
-        let mut rows = serializer.serialize_seq(Some(self.0.points.len()))?;
-        for row in &self.0.points {
-            rows.serialize_element(&Row(row, self.1))?;
-        }
-        rows.end()
-    }
-}
-
-/// One row of the grid as a JSON array.
-struct Row<'a, F>(&'a [MapPoint], &'a F);
-
-impl<T: Serialize, F: Fn(&MapPoint) -> T> Serialize for Row<'_, F> {
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        serializer.collect_seq(self.0.iter().map(self.1))
-    }
-}
-
 fn worst(w: Worst) -> WorstOut {
     WorstOut {
         error: w.error,
@@ -371,32 +324,22 @@ fn worst(w: Worst) -> WorstOut {
     }
 }
 
+#[cfg(test)]
 impl MapResponse {
-    /// The bytes of the arrays' JSON text.
-    fn arrays_bytes(&self) -> usize {
-        [
-            &self.precession_rad,
-            &self.p,
-            &self.p_approx,
-            &self.period,
-            &self.error_deg_dgc,
-            &self.error_deg_alternative,
-            &self.error_deg_optimal,
-            &self.error_deg_elliptic_parabolic,
-            &self.error_deg_appendix_c,
-            &self.error_p_approx,
-        ]
-        .iter()
-        .filter_map(|array| array.as_ref().map(|a| a.get().len()))
-        .sum()
-    }
-
-    /// The answer with the arrays `fields` (rendered side by side: they are
-    /// most of the work of a large response).
-    pub fn new(m: &Map, fields: &[MapField]) -> MapResponse {
+    /// The answer with the arrays `fields`, as serde_json writes the
+    /// documented type: what [`MapJson`] must write.
+    fn new(m: &Map, fields: &[MapField]) -> MapResponse {
         let mut arrays: Vec<(MapField, Box<RawValue>)> = fields
-            .par_iter()
-            .map(|&f| (f, grid(m, |p| f.value(p))))
+            .iter()
+            .map(|&f| {
+                let rows: Vec<Vec<Option<f64>>> = m
+                    .points
+                    .iter()
+                    .map(|row| row.iter().map(|p| f.value(p)).collect())
+                    .collect();
+                let text = serde_json::value::to_raw_value(&rows).expect("numbers and nulls");
+                (f, text)
+            })
             .collect();
         let mut take = |field: MapField| {
             arrays
@@ -441,6 +384,182 @@ fn summary(m: &Map) -> Option<MapSummary> {
             max_abs_error_deg: s.best_alpha.max_abs_error_deg,
         },
     })
+}
+
+/// The JSON answer of a map written from its grid, chunk by chunk
+/// ([`ChunkSource`]): the bytes serde_json writes for the [`MapResponse`] of
+/// the same grid and arrays (a test compares them), without their text ever
+/// being held whole.
+#[derive(Clone)]
+struct MapJson {
+    grid: Arc<Map>,
+    /// The arrays asked for, in `MapResponse`'s order (each once).
+    arrays: Arc<[MapField]>,
+    /// `{"n":…,"alpha":…,"j":[…],"h_max":[…],"u":[…]` (the answer without
+    /// its arrays and summary, and its closing brace).
+    head: Arc<[u8]>,
+    /// `,"summary":{…}}`, or `}`.
+    tail: Arc<[u8]>,
+    at: At,
+}
+
+/// Where a [`MapJson`] has got to.
+#[derive(Debug, Clone, Copy)]
+enum At {
+    /// In the head, before byte `offset`.
+    Head {
+        offset: usize,
+    },
+    /// In array `index`: its name written if `begun`, then every point
+    /// before (`row`, `col`).
+    Array {
+        index: usize,
+        begun: bool,
+        row: usize,
+        col: usize,
+    },
+    Tail,
+}
+
+impl MapJson {
+    fn new(grid: Map, fields: &[MapField]) -> Result<MapJson, ApiError> {
+        let arrays: Arc<[MapField]> = MapField::ALL
+            .into_iter()
+            .filter(|f| *f != MapField::Summary && fields.contains(f))
+            .collect();
+        let bare = MapResponse {
+            n: grid.n,
+            alpha: grid.alpha,
+            j: grid.j.clone(),
+            h_max: grid.h_max.clone(),
+            u: grid.u.clone(),
+            precession_rad: None,
+            p: None,
+            p_approx: None,
+            period: None,
+            error_deg_dgc: None,
+            error_deg_alternative: None,
+            error_deg_optimal: None,
+            error_deg_elliptic_parabolic: None,
+            error_deg_appendix_c: None,
+            error_p_approx: None,
+            summary: None,
+        };
+        let mut head = serde_json::to_vec(&bare).map_err(ApiError::internal)?;
+        head.pop(); // its closing brace, written by the tail
+        let tail = match summary(&grid) {
+            Some(summary) => {
+                let mut tail = b",\"summary\":".to_vec();
+                serde_json::to_writer(&mut tail, &summary).map_err(ApiError::internal)?;
+                tail.push(b'}');
+                tail
+            }
+            None => b"}".to_vec(),
+        };
+        Ok(MapJson {
+            grid: Arc::new(grid),
+            arrays,
+            head: head.into(),
+            tail: tail.into(),
+            at: At::Head { offset: 0 },
+        })
+    }
+
+    /// The place after array `index`: the next array, or the tail.
+    fn after(&self, index: usize) -> At {
+        if index + 1 < self.arrays.len() {
+            At::Array {
+                index: index + 1,
+                begun: false,
+                row: 0,
+                col: 0,
+            }
+        } else {
+            At::Tail
+        }
+    }
+}
+
+impl ChunkSource for MapJson {
+    fn write_next(&mut self, out: &mut Vec<u8>) -> bool {
+        loop {
+            match self.at {
+                At::Head { offset } => {
+                    let end = self
+                        .head
+                        .len()
+                        .min(offset + CHUNK_BYTES - out.len().min(CHUNK_BYTES));
+                    out.extend_from_slice(&self.head[offset..end]);
+                    self.at = if end < self.head.len() {
+                        At::Head { offset: end }
+                    } else if self.arrays.is_empty() {
+                        At::Tail
+                    } else {
+                        At::Array {
+                            index: 0,
+                            begun: false,
+                            row: 0,
+                            col: 0,
+                        }
+                    };
+                }
+                At::Array {
+                    index,
+                    begun,
+                    mut row,
+                    mut col,
+                } => {
+                    let field = self.arrays[index];
+                    if !begun {
+                        out.extend_from_slice(b",\"");
+                        out.extend_from_slice(field.name().as_bytes());
+                        out.extend_from_slice(b"\":[");
+                    }
+                    let rows = &self.grid.points;
+                    while row < rows.len() {
+                        let points = &rows[row];
+                        if col == 0 {
+                            if row > 0 {
+                                out.push(b',');
+                            }
+                            out.push(b'[');
+                        }
+                        while col < points.len() {
+                            if col > 0 {
+                                out.push(b',');
+                            }
+                            // serde_json's text of the value (`null` where it
+                            // is undefined or not finite); writing to a
+                            // vector cannot fail.
+                            let _ = serde_json::to_writer(&mut *out, &field.value(&points[col]));
+                            col += 1;
+                            if out.len() >= CHUNK_BYTES {
+                                self.at = At::Array {
+                                    index,
+                                    begun: true,
+                                    row,
+                                    col,
+                                };
+                                return false;
+                            }
+                        }
+                        out.push(b']');
+                        row += 1;
+                        col = 0;
+                    }
+                    out.push(b']');
+                    self.at = self.after(index);
+                }
+                At::Tail => {
+                    out.extend_from_slice(&self.tail);
+                    return true;
+                }
+            }
+            if out.len() >= CHUNK_BYTES {
+                return false;
+            }
+        }
+    }
 }
 
 /// The map as a table of one row per grid point (row-major: every `h` of the
@@ -523,49 +642,68 @@ pub async fn map_get(
     let fields = selection.arrays;
     let (nj, nh) = (query.nj, query.nh);
     crate::solver::map::check_grid(nj, nh).map_err(ApiError::from)?;
-    let predicted = predicted_bytes(nj * nh, fields.len() as u64);
+    let predicted = predicted_bytes(nj, nh, fields.len() as u64, wanted.summary, encoding);
     let kernel = state.settings.kernel;
-    let mut response = render(&state, predicted, "nj", Caching::Tagged, move || {
-        let grid = map_of(kernel, n, nj, nh, alpha, wanted)?;
-        // Rendered on the blocking pool: tens of MB for the largest grids.
-        let bytes = match encoding {
-            Encoding::Json => {
-                let response = MapResponse::new(&grid, &fields);
-                drop(grid);
-                // Sized from the arrays' text: the answer is copied once.
-                let mut bytes = Vec::with_capacity(response.arrays_bytes() + 64 * 1024);
-                serde_json::to_writer(&mut bytes, &response).map_err(ApiError::internal)?;
-                bytes
-            }
-            Encoding::Arrow => {
+    let mut response = match encoding {
+        // Streamed from the grid: tens of MB of text for the largest grids.
+        Encoding::Json => {
+            stream(&state, predicted, "nj", Caching::Tagged, move || {
+                let grid = map_of(kernel, n, nj, nh, alpha, wanted)?;
+                Ok((MapJson::new(grid, &fields)?, encoding.content_type()))
+            })
+            .await?
+        }
+        Encoding::Arrow => {
+            render(&state, predicted, "nj", Caching::Tagged, move || {
+                let grid = map_of(kernel, n, nj, nh, alpha, wanted)?;
                 // The summary (if any) is what the metadata carries.
                 let table = map_table(&grid, &fields, summary(&grid).as_ref());
                 drop(grid);
-                arrow::encode(table).map_err(ApiError::internal)?
-            }
-        };
-        Ok(Rendered {
-            bytes,
-            content_type: encoding.content_type(),
-        })
-    })
-    .await?;
+                let bytes = arrow::encode(table).map_err(ApiError::internal)?;
+                Ok(Rendered {
+                    bytes,
+                    content_type: encoding.content_type(),
+                })
+            })
+            .await?
+        }
+    };
     response
         .headers_mut()
         .insert(header::VARY, HeaderValue::from_static("accept"));
     Ok(response)
 }
 
-/// Memory a map may take until its body is sent, per point (measured,
-/// `tests/memory/`): while the arrays are rendered, the solver's point and
-/// each array's text at its longest; then each array's text twice (the
-/// arrays, and the answer they are copied into; the points are dropped
-/// first). The Arrow answer (8 bytes a value, and the three coordinates)
-/// takes less.
-fn predicted_bytes(points: u64, arrays: u64) -> u64 {
+/// What an Arrow map's encoding takes besides its columns: the schema and
+/// its metadata (the summary's text), the writer's buffers (measured: about
+/// 150 KB at 500 × 500).
+const ARROW_FIXED_BYTES: u64 = 256 * 1024;
+
+/// Memory a map may take until its body is sent (measured, `tests/memory/`):
+/// while it is computed, the solver's points, axes and (with the summary)
+/// the best-α search's copies. JSON: then the points alone, which the text is
+/// streamed from (its window comes on top, `large_response::stream`).
+/// Arrow: then the points and the table's columns (the three coordinates and
+/// the arrays: 8 bytes a value and a validity bit), then the columns and the
+/// encoded stream (as much again); the points are dropped before it.
+fn predicted_bytes(nj: u64, nh: u64, arrays: u64, summary: bool, encoding: Encoding) -> u64 {
+    let points = nj * nh;
     let point = std::mem::size_of::<MapPoint>() as u64;
-    let text = arrays.max(3) * JSON_VALUE_BYTES as u64;
-    points * (point + text).max(2 * text)
+    let axes = (2 * nj + nh) * size::F64 as u64;
+    let search = if summary {
+        crate::solver::map::SUMMARY_BYTES_PER_POINT
+    } else {
+        0
+    };
+    let computed = points * (point + search) + axes;
+    match encoding {
+        Encoding::Json => computed,
+        Encoding::Arrow => {
+            let column = points * size::F64 as u64 + points.div_ceil(8) + 64;
+            let columns = (3 + arrays) * column;
+            computed.max(points * point + columns).max(2 * columns) + axes + ARROW_FIXED_BYTES
+        }
+    }
 }
 
 #[cfg(test)]
@@ -580,6 +718,84 @@ mod field_names {
             assert_eq!(
                 serde_json::to_value(field).expect("name"),
                 serde_json::json!(field.name())
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod streamed_json {
+    use super::*;
+    use crate::solver::lanes::KernelPath;
+    use crate::solver::state::Scale;
+
+    /// The whole text a source writes, and its longest chunk.
+    fn written(source: &MapJson) -> (Vec<u8>, usize) {
+        let mut source = source.clone();
+        let (mut text, mut longest) = (Vec::new(), 0);
+        loop {
+            let mut chunk = Vec::new();
+            let done = source.write_next(&mut chunk);
+            longest = longest.max(chunk.len());
+            text.extend_from_slice(&chunk);
+            if done {
+                return (text, longest);
+            }
+        }
+    }
+
+    /// The streamed text is, byte for byte, serde_json's of the documented
+    /// `MapResponse`, in chunks of at most `CHUNK_BYTES` and one value; its
+    /// tag is the hash of those bytes.
+    #[test]
+    fn the_streamed_text_is_the_documented_answer_s() {
+        let all: Vec<MapField> = MapField::ALL.to_vec();
+        let cases: [(u64, u64, Vec<MapField>); 5] = [
+            (3, 2, all.clone()),
+            (2, 3, vec![MapField::Summary]),
+            (7, 5, vec![MapField::Period, MapField::P, MapField::P]),
+            (
+                120,
+                90,
+                vec![MapField::ErrorDegEllipticParabolic, MapField::PrecessionRad],
+            ),
+            (2, 20_000, vec![MapField::P]),
+        ];
+        for (nj, nh, fields) in cases {
+            let selection = MapField::parse_list(Some(
+                &fields
+                    .iter()
+                    .map(|f| f.name())
+                    .collect::<Vec<_>>()
+                    .join(","),
+            ))
+            .expect("names");
+            let scale = Scale::new(2.0).expect("n");
+            let alpha = crate::solver::Alpha::new(0.3).expect("alpha");
+            let grid = map_of(
+                KernelPath::fastest(),
+                scale,
+                nj,
+                nh,
+                alpha,
+                selection.wanted(),
+            )
+            .expect("grid");
+            let expected = serde_json::to_vec(&MapResponse::new(&grid, &selection.arrays))
+                .expect("serialises");
+            let source = MapJson::new(grid, &selection.arrays).expect("source");
+            let (text, longest) = written(&source);
+            assert!(
+                text == expected,
+                "{nj} × {nh} {fields:?}: the streamed text differs"
+            );
+            assert!(
+                longest <= CHUNK_BYTES + size::JSON_NUMBER_MAX + 1,
+                "{longest}"
+            );
+            assert_eq!(
+                crate::http::runtime::large_response::tag_of(&source),
+                crate::http::middleware::caching::etag_of(&text)
             );
         }
     }
