@@ -108,11 +108,7 @@ impl Table {
                         if i > 0 {
                             out.push(b',');
                         }
-                        if x.is_finite() {
-                            out.extend_from_slice(buffer.format_finite(*x).as_bytes());
-                        } else {
-                            out.extend_from_slice(b"null");
-                        }
+                        write_json_number(out, &mut buffer, Some(*x));
                     }
                 }
                 Values::Labels(v) => write_json_strings(out, v.iter().copied()),
@@ -159,6 +155,15 @@ fn write_json_string(out: &mut Vec<u8>, s: &str) {
 /// `ryu`'s text of a finite double, for metadata values.
 pub fn number_text(x: f64) -> String {
     ryu::Buffer::new().format(x).to_string()
+}
+
+/// `x` as serde_json writes an `Option<f64>`: the shortest digits that
+/// round-trip (ryu), `null` for `None` or a value that is not finite.
+pub fn write_json_number(out: &mut Vec<u8>, buffer: &mut ryu::Buffer, x: Option<f64>) {
+    match x {
+        Some(x) if x.is_finite() => out.extend_from_slice(buffer.format_finite(x).as_bytes()),
+        _ => out.extend_from_slice(b"null"),
+    }
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@ use crate::http::encode::arrow;
 use crate::http::encode::arrow::ArrowStream;
 use crate::http::encode::media::{Encoding, Media};
 use crate::http::encode::size;
-use crate::http::encode::table::{number_text, Column, Table, Values};
+use crate::http::encode::table::{number_text, write_json_number, Column, Table, Values};
 use crate::http::error::code::ErrorCode;
 use crate::http::error::{ApiError, ErrorBody};
 use crate::http::extract::ApiQuery;
@@ -516,6 +516,7 @@ impl ChunkSource for MapJson {
                         out.extend_from_slice(b"\":[");
                     }
                     let rows = &self.grid.points;
+                    let mut number = ryu::Buffer::new();
                     while row < rows.len() {
                         let points = &rows[row];
                         if col == 0 {
@@ -528,10 +529,7 @@ impl ChunkSource for MapJson {
                             if col > 0 {
                                 out.push(b',');
                             }
-                            // serde_json's text of the value (`null` where it
-                            // is undefined or not finite); writing to a
-                            // vector cannot fail.
-                            let _ = serde_json::to_writer(&mut *out, &field.value(&points[col]));
+                            write_json_number(out, &mut number, field.value(&points[col]));
                             col += 1;
                             if out.len() >= CHUNK_BYTES {
                                 self.at = At::Array {
