@@ -336,13 +336,18 @@ fn every_request_allocates_at_most_what_it_reserved() {
                     m.allocated
                 ));
             }
-            assert!(
-                m.status.is_success()
-                    || m.status.is_client_error()
-                    || m.status == StatusCode::SERVICE_UNAVAILABLE,
-                "{name}: {}",
-                m.status
-            );
+            // Each case is served whole within the default budget but those
+            // named refused (a budget that refused more would be reserving
+            // more than the work takes).
+            if name.ends_with("(refused)") {
+                assert!(
+                    m.status.is_client_error() || m.status == StatusCode::SERVICE_UNAVAILABLE,
+                    "{name}: {}",
+                    m.status
+                );
+            } else {
+                assert_eq!(m.status, StatusCode::OK, "{name}");
+            }
         }
         assert!(
             over.is_empty(),
