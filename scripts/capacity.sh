@@ -3,7 +3,10 @@
 # largest size: for each case a fresh release build on loopback is driven by
 # wrk for a few seconds; the service's own CPU time (utime + stime of
 # /proc/<pid>/stat) divided by the requests it answered, and its peak RSS
-# (VmHWM) above its baseline. Prints the table CAPACITY.md quotes.
+# (VmHWM) above its baseline. Prints the table CAPACITY.md quotes. The
+# service runs as deployed: the ConfigMap's flags, in a memory cgroup at the
+# Deployment's limit (scripts/deployed.sh; so as root), whose peak and OOM
+# kills are printed at the end.
 #
 #     bash scripts/capacity.sh               # about 3 minutes
 #     SECONDS_PER_CASE=20 bash scripts/capacity.sh
@@ -24,7 +27,11 @@ ensure_wrk
 source scripts/service_binary.sh
 # shellcheck source=scripts/start_service.sh
 source scripts/start_service.sh
-trap service_on_exit EXIT
+# shellcheck source=scripts/deployed.sh
+source scripts/deployed.sh
+use_deployed_settings
+limit_to_deployed_memory
+trap 'service_on_exit; release_deployed_memory' EXIT
 ticks=$(getconf CLK_TCK)
 
 python3 - "$results" <<'PY'
@@ -102,4 +109,5 @@ unit = f"{cpu * 1e6:.0f} µs" if cpu < 1e-2 else f"{cpu * 1e3:.1f} ms"
 print(f"| {name} | {conns} | {rps:,.0f} | {unit} | {(hwm - base) / 1024:.1f} MB |")
 PY
 done
+deployed_memory_report
 say "raw outputs in $results"

@@ -13,7 +13,9 @@
 # as root). Loopback only; not part of CI (it is a measurement). Uses
 # $SPRING_BIN when set (scripts/service_binary.sh), else builds target/release;
 # the service binds port 0 (scripts/start_service.sh), its log in the results
-# (its last lines printed on a failure).
+# (its last lines printed on a failure). The service runs as deployed: the
+# ConfigMap's flags, in a memory cgroup at the Deployment's limit
+# (scripts/deployed.sh; so as root), whose peak and OOM kills are printed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 MINUTES="${MINUTES:-30}"
@@ -27,7 +29,11 @@ ensure_wrk
 source scripts/service_binary.sh
 # shellcheck source=scripts/start_service.sh
 source scripts/start_service.sh
-trap service_on_exit EXIT
+# shellcheck source=scripts/deployed.sh
+source scripts/deployed.sh
+use_deployed_settings
+limit_to_deployed_memory
+trap 'service_on_exit; release_deployed_memory' EXIT
 start_service "$results/service.log"
 pid=$service_pid
 base=$service_base
@@ -163,3 +169,4 @@ for t, k, h in samples[:: max(1, len(samples) // 12)]:
 if fivexx:
     sys.exit("soak: the service answered 5xx")
 PY
+deployed_memory_report
