@@ -79,6 +79,7 @@ cases=(
   "POST /envelopes, 100 000 states, JSON|2|/envelopes|batch_100000"
   "GET /map 60 x 60, Arrow|4|/map|map_60"
   "GET /map 500 x 500 (the limit), Arrow|1|/map|map_500"
+  "GET /map 500 x 500 (the limit), JSON, streamed|2|/map?n=1&nj=500&nh=500|-"
 )
 printf '%s\n' "| request | connections | requests/s (wrk on the same 2 cores) | CPU per request | peak RSS above baseline |" "|---|---|---|---|---|"
 for case in "${cases[@]}"; do

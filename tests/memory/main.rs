@@ -250,6 +250,8 @@ fn cases() -> Vec<Case> {
                 .into_bytes(),
         ),
         // Pictures.
+        // The smallest grid: its frame, axes and colour bar alone.
+        Case::get("plot map 2×2", "/plot/map.svg?quantity=precession&nj=2&nh=2"),
         Case::get("plot map 60×60", "/plot/map.svg?quantity=precession"),
         Case::get(
             "plot map 400×400",

@@ -147,15 +147,16 @@ where
 /// Working memory of a picture at its peak, measured (`tests/memory/`): per
 /// point of a map, its solver point, its value and its share of the SVG
 /// text while the text grows; per sample of a bloom or time plot, the
-/// samples and their share of the text; and a fixed part (the frame, the
-/// axes, the colour bar, the regimes diagram).
+/// samples and their share of the text. What any picture takes besides (the
+/// frame, the axes, the colour bar, the regimes diagram: at most 63 KB
+/// measured, a 2 × 2 map's) is within the 64 KiB every reservation carries
+/// on top of its prediction (`ResponseBudget::reserve`).
 mod working_memory {
-    /// Bytes of a map picture per grid point (388 measured).
-    pub const MAP_POINT: u64 = 400;
+    /// Bytes of a map picture per grid point (388 measured at 400 × 400,
+    /// 400 at 60 × 60).
+    pub const MAP_POINT: u64 = 420;
     /// Bytes of a bloom or time plot per sample (150 measured).
     pub const SAMPLE: u64 = 200;
-    /// Bytes of any picture besides its points or samples.
-    pub const FIXED: u64 = 512 * 1024;
 }
 
 fn plot_failed(e: crate::plot::PlotError) -> ApiError {
@@ -182,7 +183,7 @@ pub async fn bloom_get(
     let inv = q.invariants()?;
     // One envelope, here: it says how many samples the picture takes.
     let plan = figures::BloomPlan::new(&inv, q.periods)?;
-    let predicted = working_memory::FIXED + working_memory::SAMPLE * plan.samples as u64;
+    let predicted = working_memory::SAMPLE * plan.samples as u64;
     picture(&state, predicted, "periods", move || {
         let figure = figures::bloom_of(&inv, plan)?;
         let a_major = figure.samples.semi_major();
@@ -217,8 +218,7 @@ pub async fn trajectory_get(
 ) -> Result<Response, ApiError> {
     let inv = q.invariants()?;
     let periods = q.periods.unwrap_or(figures::DEFAULT_TIME_PLOT_PERIODS);
-    let predicted =
-        working_memory::FIXED + working_memory::SAMPLE * figures::TIME_PLOT_SAMPLES as u64;
+    let predicted = working_memory::SAMPLE * figures::TIME_PLOT_SAMPLES as u64;
     picture(&state, predicted, "periods", move || {
         let figure = figures::time_plot(&inv, periods)?;
         let (env, samples) = (&figure.envelope, &figure.samples);
@@ -274,7 +274,7 @@ pub async fn map_get(
     let n = parse_scale(q.n)?;
     // Every parameter is checked, even those the regimes diagram does not use.
     let Some((title, unit, pick)) = map_quantity(q.quantity) else {
-        return picture(&state, working_memory::FIXED, "quantity", || {
+        return picture(&state, 0, "quantity", || {
             crate::plot::regimes::regimes_svg().map_err(plot_failed)
         })
         .await;
@@ -291,7 +291,7 @@ pub async fn map_get(
         },
     };
     let kernel = state.settings.kernel;
-    let predicted = working_memory::FIXED + working_memory::MAP_POINT * nj * nh;
+    let predicted = working_memory::MAP_POINT * nj * nh;
     picture(&state, predicted, "nj", move || {
         // Only what the picture shows is computed.
         let m = map_of(kernel, n, nj, nh, alpha, wanted)?;
