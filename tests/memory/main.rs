@@ -170,6 +170,9 @@ fn cases() -> Vec<Case> {
         Case::get("map 500×500 JSON", "/map?nj=500&nh=500"),
         Case::get("map 500×500 Arrow", "/map?nj=500&nh=500").accept(ARROW),
         Case::get("map 500×500 JSON p", "/map?nj=500&nh=500&fields=p"),
+        // Few arrays: the points and the table's columns at once outweigh the
+        // columns and their encoding.
+        Case::get("map 500×500 Arrow p", "/map?nj=500&nh=500&fields=p").accept(ARROW),
         // Trajectories.
         Case::get(
             "trajectory 2000 JSON",

@@ -582,12 +582,15 @@ pub fn map_table(m: &Map, fields: &[MapField], summary: Option<&MapSummary>) -> 
         Column::new("h", Values::Numbers(h)),
     ];
     columns.extend(fields.iter().map(|&f| {
-        let values = m
-            .points
-            .iter()
-            .flatten()
-            .map(|p| f.value(p).unwrap_or(f64::NAN))
-            .collect();
+        // Sized first: collected from the flattened rows, the vector would
+        // grow by doubling, with the grid still held.
+        let mut values = Vec::with_capacity(points);
+        values.extend(
+            m.points
+                .iter()
+                .flatten()
+                .map(|p| f.value(p).unwrap_or(f64::NAN)),
+        );
         Column::new(f.name(), Values::Numbers(values))
     }));
     let mut metadata = vec![
