@@ -184,8 +184,7 @@ async fn a_trajectory_is_admitted_by_its_predicted_size() {
 /// Through the service: a JSON map reserves, before any work, its points
 /// (with the summary, the best-α search's copies too), its axes and the
 /// window of its streamed text; with a budget of 2 MiB the largest grid of
-/// two rows that fits is served, and one more point per row is a 422
-/// naming `nj`.
+/// two columns that fits is served, and one more row is a 422 naming `nj`.
 #[tokio::test]
 async fn a_map_is_admitted_by_its_predicted_size() {
     use crate::helpers::send_with;
@@ -200,20 +199,17 @@ async fn a_map_is_admitted_by_its_predicted_size() {
         ..Settings::default()
     };
     let per_point = std::mem::size_of::<MapPoint>() as u64 + SUMMARY_BYTES_PER_POINT;
-    // 2 × nh points, 2 + 2 + nh axis values.
-    let nh_max = (2 * MIB - OVERHEAD - STREAM_WINDOW_BYTES - 4 * 8) / (2 * per_point + 8);
-    assert!((1_000..10_000).contains(&nh_max), "{nh_max}");
-    for (nh, fits) in [(nh_max, true), (nh_max + 1, false)] {
-        let request = Request::get(format!("/map?nj=2&nh={nh}"))
+    // nj × 2 points; axes of nj values of j and of h_max, and 2 of u.
+    let nj_max = (2 * MIB - OVERHEAD - STREAM_WINDOW_BYTES - 2 * 8) / (2 * per_point + 2 * 8);
+    assert!((1_000..10_000).contains(&nj_max), "{nj_max}");
+    for (nj, fits) in [(nj_max, true), (nj_max + 1, false)] {
+        let request = Request::get(format!("/map?nj={nj}&nh=2"))
             .body(Body::empty())
             .expect("request");
         let reply = send_with(settings.clone(), request).await;
         if fits {
-            assert_eq!(reply.status, StatusCode::OK, "2 × {nh}: {}", reply.json);
-            assert_eq!(
-                reply.json["p"][1].as_array().map(Vec::len),
-                Some(nh as usize)
-            );
+            assert_eq!(reply.status, StatusCode::OK, "{nj} × 2: {}", reply.json);
+            assert_eq!(reply.json["p"].as_array().map(Vec::len), Some(nj as usize));
         } else {
             assert_over_the_budget(&reply, "nj");
         }

@@ -392,3 +392,31 @@ async fn a_4_mib_body_is_413() {
         reply.json
     );
 }
+
+/// A number too small to read is refused with its literal, its field and the
+/// smallest magnitude read; one too long to quote is described by its length.
+#[tokio::test]
+async fn an_underflowing_literal_is_quoted_in_its_refusal() {
+    use crate::helpers::{assert_error, get};
+    let reply = get("/envelope?n=1&j=1e-400&h=0").await;
+    assert_error(
+        &reply,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "out_of_range",
+        Some("j"),
+    );
+    let message = reply.json["error"]["message"].as_str().unwrap_or("");
+    assert!(message.starts_with("j = 1e-400 is nonzero"), "{message}");
+    assert!(message.contains("2.2250738585072014e-308"), "{message}");
+    assert_eq!(
+        reply.json["error"]["details"]["smallest_magnitude"],
+        f64::MIN_POSITIVE
+    );
+    let long = format!("/envelope?n=1&j=0.{}1&h=0", "0".repeat(400));
+    let reply = get(&long).await;
+    let message = reply.json["error"]["message"].as_str().unwrap_or("");
+    assert!(
+        message.starts_with("j, a literal of 403 characters, is nonzero"),
+        "{message}"
+    );
+}

@@ -120,6 +120,7 @@ mod tests {
             "x = 1234567890123456.8",
             "a_re2 = 3, omega_z = 1e-5, v1.2.3",
             "t = 12345678901234567e3",
+            "an exponent mark ends it: 12e",
         ] {
             assert_eq!(shortened(message.to_string()), message);
         }
