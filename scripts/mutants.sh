@@ -210,7 +210,9 @@ if [ "$run_in_diff" = 1 ]; then
   excluded=(":(exclude)src/main.rs" ":(exclude)src/startup/accept.rs")
   for f in "${group_files[@]}"; do excluded+=(":(exclude)$f"); done
   git diff "$since" -- 'src/**.rs' "${excluded[@]}" >"$diff"
-  args=(--in-place --no-shuffle --in-diff "$diff" -o target/mutants/in-diff "${in_diff_excluded[@]}")
+  # A mutant whose tests never finish (a body that never ends) is caught at
+  # 2.5 times the unmutated run's time rather than cargo-mutants' 5 times.
+  args=(--in-place --no-shuffle --in-diff "$diff" -o target/mutants/in-diff --timeout-multiplier 2.5 "${in_diff_excluded[@]}")
   for t in "${in_diff_targets[@]}"; do args+=("-C=$t"); done
   count=0
   if [ -s "$diff" ]; then

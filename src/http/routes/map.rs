@@ -739,6 +739,7 @@ mod streamed_json {
             let done = source.write_next(&mut chunk);
             longest = longest.max(chunk.len());
             text.extend_from_slice(&chunk);
+            assert!(text.len() < 100 << 20, "a source that never ends");
             if done {
                 return (text, longest);
             }
